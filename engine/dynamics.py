@@ -1,0 +1,115 @@
+"""Rigid-body rotational dynamics: Euler's equations (Eq. 5-6, full inertia tensor) and quaternion kinematics.
+
+The hot-loop form works on scalars so that the compiled loop allocates nothing per step.
+State order: ``x = [q0, q1, q2, q3, wx, wy, wz]`` with ``q_BI`` scalar-first and ``omega_BI_B`` [rad/s].
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from engine.jit import kernel
+
+Inertia9 = tuple[float, float, float, float, float, float, float, float, float]
+
+
+def inertia9(M: np.ndarray) -> Inertia9:
+    """Row-major 9-tuple of a 3x3 matrix, the form the compiled loop takes [same unit as M]."""
+    m = np.asarray(M, dtype=float).reshape(9)
+    return (float(m[0]), float(m[1]), float(m[2]), float(m[3]), float(m[4]), float(m[5]),
+            float(m[6]), float(m[7]), float(m[8]))  # fmt: skip
+
+
+@kernel
+def state_derivative(
+    q0: float,
+    q1: float,
+    q2: float,
+    q3: float,
+    w0: float,
+    w1: float,
+    w2: float,
+    n0: float,
+    n1: float,
+    n2: float,
+    K: float,
+    I_B: Inertia9,
+    Iinv_B: Inertia9,
+    tx: float,
+    ty: float,
+    tz: float,
+) -> tuple[float, float, float, float, float, float, float, float, float, float]:
+    """Time derivative of the state, and the gravity-gradient torque [N·m] in body axes.
+
+    ``n`` is the nadir (or zenith) unit vector in frame I; ``K = 3 mu / r³`` [rad/s²];
+    ``(tx, ty, tz)`` is every other torque in body axes [N·m], held over the step. ``I_B`` and its
+    inverse are row-major 9-tuples [kg·m²] (scalars keep the compiled loop in registers).
+    Euler: I w_dot = T - w x (I w) (Eq. 5 with H = I w; Eq. 6 for principal axes).
+    """
+    I00, I01, I02, I10, I11, I12, I20, I21, I22 = I_B
+    J00, J01, J02, J10, J11, J12, J20, J21, J22 = Iinv_B
+    # dcm_BI from q (rows: body axes in I)
+    c00 = q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3
+    c01 = 2.0 * (q1 * q2 + q0 * q3)
+    c02 = 2.0 * (q1 * q3 - q0 * q2)
+    c10 = 2.0 * (q1 * q2 - q0 * q3)
+    c11 = q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3
+    c12 = 2.0 * (q2 * q3 + q0 * q1)
+    c20 = 2.0 * (q1 * q3 + q0 * q2)
+    c21 = 2.0 * (q2 * q3 - q0 * q1)
+    c22 = q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3
+    s0 = c00 * n0 + c01 * n1 + c02 * n2
+    s1 = c10 * n0 + c11 * n1 + c12 * n2
+    s2 = c20 * n0 + c21 * n1 + c22 * n2
+    # Gravity gradient, Eq. A1: K s x (I s)
+    Is0 = I00 * s0 + I01 * s1 + I02 * s2
+    Is1 = I10 * s0 + I11 * s1 + I12 * s2
+    Is2 = I20 * s0 + I21 * s1 + I22 * s2
+    G0 = K * (s1 * Is2 - s2 * Is1)
+    G1 = K * (s2 * Is0 - s0 * Is2)
+    G2 = K * (s0 * Is1 - s1 * Is0)
+    T0 = tx + G0
+    T1 = ty + G1
+    T2 = tz + G2
+    # Euler's equations, Eq. 5: T - w x (I w)
+    Iw0 = I00 * w0 + I01 * w1 + I02 * w2
+    Iw1 = I10 * w0 + I11 * w1 + I12 * w2
+    Iw2 = I20 * w0 + I21 * w1 + I22 * w2
+    r0 = T0 - (w1 * Iw2 - w2 * Iw1)
+    r1 = T1 - (w2 * Iw0 - w0 * Iw2)
+    r2 = T2 - (w0 * Iw1 - w1 * Iw0)
+    dw0 = J00 * r0 + J01 * r1 + J02 * r2
+    dw1 = J10 * r0 + J11 * r1 + J12 * r2
+    dw2 = J20 * r0 + J21 * r1 + J22 * r2
+    # Quaternion kinematics
+    dq0 = 0.5 * (-q1 * w0 - q2 * w1 - q3 * w2)
+    dq1 = 0.5 * (q0 * w0 - q3 * w1 + q2 * w2)
+    dq2 = 0.5 * (q3 * w0 + q0 * w1 - q1 * w2)
+    dq3 = 0.5 * (-q2 * w0 + q1 * w1 + q0 * w2)
+    return dq0, dq1, dq2, dq3, dw0, dw1, dw2, G0, G1, G2
+
+
+def state_derivative_array(
+    x: np.ndarray, nadir_I: np.ndarray, K: float, I_B: np.ndarray, torque_B: np.ndarray
+) -> np.ndarray:
+    """Array form of :func:`state_derivative` for oracles (scipy integrators) and notebooks."""
+    return np.array(
+        state_derivative(
+            x[0], x[1], x[2], x[3], x[4], x[5], x[6],
+            nadir_I[0], nadir_I[1], nadir_I[2],
+            K, inertia9(I_B), inertia9(np.linalg.inv(I_B)), torque_B[0], torque_B[1], torque_B[2],
+        )[:7]
+    )  # fmt: skip
+
+
+def angular_momentum_I(x: np.ndarray, I_B: np.ndarray) -> np.ndarray:
+    """Inertial angular momentum H = C_IB I w [N·m·s] (frame I components)."""
+    from engine.frames import dcm_from_quat
+
+    return dcm_from_quat(x[:4]).T @ (I_B @ x[4:7])
+
+
+def rotational_energy(x: np.ndarray, I_B: np.ndarray) -> float:
+    """Rotational kinetic energy 1/2 wᵀ I w [J]."""
+    w = x[4:7]
+    return 0.5 * float(w @ I_B @ w)

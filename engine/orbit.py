@@ -1,0 +1,230 @@
+"""Circular orbit and Sun geometry of the paper's Appendix (Fig. 1).
+
+Frames, all right-handed:
+
+* I, inertial: y_I north (normal to the equator), z_I along the equinox line toward the Sun at the
+  autumnal equinox, x_I = y_I x z_I. (In the usual ECI axes X, Y, Z: z_I = -X, y_I = Z, x_I = -Y.)
+* i, quasi-inertial: z_i toward the Sun, x_i normal to the ecliptic, y_i in the ecliptic. The Sun
+  sits at ecliptic angle theta_s from its autumnal-equinox position.
+* r, orbital: x_r along the velocity, y_r normal to the orbit plane, z_r down the local vertical.
+
+The orbit: line of nodes ``z_beta`` at angle beta (the paper's "nodal regression angle", measured in
+the equator from z_I, eastward), inclination xi about ``z_beta``, and position alpha from the node
+in the orbit plane. beta equals the usual RAAN minus 180 deg.
+
+Derivation and checks of Eq. A7 against these definitions are in docs/paper-notes.md.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from engine.constants import J2_EARTH, MU_EARTH_M3_S2, OBLIQUITY_PAPER_RAD, R_EARTH_M, SUN_RATE_RAD_S
+from engine.jit import kernel
+
+
+def mean_motion(radius_m: float, mu_m3_s2: float = MU_EARTH_M3_S2) -> float:
+    """Circular-orbit rate n = sqrt(mu/r³) [rad/s]."""
+    return math.sqrt(mu_m3_s2 / radius_m**3)
+
+
+def orbit_period(radius_m: float, mu_m3_s2: float = MU_EARTH_M3_S2) -> float:
+    """Circular-orbit period [s]."""
+    return 2.0 * math.pi / mean_motion(radius_m, mu_m3_s2)
+
+
+def gg_constant(radius_m: float, mu_m3_s2: float = MU_EARTH_M3_S2) -> float:
+    """K = 3 g0 / S_M = 3 mu / r³ [rad/s²] (Eq. A8)."""
+    return 3.0 * mu_m3_s2 / radius_m**3
+
+
+def nodal_regression_rate(
+    radius_m: float,
+    inclination_rad: float,
+    mu_m3_s2: float = MU_EARTH_M3_S2,
+    j2: float = J2_EARTH,
+    r_body_m: float = R_EARTH_M,
+) -> float:
+    """J2 secular node rate d(beta)/dt [rad/s] of a circular orbit: -3/2 n J2 (R/r)² cos(xi)."""
+    n = mean_motion(radius_m, mu_m3_s2)
+    return -1.5 * n * j2 * (r_body_m / radius_m) ** 2 * math.cos(inclination_rad)
+
+
+@kernel
+def rhat_I(alpha: float, beta: float, xi: float) -> np.ndarray:
+    """Unit position vector of the spacecraft in frame I [-] (up: -z_r)."""
+    ca, sa = math.cos(alpha), math.sin(alpha)
+    cb, sb = math.cos(beta), math.sin(beta)
+    cx, sx = math.cos(xi), math.sin(xi)
+    out = np.empty(3)
+    out[0] = ca * sb + sa * cx * cb
+    out[1] = sa * sx
+    out[2] = ca * cb - sa * cx * sb
+    return out
+
+
+@kernel
+def dcm_iI(theta_s: float, gamma: float) -> np.ndarray:
+    """Rows x_i, y_i, z_i written in frame I [-]; z_i is the Sun direction."""
+    ct, st = math.cos(theta_s), math.sin(theta_s)
+    cg, sg = math.cos(gamma), math.sin(gamma)
+    C = np.empty((3, 3))
+    C[0, 0] = -sg
+    C[0, 1] = -cg
+    C[0, 2] = 0.0
+    C[1, 0] = ct * cg
+    C[1, 1] = -ct * sg
+    C[1, 2] = -st
+    C[2, 0] = st * cg
+    C[2, 1] = -st * sg
+    C[2, 2] = ct
+    return C
+
+
+def orbit_normal_I(beta: float, xi: float) -> np.ndarray:
+    """Orbit normal h (along the orbital angular velocity) in frame I [-]."""
+    return np.array([-math.sin(xi) * math.cos(beta), math.cos(xi), math.sin(xi) * math.sin(beta)])
+
+
+def dcm_rI(alpha: float, beta: float, xi: float) -> np.ndarray:
+    """Rows x_r (velocity), y_r, z_r (down) of the orbital frame, written in frame I [-].
+
+    y_r is taken as -h so that (x_r, y_r, z_r) is right-handed with z_r down.
+    """
+    r = rhat_I(alpha, beta, xi)
+    h = orbit_normal_I(beta, xi)
+    z_r = -r
+    y_r = -h
+    x_r = np.cross(y_r, z_r)
+    return np.array([x_r, y_r, z_r])
+
+
+def y_matrix(alpha: float, beta: float, xi: float, theta_s: float, gamma: float = OBLIQUITY_PAPER_RAD) -> np.ndarray:
+    """The Y matrix of Eq. A4 (orbital frame r in terms of quasi-inertial frame i) [-]."""
+    return dcm_rI(alpha, beta, xi) @ dcm_iI(theta_s, gamma).T
+
+
+def y3_row(alpha: float, beta: float, xi: float, theta_s: float, gamma: float = OBLIQUITY_PAPER_RAD) -> np.ndarray:
+    """``[y31, y32, y33]`` as printed in Eq. A7 (the nadir direction z_r in frame i) [-]."""
+    Sa, Ca = math.sin(alpha), math.cos(alpha)
+    Sb, Cb = math.sin(beta), math.cos(beta)
+    Sx, Cx = math.sin(xi), math.cos(xi)
+    St, Ct = math.sin(theta_s), math.cos(theta_s)
+    Sg, Cg = math.sin(gamma), math.cos(gamma)
+    p = Sa * Cx * Cb + Ca * Sb
+    q = Sa * Cx * Sb - Ca * Cb
+    y31 = Sg * p + Cg * Sa * Sx  # Eq. A7
+    y32 = -Ct * Cg * p + Ct * Sg * Sa * Sx - St * q
+    y33 = -St * Cg * p + St * Sg * Sa * Sx + Ct * q
+    return np.array([y31, y32, y33])
+
+
+def sun_orbit_plane_sine(theta_s: float, beta: float, xi: float, gamma: float = OBLIQUITY_PAPER_RAD) -> float:
+    """sin of the angle between the Sun line and the orbit plane, h . z_i [-]: the left side of Eq. A19."""
+    return math.cos(theta_s) * (math.sin(xi) * math.sin(beta)) - math.sin(theta_s) * (
+        math.cos(gamma) * math.sin(xi) * math.cos(beta) + math.sin(gamma) * math.cos(xi)
+    )
+
+
+@kernel
+def in_shadow(rhat: np.ndarray, radius_m: float, sun_hat: np.ndarray, r_body_m: float) -> bool:
+    """Cylindrical Earth shadow: behind the Earth and within one Earth radius of the anti-Sun axis."""
+    d = rhat[0] * sun_hat[0] + rhat[1] * sun_hat[1] + rhat[2] * sun_hat[2]
+    if d >= 0.0:
+        return False
+    return radius_m * radius_m * (1.0 - d * d) < r_body_m * r_body_m
+
+
+@kernel
+def shadow_function(rhat: np.ndarray, radius_m: float, sun_hat: np.ndarray, r_body_m: float) -> float:
+    """Signed distance [m] to the shadow cylinder wall: < 0 in shadow, > 0 in sunlight (continuous)."""
+    d = rhat[0] * sun_hat[0] + rhat[1] * sun_hat[1] + rhat[2] * sun_hat[2]
+    perp = radius_m * math.sqrt(max(0.0, 1.0 - d * d))
+    if d >= 0.0:
+        # Sunward half: never shadowed; continuous with the other branch at d = 0.
+        return radius_m - r_body_m + radius_m * d
+    return perp - r_body_m
+
+
+@dataclass(frozen=True)
+class CircularOrbit:
+    """A circular orbit with the Sun's apparent motion, as simulated in the paper (SI, rad)."""
+
+    radius_m: float
+    inclination_rad: float
+    beta0_rad: float
+    alpha0_rad: float
+    theta_s0_rad: float
+    gamma_rad: float = OBLIQUITY_PAPER_RAD
+    beta_rate_rad_s: float = 0.0
+    theta_s_rate_rad_s: float = 0.0
+    mu_m3_s2: float = MU_EARTH_M3_S2
+    r_body_m: float = R_EARTH_M
+
+    @classmethod
+    def from_altitude(
+        cls,
+        altitude_m: float,
+        inclination_rad: float,
+        beta0_rad: float,
+        alpha0_rad: float,
+        theta_s0_rad: float,
+        *,
+        j2_regression: bool = True,
+        sun_motion: bool = True,
+        gamma_rad: float = OBLIQUITY_PAPER_RAD,
+    ) -> CircularOrbit:
+        r = R_EARTH_M + altitude_m
+        return cls(
+            radius_m=r,
+            inclination_rad=inclination_rad,
+            beta0_rad=beta0_rad,
+            alpha0_rad=alpha0_rad,
+            theta_s0_rad=theta_s0_rad,
+            gamma_rad=gamma_rad,
+            beta_rate_rad_s=nodal_regression_rate(r, inclination_rad) if j2_regression else 0.0,
+            theta_s_rate_rad_s=SUN_RATE_RAD_S if sun_motion else 0.0,
+        )
+
+    @property
+    def mean_motion_rad_s(self) -> float:
+        return mean_motion(self.radius_m, self.mu_m3_s2)
+
+    @property
+    def period_s(self) -> float:
+        return orbit_period(self.radius_m, self.mu_m3_s2)
+
+    @property
+    def K_rad_s2(self) -> float:
+        return gg_constant(self.radius_m, self.mu_m3_s2)
+
+    def angles(self, t_s: float | np.ndarray) -> tuple:
+        """``(alpha, beta, theta_s)`` [rad] at time t [s]."""
+        return (
+            self.alpha0_rad + self.mean_motion_rad_s * t_s,
+            self.beta0_rad + self.beta_rate_rad_s * t_s,
+            self.theta_s0_rad + self.theta_s_rate_rad_s * t_s,
+        )
+
+    def shadow(self, t_s: float) -> float:
+        """Shadow function [m] at time t (< 0 in Earth shadow)."""
+        a, b, th = self.angles(t_s)
+        sun = dcm_iI(th, self.gamma_rad)[2]
+        return float(shadow_function(rhat_I(a, b, self.inclination_rad), self.radius_m, sun, self.r_body_m))
+
+    def shadow_crossings(self, t0_s: float, t1_s: float, step_s: float = 10.0) -> list[tuple[float, str]]:
+        """Sunset/sunrise times in ``[t0, t1]`` as ``(t_s, "sunset" | "sunrise")``, to 1 ms."""
+        from scipy.optimize import brentq
+
+        n = max(2, int(math.ceil((t1_s - t0_s) / step_s)) + 1)
+        ts = np.linspace(t0_s, t1_s, n)
+        f = np.array([self.shadow(float(t)) for t in ts])
+        out: list[tuple[float, str]] = []
+        for k in range(n - 1):
+            if (f[k] >= 0.0) != (f[k + 1] >= 0.0):
+                tc = brentq(self.shadow, float(ts[k]), float(ts[k + 1]), xtol=1e-3)
+                out.append((float(tc), "sunset" if f[k] >= 0.0 else "sunrise"))
+        return out

@@ -1,0 +1,93 @@
+"""Thruster valves: on/off commands in, on-windows and body torques out, with propellant accounting.
+
+Each axis has one torque couple (two thrusters firing in opposite directions at the couple's arm).
+A valve opens at the sample where the flight software asks for thrust and closes at the first sample
+where it no longer does, but never before ``min_pulse_s`` after opening; that closing time may fall
+inside a step, and the integrator splits the step there so no impulse is lost or smeared.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from engine.jit import kernel
+from engine.sim.layout import EV_PULSE, P_MDOT_X, P_MIN_PULSE, P_MIS_X, P_TAU_X
+from engine.sim.state import emit
+
+A_SIGN = 0  # 3: -1, 0, +1 while open
+A_OPEN_T = 3  # 3: [s] opening time of the current pulse
+A_CLOSE_T = 6  # 3: [s] scheduled closing time (inf while commanded on)
+A_ON_ACC = 9  # 3: [s] signed on-time since the last telemetry sample
+A_IMPULSE = 12  # [N·m·s] cumulative |torque| x on-time, all axes
+A_PROP = 13  # [kg] cumulative propellant
+A_PULSES = 14  # 3: pulses per axis
+A_IMP_AXIS = 17  # 3: [N·m·s] cumulative |torque| x on-time per axis
+A_SIZE = 20
+
+INF = math.inf
+
+
+@kernel
+def valve_axis(
+    j: int, t: float, h: float, c: float, P: np.ndarray, A: np.ndarray, EV: np.ndarray, C: np.ndarray
+) -> tuple[float, float]:
+    """One valve at sample time t [s], command c, for a step of h [s]: (sign, open time from t [s])."""
+    v = A[A_SIGN + j]
+    if v != 0.0:
+        if c == v:
+            A[A_CLOSE_T + j] = INF
+        elif A[A_CLOSE_T + j] == INF:
+            A[A_CLOSE_T + j] = max(t, A[A_OPEN_T + j] + P[P_MIN_PULSE])
+        if A[A_CLOSE_T + j] <= t:
+            emit(EV, C, EV_PULSE, A[A_OPEN_T + j], j, int(v), A[A_CLOSE_T + j] - A[A_OPEN_T + j])
+            A[A_SIGN + j] = 0.0
+            v = 0.0
+    if v == 0.0 and c != 0.0:
+        v = c
+        A[A_SIGN + j] = c
+        A[A_OPEN_T + j] = t
+        A[A_CLOSE_T + j] = INF
+        A[A_PULSES + j] += 1.0
+    if v == 0.0:
+        return 0.0, 0.0
+    d = min(A[A_CLOSE_T + j], t + h) - t
+    tau = P[P_TAU_X + j]
+    A[A_ON_ACC + j] += v * d
+    A[A_IMPULSE] += tau * d
+    A[A_IMP_AXIS + j] += tau * d
+    A[A_PROP] += P[P_MDOT_X + j] * d
+    if A[A_CLOSE_T + j] <= t + h:
+        emit(EV, C, EV_PULSE, A[A_OPEN_T + j], j, int(v), A[A_CLOSE_T + j] - A[A_OPEN_T + j])
+        A[A_SIGN + j] = 0.0
+    return v, d
+
+
+@kernel
+def valve_update(
+    t: float, h: float, cmd: tuple[float, float, float], P: np.ndarray, A: np.ndarray, EV: np.ndarray, C: np.ndarray
+) -> tuple[float, float, float, float, float, float]:
+    """Apply the commands at sample time t [s] for a step of h [s].
+
+    Returns the sign of each valve during the step and how long it stays open from t [s]; pulses that
+    end inside the step are closed and logged here.
+    """
+    s0, d0 = valve_axis(0, t, h, cmd[0], P, A, EV, C)
+    s1, d1 = valve_axis(1, t, h, cmd[1], P, A, EV, C)
+    s2, d2 = valve_axis(2, t, h, cmd[2], P, A, EV, C)
+    return s0, s1, s2, d0, d1, d2
+
+
+@kernel
+def couple_torque_B(signs: tuple[float, float, float], P: np.ndarray) -> tuple[float, float, float]:
+    """Body torque [N·m] of the couples with the given signs; each axis tilted by its misalignment."""
+    mx, my, mz = P[P_MIS_X], P[P_MIS_X + 1], P[P_MIS_X + 2]
+    tx = signs[0] * P[P_TAU_X]
+    ty = signs[1] * P[P_TAU_X + 1]
+    tz = signs[2] * P[P_TAU_X + 2]
+    return (
+        tx * math.cos(mx) + tz * math.sin(mz),
+        tx * math.sin(mx) + ty * math.cos(my),
+        ty * math.sin(my) + tz * math.cos(mz),
+    )

@@ -1,0 +1,358 @@
+"""The compiled simulation loop: truth, sensors, flight software, actuators, integration (42's SimStep).
+
+One pass per flight-software sample at tick k (t = k * Tc, never accumulated):
+
+1. truth environment at t (orbit, Sun, shadow) and the sensor measurements (engine/sim/sensors.py);
+2. a telemetry record when k is a sample tick;
+3. time-tagged commands due, then the flight software (engine/sim/fsw.py), which sees only the
+   measurement tuple, ground uplinks and its own state, and sets thruster on/off commands;
+4. the valves (engine/sim/actuators.py) turn commands into on-windows, honouring the minimum pulse;
+5. RK4 over the next step with the torque held, split exactly where a valve closes inside it.
+
+The step is one tick while the loops are closed or a valve is open, else ``coarse_ticks`` ticks
+(the flight software then samples at that rate: arming and zero-crossing checks only).
+All mutable state lives in arrays, so a run can be split into chunks (progress, cancellation).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from engine.dynamics import Inertia9
+from engine.integrators import (
+    ORB_GAMMA,
+    ORB_R_BODY,
+    ORB_RADIUS,
+    ORB_THETA0,
+    ORB_THETA_RATE,
+    REANCHOR_STEPS,
+    STATUS_OK,
+    check_state,
+    half_step_rotation,
+    nadir_from_trig,
+    nadir_I,
+    orbit_trig,
+    rk4_step,
+)
+from engine.jit import kernel
+from engine.sim.actuators import (
+    A_IMP_AXIS,
+    A_IMPULSE,
+    A_ON_ACC,
+    A_PROP,
+    A_PULSES,
+    A_SIGN,
+    couple_torque_B,
+    valve_update,
+)
+from engine.sim.fsw import (
+    F_ACTIVE,
+    F_ERR_X,
+    F_ERR_Y,
+    F_INTERVAL,
+    F_MODE,
+    F_REF,
+    F_RELAY,
+    fsw_apply_command,
+    fsw_step,
+    psi1,
+)
+from engine.sim.layout import (
+    CMD_A,
+    CMD_GROUND,
+    CMD_TICK,
+    CMD_TYPE,
+    EV_ECLIPSE_IN,
+    EV_ECLIPSE_OUT,
+    IV_END,
+    IV_HGG_I,
+    IV_HTHR_I,
+    IV_IMP_X,
+    IV_PULSES_X,
+    IV_START,
+    IV_X_END,
+    IV_X_START,
+    MODE_OFFSET,
+    P_MAX_RATE,
+    P_TC,
+    PI_COARSE_TICKS,
+    PI_SAMPLE_TICKS,
+    REC_ACTIVE,
+    REC_ECLIPSE,
+    REC_ERR_X,
+    REC_ERR_Y,
+    REC_GYRO,
+    REC_HGG_I,
+    REC_HTHR_I,
+    REC_IMPULSE,
+    REC_MODE,
+    REC_MU_X,
+    REC_MU_Y,
+    REC_PROP,
+    REC_PSI1,
+    REC_REF_ERR,
+    REC_SUN_VALID,
+    REC_T,
+    REC_THR,
+    REC_X,
+)
+from engine.sim.sensors import sense
+from engine.sim.state import (
+    C_CMD,
+    C_K,
+    C_N_IV,
+    C_N_REC,
+    C_STATUS,
+    S_ECL,
+    S_GBIAS,
+    S_HGG,
+    S_HTHR,
+    S_SHADOW,
+    S_SHADOW_T,
+    S_TRIG,
+    S_TRIG_K,
+    S_X,
+    emit,
+)
+
+
+@kernel
+def sun_I(t: float, orb: np.ndarray, cg: float, sg: float) -> tuple[float, float, float]:
+    """True Sun direction z_i in frame I at t [s]; (cg, sg) = cos/sin of the obliquity."""
+    th = orb[ORB_THETA0] + orb[ORB_THETA_RATE] * t
+    st, ct = math.sin(th), math.cos(th)
+    return st * cg, -st * sg, ct
+
+
+@kernel
+def shadow(r0: float, r1: float, r2: float, s0: float, s1: float, s2: float, orb: np.ndarray) -> float:
+    """Signed distance to the shadow cylinder [m] (< 0 in shadow), as engine.orbit.shadow_function."""
+    d = r0 * s0 + r1 * s1 + r2 * s2
+    R = orb[ORB_RADIUS]
+    if d >= 0.0:
+        return R - orb[ORB_R_BODY] + R * d
+    return R * math.sqrt(max(0.0, 1.0 - d * d)) - orb[ORB_R_BODY]
+
+
+@kernel
+def star_tracker_uplink(x: tuple, sigma: float, n0: float, n1: float, n2: float) -> tuple[float, float, float, float]:
+    """Ground attitude estimate: the true q_BI times a small random rotation of sigma rad per axis."""
+    e0, e1, e2 = 0.5 * sigma * n0, 0.5 * sigma * n1, 0.5 * sigma * n2
+    d0 = math.sqrt(max(0.0, 1.0 - e0 * e0 - e1 * e1 - e2 * e2))
+    q0, q1, q2, q3 = x[0], x[1], x[2], x[3]
+    return (
+        q0 * d0 - q1 * e0 - q2 * e1 - q3 * e2,
+        q0 * e0 + q1 * d0 + q2 * e2 - q3 * e1,
+        q0 * e1 - q1 * e2 + q2 * d0 + q3 * e0,
+        q0 * e2 + q1 * e1 - q2 * e0 + q3 * d0,
+    )
+
+
+@kernel
+def record(
+    REC: np.ndarray, C: np.ndarray, t: float, x: tuple, meas: tuple, S: np.ndarray, F: np.ndarray,
+    A: np.ndarray, eph: np.ndarray, sample_s: float, s0: float, s1: float, s2: float,
+) -> None:  # fmt: skip
+    """One telemetry row: truth state, measurements, flight-software signals, actuator totals."""
+    r = C[C_N_REC]
+    if r >= REC.shape[0]:
+        return
+    REC[r, REC_T] = t
+    for j in range(7):
+        REC[r, REC_X + j] = x[j]
+    REC[r, REC_MODE] = F[F_MODE]
+    REC[r, REC_MU_X] = meas[0]
+    REC[r, REC_MU_Y] = meas[1]
+    REC[r, REC_SUN_VALID] = meas[6]
+    for j in range(3):
+        REC[r, REC_GYRO + j] = meas[7 + j]
+        REC[r, REC_THR + j] = A[A_ON_ACC + j] / sample_s if r > 0 else 0.0
+        A[A_ON_ACC + j] = 0.0
+        REC[r, REC_HGG_I + j] = S[S_HGG + j]
+        REC[r, REC_HTHR_I + j] = S[S_HTHR + j]
+    REC[r, REC_ERR_X] = F[F_ERR_X]
+    REC[r, REC_ERR_Y] = F[F_ERR_Y]
+    REC[r, REC_PSI1] = psi1(t, F, eph)
+    REC[r, REC_IMPULSE] = A[A_IMPULSE]
+    REC[r, REC_PROP] = A[A_PROP]
+    REC[r, REC_ECLIPSE] = S[S_ECL]
+    REC[r, REC_ACTIVE] = F[F_ACTIVE]
+    # True angle between z_b and the reference axis (the Sun line outside Mode 3).
+    q0, q1, q2, q3 = x[0], x[1], x[2], x[3]
+    zb0, zb1, zb2 = 2.0 * (q1 * q3 + q0 * q2), 2.0 * (q2 * q3 - q0 * q1), q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3
+    if int(F[F_MODE]) == MODE_OFFSET:
+        c = zb0 * F[F_REF] + zb1 * F[F_REF + 1] + zb2 * F[F_REF + 2]
+    else:
+        c = zb0 * s0 + zb1 * s1 + zb2 * s2
+    REC[r, REC_REF_ERR] = math.acos(max(-1.0, min(1.0, c)))
+    C[C_N_REC] = r + 1
+
+
+@kernel
+def interval_edge(
+    IV: np.ndarray, C: np.ndarray, opening: bool, t: float, x: tuple, S: np.ndarray, A: np.ndarray
+) -> None:
+    """Truth bookkeeping at a control interval's start or end (never seen by the flight software)."""
+    if opening:
+        n = C[C_N_IV]
+        if n >= IV.shape[0]:
+            return
+        IV[n, IV_START] = t
+        IV[n, IV_END] = math.nan
+        for j in range(3):
+            IV[n, IV_PULSES_X + j] = A[A_PULSES + j]  # snapshots; differenced at the end
+            IV[n, IV_IMP_X + j] = A[A_IMP_AXIS + j]
+            IV[n, IV_HTHR_I + j] = S[S_HTHR + j]
+        for j in range(7):
+            IV[n, IV_X_START + j] = x[j]
+        C[C_N_IV] = n + 1
+        return
+    n = C[C_N_IV] - 1
+    if n < 0 or n >= IV.shape[0] or not math.isnan(IV[n, IV_END]):
+        return
+    IV[n, IV_END] = t
+    for j in range(3):
+        IV[n, IV_PULSES_X + j] = A[A_PULSES + j] - IV[n, IV_PULSES_X + j]
+        IV[n, IV_IMP_X + j] = A[A_IMP_AXIS + j] - IV[n, IV_IMP_X + j]
+        IV[n, IV_HTHR_I + j] = S[S_HTHR + j] - IV[n, IV_HTHR_I + j]
+        IV[n, IV_HGG_I + j] = S[S_HGG + j]  # cumulative; differenced between intervals in Python
+    for j in range(7):
+        IV[n, IV_X_END + j] = x[j]
+
+
+@kernel
+def run_chunk(
+    S: np.ndarray,
+    F: np.ndarray,
+    A: np.ndarray,
+    C: np.ndarray,
+    P: np.ndarray,
+    PI: np.ndarray,
+    LAW: np.ndarray,
+    CMD: np.ndarray,
+    orb: np.ndarray,
+    eph: np.ndarray,
+    I_B: Inertia9,
+    Iinv_B: Inertia9,
+    noise: np.ndarray,
+    noise_k0: int,
+    k_stop: int,
+    REC: np.ndarray,
+    EV: np.ndarray,
+    IV: np.ndarray,
+) -> int:
+    """Advance the run from tick ``C[C_K]`` to ``k_stop`` (at most the run's last tick); returns the status.
+
+    ``noise`` rows are unit normals per tick from ``noise_k0`` (one row of zeros when noise-free).
+    """
+    Tc = P[P_TC]
+    coarse = PI[PI_COARSE_TICKS]
+    sample_ticks = PI[PI_SAMPLE_TICKS]
+    noisy = noise.shape[0] > 1
+    rot_coarse = half_step_rotation(coarse * Tc, orb)
+    rot_fine = half_step_rotation(Tc, orb)
+    cos_g, sin_g = math.cos(orb[ORB_GAMMA]), math.sin(orb[ORB_GAMMA])
+    k = C[C_K]
+    while True:
+        t = k * Tc
+        x = (S[S_X], S[S_X + 1], S[S_X + 2], S[S_X + 3], S[S_X + 4], S[S_X + 5], S[S_X + 6])
+        # 1. truth environment and sensors
+        if S[S_TRIG_K] == k:
+            n0, n1, n2 = nadir_from_trig(S[S_TRIG], S[S_TRIG + 1], S[S_TRIG + 2], S[S_TRIG + 3], orb)
+        else:
+            n0, n1, n2 = nadir_I(t, orb)
+        s0, s1, s2 = sun_I(t, orb, cos_g, sin_g)
+        sh = shadow(n0, n1, n2, s0, s1, s2, orb)
+        eclipse = sh < 0.0
+        t_prev = S[S_SHADOW_T]
+        if k > 0 and eclipse != (S[S_ECL] > 0.5):
+            frac = S[S_SHADOW] / (S[S_SHADOW] - sh)  # linear interpolation of the crossing
+            emit(EV, C, EV_ECLIPSE_IN if eclipse else EV_ECLIPSE_OUT, t_prev + frac * (t - t_prev), -1, 0, 0.0)
+        S[S_ECL] = 1.0 if eclipse else 0.0
+        S[S_SHADOW] = sh
+        S[S_SHADOW_T] = t
+        row = noise[k - noise_k0] if noisy else noise[0]
+        meas = sense(x, s0, s1, s2, eclipse, t - t_prev if k > 0 else 0.0, P, row, S)
+        # 2. telemetry
+        if k % sample_ticks == 0 and C[C_N_REC] == k // sample_ticks:  # once, also across chunks
+            record(REC, C, t, x, meas, S, F, A, eph, sample_ticks * Tc, s0, s1, s2)
+        if k >= k_stop:
+            break
+        # 3. commands due, then the flight software
+        while C[C_CMD] < CMD.shape[0] and CMD[C[C_CMD], CMD_TICK] <= k:
+            cmd = CMD[C[C_CMD]]
+            uq = (x[0], x[1], x[2], x[3])
+            if int(cmd[CMD_TYPE]) == CMD_GROUND:
+                uq = star_tracker_uplink(x, cmd[CMD_A], cmd[CMD_A + 2], cmd[CMD_A + 3], cmd[CMD_A + 4])
+            fsw_apply_command(cmd, t, uq, (S[S_GBIAS], S[S_GBIAS + 1], S[S_GBIAS + 2]), F, P, LAW, eph, EV, C)
+            C[C_CMD] += 1
+        was_in_interval = F[F_INTERVAL] > 0.5
+        fsw_step(t, meas, F, P, PI, LAW, eph, EV, C)
+        if (F[F_INTERVAL] > 0.5) != was_in_interval:
+            interval_edge(IV, C, not was_in_interval, t, x, S, A)
+        # 4. valves: commands -> on-windows over the next step
+        cmd3 = (F[F_RELAY], F[F_RELAY + 1], F[F_RELAY + 2])
+        fine = F[F_ACTIVE] > 0.5 or A[A_SIGN] != 0.0 or A[A_SIGN + 1] != 0.0 or A[A_SIGN + 2] != 0.0
+        nt = 1 if fine else coarse - (k % coarse)  # back onto the coarse grid, then coarse steps
+        nt = min(nt, k_stop - k)
+        h = nt * Tc
+        # 5. integrate [t, t + h], split at valve closings
+        if fine:
+            sg0, sg1, sg2, d0, d1, d2 = valve_update(t, h, cmd3, P, A, EV, C)
+            t_seg = 0.0
+            while t_seg < h:
+                t_next = h
+                if sg0 != 0.0 and t_seg < d0 < t_next:
+                    t_next = d0
+                if sg1 != 0.0 and t_seg < d1 < t_next:
+                    t_next = d1
+                if sg2 != 0.0 and t_seg < d2 < t_next:
+                    t_next = d2
+                on = (
+                    sg0 if d0 > t_seg else 0.0,
+                    sg1 if d1 > t_seg else 0.0,
+                    sg2 if d2 > t_seg else 0.0,
+                )
+                tx, ty, tz = couple_torque_B(on, P)
+                hs = t_next - t_seg
+                if t_seg == 0.0 and S[S_TRIG_K] == k:
+                    trig = (S[S_TRIG], S[S_TRIG + 1], S[S_TRIG + 2], S[S_TRIG + 3])
+                else:
+                    trig = orbit_trig(t + t_seg, orb)
+                rot = rot_fine if hs == Tc else half_step_rotation(hs, orb)
+                x, trig, hg, ht = rk4_step(x, hs, trig, rot, orb, I_B, Iinv_B, tx, ty, tz, True)
+                for j in range(3):
+                    S[S_HGG + j] += hg[j]
+                    S[S_HTHR + j] += ht[j]
+                t_seg = t_next
+            # Re-anchor the cached orbit trig from the integer tick now and then (rounding drift).
+            if (k + nt) % (REANCHOR_STEPS * coarse) != 0:
+                S[S_TRIG_K] = k + nt
+                for j in range(4):
+                    S[S_TRIG + j] = trig[j]
+        else:
+            # Coarse coast: equal steps reuse the end-of-step orbit trig.
+            if S[S_TRIG_K] == k:
+                trig = (S[S_TRIG], S[S_TRIG + 1], S[S_TRIG + 2], S[S_TRIG + 3])
+            else:
+                trig = orbit_trig(t, orb)
+            rot = rot_coarse if nt == coarse else half_step_rotation(h, orb)
+            x, trig, hg, _ = rk4_step(x, h, trig, rot, orb, I_B, Iinv_B, 0.0, 0.0, 0.0, True)
+            for j in range(3):
+                S[S_HGG + j] += hg[j]
+            if (k + nt) % (REANCHOR_STEPS * coarse) != 0:
+                S[S_TRIG_K] = k + nt
+                for j in range(4):
+                    S[S_TRIG + j] = trig[j]
+        for j in range(7):
+            S[S_X + j] = x[j]
+        k += nt
+        C[C_K] = k
+        status = check_state(x, P[P_MAX_RATE])
+        if status != STATUS_OK:
+            C[C_STATUS] = status
+            return status
+    C[C_K] = k
+    return STATUS_OK

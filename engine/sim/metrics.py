@@ -1,0 +1,182 @@
+"""Summary metrics of a run, from the telemetry (catalog units) and the loop's truth bookkeeping.
+
+Definitions (docs/paper-notes.md, "Metrics"):
+
+* ``acquisition_time_s``: in a run that starts in Mode 1, the first time from which the Sun-pointing
+  error stays below 1 deg until acquisition ends (the run's end, or the hand-over to scan).
+* ``spin_rate_variation_pct``: max |omega_z - mean| / mean over the samples with the loops open.
+* ``precession_rate_deg_per_hr``: angular rate of the inertial angular-momentum direction over the
+  stretches with the loops open (at least 10 minutes each), weighted by duration.
+* per control interval, ``efficiency``: the gravity-gradient angular impulse accumulated since the
+  previous interval's end (up to this one's end), its component normal to the Sun line, divided by
+  the thruster angular impulse spent in the interval (sum over axes of |torque| x on-time);
+  ``efficiency_transverse`` divides by the x and y thrusters only; ``efficiency_secular`` uses the
+  Appendix's secular torque x elapsed time as the numerator.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from engine.gravity_gradient import spin_axis_inertia_excess
+from engine.secular import normalized_secular_torque
+from engine.sim import layout as L
+from engine.sim.actuators import A_IMP_AXIS, A_IMPULSE, A_PROP, A_PULSES
+from engine.telemetry import sun_I_batch
+
+if TYPE_CHECKING:
+    from engine.sim.setup import RunArrays
+
+AXES = ("x", "y", "z")
+ACQUIRED_DEG = 1.0  # [deg]
+MIN_STRETCH_S = 600.0  # [s]
+
+
+def _r(value: Any, digits: int = 6) -> float | None:
+    v = float(value)
+    return None if not math.isfinite(v) else round(v, digits)
+
+
+def secular_torque_nm(run: RunArrays, t_s: float) -> float:
+    """Appendix secular torque magnitude [N·m] for the geometry at t (Eqs. A16-A18)."""
+    o = run.orbit
+    alpha, beta, theta = o.angles(t_s)
+    Ixx, Iyy, Izz = np.diag(run.I_B)
+    KI = o.K_rad_s2 * abs(spin_axis_inertia_excess(Ixx, Iyy, Izz))
+    return float(KI * normalized_secular_torque(theta, beta, o.inclination_rad, o.gamma_rad))
+
+
+def acquisition_time(t: np.ndarray, err_deg: np.ndarray, mode: np.ndarray) -> float | None:
+    """Time from which the error stays below 1 deg until acquisition ends (None without Mode 1)."""
+    in_acq = np.nonzero(mode == 1)[0]
+    if in_acq.size == 0:
+        return None
+    last = in_acq[-1] + 1 if in_acq[-1] + 1 < len(t) else in_acq[-1]
+    err = err_deg[: last + 1]
+    if err[-1] >= ACQUIRED_DEG:
+        return None
+    above = np.nonzero(err >= ACQUIRED_DEG)[0]
+    return 0.0 if above.size == 0 else float(t[above[-1] + 1])
+
+
+def open_stretches(t: np.ndarray, open_mask: np.ndarray) -> list[tuple[int, int]]:
+    """Index ranges [i0, i1] of consecutive open-loop samples lasting at least MIN_STRETCH_S."""
+    out = []
+    i = 0
+    n = len(t)
+    while i < n:
+        if not open_mask[i]:
+            i += 1
+            continue
+        j = i
+        while j + 1 < n and open_mask[j + 1]:
+            j += 1
+        if t[j] - t[i] >= MIN_STRETCH_S:
+            out.append((i, j))
+        i = j + 1
+    return out
+
+
+def precession_rate(t: np.ndarray, H: np.ndarray, stretches: list[tuple[int, int]]) -> float | None:
+    """Duration-weighted drift rate of the angular-momentum direction [deg/hr]."""
+    total_angle = 0.0
+    total_time = 0.0
+    for i0, i1 in stretches:
+        a, b = H[i0], H[i1]
+        c = float(np.dot(a, b) / (np.linalg.norm(a) * np.linalg.norm(b)))
+        total_angle += math.degrees(math.acos(max(-1.0, min(1.0, c))))
+        total_time += float(t[i1] - t[i0])
+    return total_angle / (total_time / 3600.0) if total_time > 0 else None
+
+
+def summary_metrics(run: RunArrays, tel: dict[str, np.ndarray], IV: np.ndarray) -> dict[str, Any]:
+    t = tel["t"]
+    ref_err = tel["ref_error"]
+    wz = tel["omega_z"]
+    open_mask = (tel["control_active"] < 0.5) & (tel["mode"] != 1)
+    H = np.stack([tel["h_x"], tel["h_y"], tel["h_z"]], axis=1)
+    stretches = open_stretches(t, open_mask)
+    w_open = wz[open_mask]
+    mean_w = float(np.mean(w_open)) if w_open.size else math.nan
+    spin_var = float(np.max(np.abs(w_open - mean_w)) / abs(mean_w) * 100.0) if w_open.size and mean_w else math.nan
+    H0 = float(np.linalg.norm(H[0])) if len(H) else math.nan
+    Ts0 = secular_torque_nm(run, 0.0)
+    A = run.A
+    metrics: dict[str, Any] = {
+        "duration_s": _r(run.scenario.duration_s),
+        "samples": int(len(t)),
+        "acquisition_time_s": acquisition_time(t, tel["error"], tel["mode"]),
+        "final_pointing_error_deg": _r(ref_err[-1]) if len(t) else None,
+        "max_pointing_error_deg": _r(np.max(ref_err)) if len(t) else None,
+        "final_sun_error_deg": _r(tel["error"][-1]) if len(t) else None,
+        "spin_rate_mean_rpm": _r(mean_w / 6.0, 9),  # deg/s -> rpm, loops open
+        "spin_rate_reference_rpm": _r(run.spin_ref_rad_s * 60.0 / (2.0 * math.pi), 9),
+        "spin_rate_variation_pct": _r(spin_var),
+        "precession_rate_deg_per_hr": _r(precession_rate(t, H, stretches) or math.nan),
+        "predicted_precession_rate_deg_per_hr": _r(math.degrees(Ts0 / H0) * 3600.0) if H0 else None,
+        "secular_torque_nm": _r(Ts0, 9),
+        "propellant_kg": _r(A[A_PROP], 9),
+        "total_impulse_nms": _r(A[A_IMPULSE], 9),
+        "pulses": {ax: int(A[A_PULSES + j]) for j, ax in enumerate(AXES)},
+        "impulse_nms": {ax: _r(A[A_IMP_AXIS + j], 9) for j, ax in enumerate(AXES)},
+        "eclipse_fraction": _r(float(np.mean(tel["in_eclipse"]))) if len(t) else None,
+    }
+    intervals = control_intervals(run, t, ref_err, IV)
+    metrics["control_intervals"] = intervals
+    metrics["control_interval_count"] = len(intervals)
+    ends = [iv["error_end_deg"] for iv in intervals if iv["error_end_deg"] is not None]
+    metrics["max_error_after_interval_deg"] = max(ends) if ends else None
+    effs = [iv["efficiency"] for iv in intervals if iv["efficiency"] is not None]
+    metrics["min_efficiency"] = min(effs) if effs else None
+    return metrics
+
+
+def control_intervals(run: RunArrays, t: np.ndarray, ref_err: np.ndarray, IV: np.ndarray) -> list[dict[str, Any]]:
+    out: list[dict[str, Any]] = []
+    prev_end = 0.0
+    prev_hgg = np.zeros(3)
+    for row in IV:
+        start = float(row[L.IV_START])
+        end = float(row[L.IV_END])
+        complete = math.isfinite(end)
+        window = (t > prev_end) & (t <= start)
+        before = float(np.max(ref_err[window])) if window.any() else float(np.interp(start, t, ref_err))
+        item: dict[str, Any] = {
+            "start_s": _r(start),
+            "end_s": _r(end) if complete else None,
+            "error_before_deg": _r(before),
+            "error_start_deg": _r(np.interp(start, t, ref_err)),
+            "error_end_deg": _r(np.interp(end, t, ref_err)) if complete else None,
+            "pulses": {ax: int(row[L.IV_PULSES_X + j]) if complete else None for j, ax in enumerate(AXES)},
+            "impulse_nms": {ax: _r(row[L.IV_IMP_X + j], 9) if complete else None for j, ax in enumerate(AXES)},
+            "gg_impulse_nms": None,
+            "secular_impulse_nms": None,
+            "efficiency": None,
+            "efficiency_transverse": None,
+            "efficiency_secular": None,
+        }
+        if complete:
+            hgg = row[L.IV_HGG_I : L.IV_HGG_I + 3]
+            dh = hgg - prev_hgg
+            sun = sun_I_batch(np.array([end]), run.orb)[0]
+            dh_perp = dh - np.dot(dh, sun) * sun
+            spent = float(np.sum(row[L.IV_IMP_X : L.IV_IMP_X + 3]))
+            spent_xy = float(row[L.IV_IMP_X] + row[L.IV_IMP_X + 1])
+            secular = secular_torque_nm(run, 0.5 * (prev_end + end)) * (end - prev_end)
+            item["gg_impulse_nms"] = _r(np.linalg.norm(dh_perp), 9)
+            item["secular_impulse_nms"] = _r(secular, 9)
+            if spent > 0:
+                item["efficiency"] = _r(np.linalg.norm(dh_perp) / spent)
+                item["efficiency_secular"] = _r(secular / spent)
+            if spent_xy > 0:
+                item["efficiency_transverse"] = _r(np.linalg.norm(dh_perp) / spent_xy)
+            prev_hgg = hgg.copy()
+            prev_end = end
+        out.append(item)
+    return out
+
+
+__all__ = ["summary_metrics"]

@@ -1,0 +1,131 @@
+"""Run a scenario: build the arrays, drive the compiled loop in chunks, collect the results."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+
+from engine.integrators import STATUS_DIVERGED, STATUS_NONFINITE, STATUS_OK
+from engine.sim import layout as L
+from engine.sim.loop import run_chunk
+from engine.sim.metrics import summary_metrics
+from engine.sim.setup import RunArrays, build, noise_block
+from engine.sim.state import C_EV_DROPPED, C_K, C_N_EV, C_N_IV, C_N_REC
+from engine.sim.telemetry_out import channels_from_record, events_from_record
+from schemas.scenario import Scenario
+
+RunStatus = Literal["succeeded", "failed", "cancelled"]
+
+# Chunks of ticks between progress reports and cancellation checks: well under 0.1 s of wall time.
+CHUNK_TICKS = 20_000
+
+
+@dataclass
+class SimResult:
+    """Outcome of one run: telemetry in the catalog units, events, summary metrics."""
+
+    status: RunStatus
+    scenario: Scenario
+    telemetry: dict[str, np.ndarray] = field(default_factory=dict)
+    events: list[dict[str, Any]] = field(default_factory=list)
+    metrics: dict[str, Any] = field(default_factory=dict)
+    error: dict[str, Any] | None = None
+    wall_s: float = 0.0
+    loop_s: float = 0.0
+
+
+def advance(run: RunArrays, k_stop: int) -> int:
+    """Run the compiled loop from the current tick to ``k_stop``; returns the loop status."""
+    k0 = int(run.C[C_K])
+    if run.noisy:
+        noise = noise_block(run.scenario, k0, k_stop)
+    else:
+        noise = np.zeros((1, L.NZ_WIDTH))
+    return int(
+        run_chunk(
+            run.S, run.F, run.A, run.C, run.P, run.PI, run.LAW, run.CMD, run.orb, run.eph,
+            run.I9, run.Iinv9, noise, k0, k_stop, run.REC, run.EV, run.IV,
+        )
+    )  # fmt: skip
+
+
+def simulate(
+    scenario: Scenario,
+    *,
+    progress: Callable[[float], None] | None = None,
+    should_cancel: Callable[[], bool] | None = None,
+    chunk_ticks: int | None = None,
+) -> SimResult:
+    """Run ``scenario`` to the end (or to a failure or cancellation) and collect the results.
+
+    ``progress(fraction)`` is called between chunks with the simulated-time fraction; when
+    ``should_cancel()`` returns True the run stops with status "cancelled" and no results.
+    """
+    wall0 = time.perf_counter()
+    run = build(scenario)
+    step = chunk_ticks or (CHUNK_TICKS if (progress or should_cancel) else run.k_total)
+    status = STATUS_OK
+    loop_s = 0.0
+    while int(run.C[C_K]) < run.k_total:
+        if should_cancel is not None and should_cancel():
+            return SimResult(status="cancelled", scenario=scenario, wall_s=time.perf_counter() - wall0)
+        k_stop = min(run.k_total, int(run.C[C_K]) + step)
+        t0 = time.perf_counter()
+        status = advance(run, k_stop)
+        loop_s += time.perf_counter() - t0
+        if status != STATUS_OK:
+            break
+        if progress is not None:
+            progress(int(run.C[C_K]) / run.k_total)
+    return collect(run, status, wall0, loop_s)
+
+
+def collect(run: RunArrays, status: int, wall0: float, loop_s: float) -> SimResult:
+    """Telemetry, events and metrics from the loop's buffers."""
+    n_rec = int(run.C[C_N_REC])
+    rec = run.REC[:n_rec]
+    telemetry = channels_from_record(rec, run)
+    events = events_from_record(run.EV[: int(run.C[C_N_EV])])
+    n_iv = min(int(run.C[C_N_IV]), run.IV.shape[0])
+    metrics = summary_metrics(run, telemetry, run.IV[:n_iv])
+    metrics["events_dropped"] = int(run.C[C_EV_DROPPED])
+    metrics["loop_wall_s"] = round(loop_s, 6)
+    channels = run.scenario.telemetry.channels
+    if channels is not None:
+        telemetry = {name: telemetry[name] for name in channels}
+    error = None
+    out_status: RunStatus = "succeeded"
+    if status != STATUS_OK:
+        out_status = "failed"
+        t_fail = int(run.C[C_K]) * run.tick_s
+        if status == STATUS_NONFINITE:
+            error = {
+                "type": "non-finite-state",
+                "title": "The state became NaN or infinite",
+                "detail": f"the attitude state became non-finite at t = {t_fail:.3f} s",
+                "t_s": t_fail,
+            }
+        else:
+            assert status == STATUS_DIVERGED
+            error = {
+                "type": "numerical-divergence",
+                "title": "The simulation diverged",
+                "detail": (
+                    f"a body rate exceeded max_rate_deg_s = {run.scenario.max_rate_deg_s:g} deg/s at t = {t_fail:.3f} s"
+                ),
+                "t_s": t_fail,
+            }
+    return SimResult(
+        status=out_status,
+        scenario=run.scenario,
+        telemetry=telemetry,
+        events=events,
+        metrics=metrics,
+        error=error,
+        wall_s=time.perf_counter() - wall0,
+        loop_s=loop_s,
+    )

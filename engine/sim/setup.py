@@ -1,0 +1,289 @@
+"""Scenario (units at the edge) -> the SI arrays of the compiled loop, converted once, here."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from engine.dynamics import Inertia9, inertia9
+from engine.frames import dcm_from_euler_pry, quat_from_dcm
+from engine.integrators import ORB_SIZE
+from engine.orbit import CircularOrbit, dcm_iI
+from engine.sim import layout as L
+from engine.sim.actuators import A_SIZE
+from engine.sim.fsw import (
+    EPH_GAMMA,
+    EPH_SIZE,
+    EPH_THETA0,
+    EPH_THETA_RATE,
+    F_ACQ_TIMER,
+    F_MODE,
+    F_OFFSET,
+    F_OFFSET_AZ,
+    F_QEST,
+    F_SIZE,
+    F_SUN_PREV,
+    F_SUNRISE,
+    F_T_PREV,
+    enter_mode,
+)
+from engine.sim.state import C_SIZE, S_GBIAS, S_SIZE, S_TRIG_K, S_X
+from engine.units import DEG, RPM_RAD_S
+from schemas.scenario import MODE_CODES, AxisLaw, GainCommand, GroundUpdateCommand, ModeCommand, OffsetCommand, Scenario
+
+G0_M_S2 = 9.80665  # [m/s²] standard gravity (specific impulse)
+
+
+@dataclass
+class RunArrays:
+    """Everything the loop reads and writes for one run."""
+
+    scenario: Scenario
+    orbit: CircularOrbit
+    I_B: np.ndarray
+    I9: Inertia9
+    Iinv9: Inertia9
+    orb: np.ndarray
+    eph: np.ndarray
+    P: np.ndarray
+    PI: np.ndarray
+    LAW: np.ndarray
+    CMD: np.ndarray
+    S: np.ndarray
+    F: np.ndarray
+    A: np.ndarray
+    C: np.ndarray
+    REC: np.ndarray
+    EV: np.ndarray
+    IV: np.ndarray
+    tick_s: float
+    k_total: int
+    noisy: bool
+    spin_ref_rad_s: float
+
+
+def ticks(value_s: float, tick_s: float) -> int:
+    """Whole ticks in a time [s] that the scenario schema has already checked to be a multiple."""
+    return round(value_s / tick_s)
+
+
+def orbit_of(scenario: Scenario) -> CircularOrbit:
+    o = scenario.orbit
+    return CircularOrbit.from_altitude(
+        o.altitude_m,
+        o.inclination_deg * DEG,
+        o.node_deg * DEG,
+        o.arg_latitude_deg * DEG,
+        o.sun_angle_deg * DEG,
+        j2_regression=o.j2_regression,
+        sun_motion=o.sun_motion,
+        gamma_rad=o.obliquity_deg * DEG,
+    )
+
+
+def orbit_vector(orbit: CircularOrbit) -> np.ndarray:
+    orb = np.zeros(ORB_SIZE)
+    from engine import integrators as I
+
+    orb[I.ORB_RADIUS] = orbit.radius_m
+    orb[I.ORB_N] = orbit.mean_motion_rad_s
+    orb[I.ORB_ALPHA0] = orbit.alpha0_rad
+    orb[I.ORB_BETA0] = orbit.beta0_rad
+    orb[I.ORB_BETA_RATE] = orbit.beta_rate_rad_s
+    orb[I.ORB_THETA0] = orbit.theta_s0_rad
+    orb[I.ORB_THETA_RATE] = orbit.theta_s_rate_rad_s
+    orb[I.ORB_XI] = orbit.inclination_rad
+    orb[I.ORB_GAMMA] = orbit.gamma_rad
+    orb[I.ORB_K] = orbit.K_rad_s2
+    orb[I.ORB_R_BODY] = orbit.r_body_m
+    orb[I.ORB_COS_XI] = math.cos(orbit.inclination_rad)
+    orb[I.ORB_SIN_XI] = math.sin(orbit.inclination_rad)
+    return orb
+
+
+def inertia_tensor(scenario: Scenario) -> np.ndarray:
+    Ixx, Iyy, Izz = scenario.spacecraft.inertia_kg_m2
+    Ixy, Ixz, Iyz = scenario.spacecraft.products_kg_m2
+    return np.array([[Ixx, Ixy, Ixz], [Ixy, Iyy, Iyz], [Ixz, Iyz, Izz]], dtype=float)
+
+
+def initial_state(scenario: Scenario, orbit: CircularOrbit) -> np.ndarray:
+    """x0 = [q_BI, omega_BI_B]: the Eq. 2 attitude relative to frame i at t = 0, composed with i from I."""
+    ini = scenario.initial
+    dcm_Bi = dcm_from_euler_pry(ini.pitch_deg * DEG, ini.roll_deg * DEG, ini.yaw_deg * DEG)
+    dcm_BI = dcm_Bi @ dcm_iI(orbit.theta_s0_rad, orbit.gamma_rad)
+    q = quat_from_dcm(dcm_BI)
+    wx, wy = (v * DEG for v in ini.transverse_rates_deg_s)
+    return np.array([*q, wx, wy, ini.spin_rate_rpm * RPM_RAD_S])
+
+
+def last_sunrise_before_start(orbit: CircularOrbit) -> float:
+    """The ground-loaded sunrise reference [s]: the last shadow exit at or before t = 0.
+
+    Without any eclipse the clock is referenced to t = 0.
+    """
+    crossings = orbit.shadow_crossings(-1.05 * orbit.period_s, 0.0, step_s=5.0)
+    sunrises = [t for t, kind in crossings if kind == "sunrise"]
+    return sunrises[-1] if sunrises else 0.0
+
+
+def _law_row(law: AxisLaw) -> list[float]:
+    limit = math.inf if law.error_limit_deg is None else law.error_limit_deg * DEG
+    return [law.deadzone_deg * DEG, law.position_gain, law.rate_gain_s, law.hysteresis_pct / 100.0, limit]
+
+
+def build(scenario: Scenario) -> RunArrays:
+    """All arrays of a run, ready for engine.sim.loop.run_chunk."""
+    tick_s = scenario.control.control_period_s
+    k_total = ticks(scenario.duration_s, tick_s)
+    coarse = ticks(scenario.step_s, tick_s)
+    sample = ticks(scenario.telemetry.sample_interval_s, tick_s)
+    orbit = orbit_of(scenario)
+    I_B = inertia_tensor(scenario)
+    sc = scenario.spacecraft
+    thr = sc.thrusters
+    sens = scenario.sensors
+    scan = scenario.control.scan
+    acq = scenario.control.acquisition
+    spin_ref = scan.revs_per_orbit * orbit.mean_motion_rad_s
+
+    P = np.zeros(L.P_SIZE)
+    P[L.P_TC] = tick_s
+    for j in range(3):
+        tau = thr.torque_nm[j] * (1.0 + thr.torque_scale_error[j])
+        P[L.P_TAU_X + j] = tau
+        P[L.P_MIS_X + j] = thr.misalignment_deg[j] * DEG
+        # A couple of two thrusters at arm d: each gives F = tau / d; flow 2 F / (Isp g0).
+        P[L.P_MDOT_X + j] = 2.0 * tau / (thr.moment_arm_m[j] * thr.isp_s * G0_M_S2)
+    P[L.P_MIN_PULSE] = thr.min_pulse_s
+    P[L.P_FINE_COS_FOV] = math.cos(sens.fine_sun.fov_half_angle_deg * DEG)
+    P[L.P_FINE_NOISE] = sens.fine_sun.noise_deg * DEG
+    P[L.P_FINE_BIAS_X] = sens.fine_sun.bias_deg[0] * DEG
+    P[L.P_FINE_BIAS_Y] = sens.fine_sun.bias_deg[1] * DEG
+    P[L.P_FINE_QUANT] = sens.fine_sun.quantization_deg * DEG
+    P[L.P_COARSE_NOISE] = sens.coarse_sun.noise_deg * DEG
+    P[L.P_HANDOVER] = sens.coarse_sun.handover_deg * DEG
+    P[L.P_GYRO_NOISE] = sens.gyros.noise_deg_s * DEG
+    for j in range(3):
+        P[L.P_GYRO_BIAS_X + j] = sens.gyros.bias_deg_s[j] * DEG
+        P[L.P_GYRO_SF_X + j] = sens.gyros.scale_factor_error[j]
+    P[L.P_GYRO_DRIFT] = sens.gyros.drift_deg_s_per_sqrt_s * DEG
+    P[L.P_GYRO_QUANT] = sens.gyros.quantization_deg_s * DEG
+    P[L.P_SPIN_REF] = spin_ref
+    P[L.P_INTERVAL] = scan.control_interval_s
+    P[L.P_ARM_DELAY] = scan.arm_delay_deg * DEG / orbit.mean_motion_rad_s
+    P[L.P_ZC_TOL] = scan.zero_crossing_tolerance_deg * DEG
+    P[L.P_PERIOD] = orbit.period_s
+    P[L.P_ACQ_DONE_ERR] = acq.complete_error_deg * DEG
+    P[L.P_ACQ_DONE_HOLD] = acq.complete_hold_s
+    P[L.P_OFFSET] = scenario.control.offset.offset_deg * DEG
+    P[L.P_OFFSET_AZ] = scenario.control.offset.azimuth_deg * DEG
+    P[L.P_MAX_RATE] = scenario.max_rate_deg_s * DEG
+    P[L.P_SUNRISE_REF] = last_sunrise_before_start(orbit)
+
+    PI = np.zeros(L.PI_SIZE, dtype=np.int64)
+    PI[L.PI_COARSE_TICKS] = coarse
+    PI[L.PI_SAMPLE_TICKS] = sample
+    PI[L.PI_INITIAL_MODE] = MODE_CODES[scenario.schedule.initial_mode]
+    PI[L.PI_AUTO_SCAN] = 1 if scenario.schedule.auto_scan_after_acquisition else 0
+    noisy = any(
+        v > 0.0
+        for v in (
+            sens.fine_sun.noise_deg,
+            sens.coarse_sun.noise_deg,
+            sens.gyros.noise_deg_s,
+            sens.gyros.drift_deg_s_per_sqrt_s,
+        )
+    )
+    PI[L.PI_NOISE] = 1 if noisy else 0
+
+    LAW = np.zeros((2, 3, L.LAW_FIELDS))
+    for j, name in enumerate(("roll", "pitch", "yaw")):
+        LAW[L.LAW_ACQ, j] = _law_row(getattr(acq, name))
+        LAW[L.LAW_SCAN, j] = _law_row(getattr(scan, name))
+
+    CMD = command_table(scenario, tick_s)
+    eph = np.zeros(EPH_SIZE)
+    eph[EPH_THETA0] = orbit.theta_s0_rad
+    eph[EPH_THETA_RATE] = orbit.theta_s_rate_rad_s
+    eph[EPH_GAMMA] = orbit.gamma_rad
+
+    x0 = initial_state(scenario, orbit)
+    S = np.zeros(S_SIZE)
+    S[S_X : S_X + 7] = x0
+    for j in range(3):
+        S[S_GBIAS + j] = P[L.P_GYRO_BIAS_X + j]
+    S[S_TRIG_K] = -1.0
+    A = np.zeros(A_SIZE)
+    C = np.zeros(C_SIZE, dtype=np.int64)
+    n_rec = k_total // sample + 1
+    REC = np.zeros((n_rec, L.REC_WIDTH))
+    EV = np.zeros((min(2_000_000, k_total // 2 + 10_000), L.EV_WIDTH))
+    IV = np.full((int(scenario.duration_s / (0.5 * orbit.period_s)) * 2 + 16, L.IV_WIDTH), np.nan)
+
+    F = np.zeros(F_SIZE)
+    F[F_MODE] = -1.0  # so that the initial mode is logged as a mode change at t = 0
+    F[F_SUNRISE] = P[L.P_SUNRISE_REF]
+    F[F_QEST : F_QEST + 4] = x0[:4]  # the flight software starts with the attitude known
+    F[F_ACQ_TIMER] = -1.0
+    F[F_T_PREV] = -1.0
+    F[F_SUN_PREV] = 1.0  # no spurious "sunrise" at t = 0
+    F[F_OFFSET] = P[L.P_OFFSET]
+    F[F_OFFSET_AZ] = P[L.P_OFFSET_AZ]
+    enter_mode(int(PI[L.PI_INITIAL_MODE]), 0.0, False, F, P, eph, EV, C)
+
+    return RunArrays(
+        scenario=scenario, orbit=orbit, I_B=I_B, I9=inertia9(I_B), Iinv9=inertia9(np.linalg.inv(I_B)),
+        orb=orbit_vector(orbit), eph=eph, P=P, PI=PI, LAW=LAW, CMD=CMD, S=S, F=F, A=A, C=C,
+        REC=REC, EV=EV, IV=IV, tick_s=tick_s, k_total=k_total, noisy=noisy, spin_ref_rad_s=spin_ref,
+    )  # fmt: skip
+
+
+def command_table(scenario: Scenario, tick_s: float) -> np.ndarray:
+    """The schedule as CMD rows, each taking effect at the first sample at or after its time."""
+    rng = np.random.default_rng(np.random.SeedSequence(entropy=scenario.seed, spawn_key=(1,)))
+    rows = []
+    for cmd in scenario.schedule.commands:
+        row = np.zeros(L.CMD_WIDTH)
+        row[L.CMD_TICK] = math.ceil(cmd.t_s / tick_s - 1e-9)
+        if isinstance(cmd, ModeCommand):
+            row[L.CMD_TYPE] = L.CMD_MODE
+            row[L.CMD_A] = MODE_CODES[cmd.mode]
+        elif isinstance(cmd, OffsetCommand):
+            row[L.CMD_TYPE] = L.CMD_OFFSET
+            row[L.CMD_A] = cmd.offset_deg * DEG
+            row[L.CMD_A + 1] = cmd.azimuth_deg * DEG
+        elif isinstance(cmd, GainCommand):
+            row[L.CMD_TYPE] = L.CMD_GAINS
+            row[L.CMD_A] = L.LAW_ACQ if cmd.mode == "acquisition" else L.LAW_SCAN
+            row[L.CMD_A + 1] = ("roll", "pitch", "yaw").index(cmd.axis)
+            row[L.CMD_A + 2 : L.CMD_A + 7] = _law_row(cmd.law)
+        elif isinstance(cmd, GroundUpdateCommand):
+            row[L.CMD_TYPE] = L.CMD_GROUND
+            row[L.CMD_A] = cmd.attitude_noise_deg * DEG
+            row[L.CMD_A + 1] = 1.0 if cmd.bias_correction else 0.0
+            row[L.CMD_A + 2 : L.CMD_A + 5] = rng.standard_normal(3)
+        rows.append(row)
+    if not rows:
+        return np.zeros((0, L.CMD_WIDTH))
+    return np.array(rows)
+
+
+def noise_block(scenario: Scenario, k0: int, k1: int) -> np.ndarray:
+    """Unit normals for ticks k0..k1 inclusive, ``[k1 - k0 + 1, NZ_WIDTH]``.
+
+    Counter-based (Philox advanced to the tick), so a tick's noise does not depend on how the run
+    is chunked; Box-Muller from exactly two uniforms per normal.
+    """
+    n = k1 - k0 + 1
+    width = 4 * ((L.NZ_WIDTH + 3) // 4)  # Philox4x64: one counter step yields four doubles
+    bits = np.random.Philox(key=scenario.seed)
+    bits.advance(k0 * width // 4)
+    u = np.random.Generator(bits).random((n, width))
+    u1 = 1.0 - u[:, 0::2]  # (0, 1]
+    u2 = u[:, 1::2]
+    r = np.sqrt(-2.0 * np.log(u1))
+    z = np.concatenate([r * np.cos(2.0 * np.pi * u2), r * np.sin(2.0 * np.pi * u2)], axis=1)
+    return np.ascontiguousarray(z[:, : L.NZ_WIDTH])

@@ -1,0 +1,68 @@
+"""Recorded rows -> telemetry channels in the catalog units, and event rows -> event dicts."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from engine.sim import layout as L
+from engine.telemetry import truth_channels
+from engine.units import DEG
+from schemas.telemetry import CHANNELS
+
+if TYPE_CHECKING:
+    from engine.sim.setup import RunArrays
+
+AXES = ("x", "y", "z")
+MODE_NAMES = ("free", "acquisition", "celestial_scan", "offset_scan")
+
+# SI value -> catalog unit
+_SCALE = {"deg": 1.0 / DEG, "deg_s": 1.0 / DEG, "pct": 100.0}
+
+
+def channels_from_record(rec: np.ndarray, run: RunArrays) -> dict[str, np.ndarray]:
+    """Every catalog channel as a float64 array, in the catalog's unit."""
+    t = rec[:, L.REC_T]
+    X = rec[:, L.REC_X : L.REC_X + 7]
+    si: dict[str, np.ndarray] = {"t": t}
+    si.update(truth_channels(t, X, run.orb, run.I_B, run.spin_ref_rad_s))
+    si["mode"] = rec[:, L.REC_MODE]
+    si["mu_x"] = rec[:, L.REC_MU_X]
+    si["mu_y"] = rec[:, L.REC_MU_Y]
+    si["sun_valid"] = rec[:, L.REC_SUN_VALID]
+    for j, axis in enumerate(AXES):
+        si[f"gyro_{axis}"] = rec[:, L.REC_GYRO + j]
+        si[f"thr_{axis}"] = rec[:, L.REC_THR + j]
+    si["err_x"] = rec[:, L.REC_ERR_X]
+    si["err_y"] = rec[:, L.REC_ERR_Y]
+    si["psi1"] = rec[:, L.REC_PSI1]
+    si["ref_error"] = rec[:, L.REC_REF_ERR]
+    si["impulse"] = rec[:, L.REC_IMPULSE]
+    si["propellant"] = rec[:, L.REC_PROP]
+    si["in_eclipse"] = rec[:, L.REC_ECLIPSE]
+    si["control_active"] = rec[:, L.REC_ACTIVE]
+    out = {}
+    for ch in CHANNELS:
+        values = np.asarray(si[ch.name], dtype=np.float64)
+        scale = _SCALE.get(ch.unit)
+        out[ch.name] = values * scale if scale is not None else values.copy()
+    return out
+
+
+def events_from_record(ev: np.ndarray) -> list[dict[str, Any]]:
+    """JSON-safe event dicts, in time order."""
+    out: list[dict[str, Any]] = []
+    for row in ev[np.argsort(ev[:, L.EV_T], kind="stable")]:
+        kind = int(row[L.EV_TYPE])
+        item: dict[str, Any] = {"t_s": round(float(row[L.EV_T]), 9), "type": L.EVENT_NAMES.get(kind, str(kind))}
+        if kind == L.EV_PULSE:
+            item["axis"] = AXES[int(row[L.EV_AXIS])]
+            item["sign"] = int(row[L.EV_SIGN])
+            item["width_s"] = round(float(row[L.EV_VALUE]), 9)
+        elif kind == L.EV_MODE:
+            item["mode"] = MODE_NAMES[int(row[L.EV_VALUE])]
+        elif kind == L.EV_OFFSET:
+            item["offset_deg"] = float(row[L.EV_VALUE]) / DEG
+        out.append(item)
+    return out

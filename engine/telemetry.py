@@ -1,0 +1,115 @@
+"""Truth channels derived, batch-first, from recorded states: one vectorised pass after the loop."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from engine.integrators import (
+    ORB_ALPHA0,
+    ORB_BETA0,
+    ORB_BETA_RATE,
+    ORB_COS_XI,
+    ORB_GAMMA,
+    ORB_K,
+    ORB_N,
+    ORB_R_BODY,
+    ORB_RADIUS,
+    ORB_SIN_XI,
+    ORB_THETA0,
+    ORB_THETA_RATE,
+)
+
+
+def dcm_from_quat_batch(q: np.ndarray) -> np.ndarray:
+    """``[n, 3, 3]`` DCMs from ``[n, 4]`` scalar-first quaternions (maps I to B components)."""
+    q0, q1, q2, q3 = q[:, 0], q[:, 1], q[:, 2], q[:, 3]
+    C = np.empty((q.shape[0], 3, 3))
+    C[:, 0, 0] = q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3
+    C[:, 0, 1] = 2.0 * (q1 * q2 + q0 * q3)
+    C[:, 0, 2] = 2.0 * (q1 * q3 - q0 * q2)
+    C[:, 1, 0] = 2.0 * (q1 * q2 - q0 * q3)
+    C[:, 1, 1] = q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3
+    C[:, 1, 2] = 2.0 * (q2 * q3 + q0 * q1)
+    C[:, 2, 0] = 2.0 * (q1 * q3 + q0 * q2)
+    C[:, 2, 1] = 2.0 * (q2 * q3 - q0 * q1)
+    C[:, 2, 2] = q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3
+    return C
+
+
+def dcm_iI_batch(theta_s: np.ndarray, gamma: float) -> np.ndarray:
+    """``[n, 3, 3]``: rows x_i, y_i, z_i in frame I (see engine.orbit.dcm_iI)."""
+    ct, st = np.cos(theta_s), np.sin(theta_s)
+    cg, sg = np.cos(gamma), np.sin(gamma)
+    C = np.zeros((theta_s.shape[0], 3, 3))
+    C[:, 0, 0] = -sg
+    C[:, 0, 1] = -cg
+    C[:, 1, 0] = ct * cg
+    C[:, 1, 1] = -ct * sg
+    C[:, 1, 2] = -st
+    C[:, 2, 0] = st * cg
+    C[:, 2, 1] = -st * sg
+    C[:, 2, 2] = ct
+    return C
+
+
+def nadir_I_batch(t: np.ndarray, orb: np.ndarray) -> np.ndarray:
+    """``[n, 3]`` unit position vectors in frame I at times t [s]."""
+    a = orb[ORB_ALPHA0] + orb[ORB_N] * t
+    b = orb[ORB_BETA0] + orb[ORB_BETA_RATE] * t
+    ca, sa, cb, sb = np.cos(a), np.sin(a), np.cos(b), np.sin(b)
+    cx, sx = orb[ORB_COS_XI], orb[ORB_SIN_XI]
+    return np.stack([ca * sb + sa * cx * cb, sa * sx, ca * cb - sa * cx * sb], axis=1)
+
+
+def sun_I_batch(t: np.ndarray, orb: np.ndarray) -> np.ndarray:
+    """``[n, 3]`` Sun direction z_i in frame I."""
+    return dcm_iI_batch(orb[ORB_THETA0] + orb[ORB_THETA_RATE] * t, orb[ORB_GAMMA])[:, 2, :]
+
+
+def eclipse_batch(t: np.ndarray, orb: np.ndarray) -> np.ndarray:
+    """``[n]`` bool, cylindrical shadow (engine.orbit.in_shadow)."""
+    r = nadir_I_batch(t, orb)
+    s = sun_I_batch(t, orb)
+    d = np.einsum("ni,ni->n", r, s)
+    R = orb[ORB_RADIUS]
+    return (d < 0.0) & (R * R * (1.0 - d * d) < orb[ORB_R_BODY] ** 2)
+
+
+def truth_channels(t: np.ndarray, X: np.ndarray, orb: np.ndarray, I_B: np.ndarray, spin_ref_rad_s: float) -> dict:
+    """Truth telemetry (SI, rad) from times ``[n]`` and states ``[n, 7]``.
+
+    Returns arrays keyed by channel name; angles in rad and rates in rad/s (converted at the edge).
+    """
+    C_BI = dcm_from_quat_batch(X[:, :4])
+    theta_s = orb[ORB_THETA0] + orb[ORB_THETA_RATE] * t
+    C_iI = dcm_iI_batch(theta_s, orb[ORB_GAMMA])
+    B = np.einsum("nij,nkj->nik", C_BI, C_iI)  # dcm_Bi = C_BI C_iI^T: the paper's [b_jk] (Eq. 1)
+    w = X[:, 4:7]
+    nadir_B = np.einsum("nij,nj->ni", C_BI, nadir_I_batch(t, orb))
+    Is = nadir_B @ I_B.T
+    torque_gg = orb[ORB_K] * np.cross(nadir_B, Is)  # Eq. A1
+    H_I = np.einsum("nji,nj->ni", C_BI, w @ I_B.T)
+    out = {
+        "q0": X[:, 0],
+        "q1": X[:, 1],
+        "q2": X[:, 2],
+        "q3": X[:, 3],
+        "theta": np.arctan2(B[:, 2, 0], B[:, 2, 2]),  # inverse of Eq. 2
+        "phi": np.arcsin(np.clip(-B[:, 2, 1], -1.0, 1.0)),
+        "psi": np.arctan2(B[:, 0, 1], B[:, 1, 1]),
+        "delta_x": np.arcsin(np.clip(B[:, 1, 2], -1.0, 1.0)),  # Eq. 15
+        "delta_y": -np.arcsin(np.clip(B[:, 0, 2], -1.0, 1.0)),
+        "error": np.arccos(np.clip(B[:, 2, 2], -1.0, 1.0)),
+        "omega_x": w[:, 0],
+        "omega_y": w[:, 1],
+        "omega_z": w[:, 2],
+        "spin_rate_error": (w[:, 2] - spin_ref_rad_s) / spin_ref_rad_s,
+        "torque_gg_x": torque_gg[:, 0],
+        "torque_gg_y": torque_gg[:, 1],
+        "torque_gg_z": torque_gg[:, 2],
+        "h_x": H_I[:, 0],
+        "h_y": H_I[:, 1],
+        "h_z": H_I[:, 2],
+        "in_eclipse": eclipse_batch(t, orb).astype(float),
+    }
+    return out

@@ -1,0 +1,101 @@
+"""Dotted-path overrides of a scenario (``orbit.altitude_m = 400000``), checked against the schema."""
+
+from __future__ import annotations
+
+import copy
+import json
+from collections.abc import Mapping
+from typing import Any
+
+from pydantic import BaseModel
+
+
+class OverrideError(ValueError):
+    """An override names a field that does not exist, or cannot be applied."""
+
+    def __init__(self, path: str, message: str) -> None:
+        super().__init__(f"{path}: {message}")
+        self.path = path
+
+
+def _model_of(annotation: Any) -> type[BaseModel] | None:
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return annotation
+    return None
+
+
+def _check_path(model: type[BaseModel], parts: list[str], path: str) -> None:
+    """Refuse a path that does not name a field of the schema (list items are addressed by index)."""
+    current: type[BaseModel] | None = model
+    for depth, part in enumerate(parts):
+        if current is None:
+            if part.isdigit():
+                continue  # inside a list or tuple: the value check is pydantic's
+            raise OverrideError(path, f"'{'.'.join(parts[:depth])}' has no field '{part}'")
+        field = current.model_fields.get(part)
+        if field is None:
+            known = ", ".join(sorted(current.model_fields))
+            raise OverrideError(path, f"unknown field '{part}' (known: {known})")
+        current = _model_of(field.annotation)
+
+
+def apply_overrides(data: Mapping[str, Any], overrides: Mapping[str, Any], model: type[BaseModel]) -> dict[str, Any]:
+    """Return a deep copy of ``data`` with each ``path -> value`` set; nested dicts merge."""
+    out: dict[str, Any] = copy.deepcopy(dict(data))
+    for path, value in overrides.items():
+        parts = path.split(".")
+        if not all(parts):
+            raise OverrideError(path, "empty path segment")
+        _check_path(model, parts, path)
+        node: Any = out
+        for part in parts[:-1]:
+            if isinstance(node, list):
+                idx = int(part)
+                if not 0 <= idx < len(node):
+                    raise OverrideError(path, f"index {idx} out of range")
+                node = node[idx]
+                continue
+            nxt = node.get(part)
+            if nxt is None:
+                nxt = {}
+                node[part] = nxt
+            elif isinstance(nxt, tuple):
+                nxt = list(nxt)
+                node[part] = nxt
+            node = nxt
+        last = parts[-1]
+        if isinstance(node, list):
+            idx = int(last)
+            if not 0 <= idx < len(node):
+                raise OverrideError(path, f"index {idx} out of range")
+            node[idx] = value
+        elif isinstance(value, Mapping) and isinstance(node.get(last), Mapping):
+            node[last] = apply_overrides(node[last], dict(value), _submodel(model, parts))
+        else:
+            node[last] = copy.deepcopy(value)
+    return out
+
+
+def _submodel(model: type[BaseModel], parts: list[str]) -> type[BaseModel]:
+    current = model
+    for part in parts:
+        sub = _model_of(current.model_fields[part].annotation)
+        if sub is None:
+            raise OverrideError(".".join(parts), "is not an object")
+        current = sub
+    return current
+
+
+def parse_assignment(text: str) -> tuple[str, Any]:
+    """``path=value`` from the command line; the value is JSON when it parses, else a string."""
+    if "=" not in text:
+        raise OverrideError(text, "expected path=value")
+    path, raw = text.split("=", 1)
+    path = path.strip()
+    if not path:
+        raise OverrideError(text, "empty path")
+    try:
+        value = json.loads(raw)
+    except json.JSONDecodeError:
+        value = raw
+    return path, value

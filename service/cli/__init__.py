@@ -1,0 +1,1 @@
+"""The ``spinaxis`` command line."""

@@ -1,0 +1,54 @@
+"""Entry point of the ``spinaxis`` command: one sub-command module per job.
+
+Each sub-command module exposes ``register(subparsers)``; it adds its parser and sets
+``func(args) -> int`` as the handler. Errors a user can fix are raised as :class:`CLIError` and
+printed as one line on stderr with exit status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+
+from service.cli.errors import CLIError
+
+# Imported lazily so that `spinaxis run` does not pay for the web stack, and vice versa.
+_COMMAND_MODULES = (
+    "service.cli.analyze",
+    "service.cli.run",
+    "service.cli.serve",
+)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="spinaxis", description="Periodic attitude control simulation.")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub.required = True
+    for name in _COMMAND_MODULES:
+        try:
+            module = importlib.import_module(name)
+        except ModuleNotFoundError as exc:
+            if exc.name == name:
+                continue  # sub-command not built yet
+            raise
+        module.register(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except CLIError as exc:
+        print(f"spinaxis: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("spinaxis: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
