@@ -19,6 +19,7 @@ _COMMAND_MODULES = (
     "service.cli.analyze",
     "service.cli.run",
     "service.cli.serve",
+    "service.cli.validate",
 )
 
 

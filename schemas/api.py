@@ -1,0 +1,204 @@
+"""Request and response models of the REST API (/v1), shared by the service and the SDK.
+
+Inputs derive from :class:`InputModel` (unknown fields and NaN refused); outputs from
+:class:`OutputModel` (unknown fields kept, so an older SDK reads a newer server).
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+from typing import Any, Literal
+
+from pydantic import Field, JsonValue, model_validator
+
+from schemas._base import InputModel, OutputModel
+from schemas.scenario import Scenario
+
+RunState = Literal["queued", "running", "succeeded", "failed", "cancelled"]
+RUN_STATES: tuple[str, ...] = ("queued", "running", "succeeded", "failed", "cancelled")
+TelemetryFormat = Literal["csv", "json"]
+
+PAGE_SIZE_DEFAULT = 50
+PAGE_SIZE_MAX = 500
+EVENTS_PAGE_SIZE_DEFAULT = 1000
+EVENTS_PAGE_SIZE_MAX = 10000
+
+
+# --- problems (RFC 9457) -------------------------------------------------------------------------
+
+
+class ValidationIssue(OutputModel):
+    """One bad field: ``loc`` is its JSON path in the request (``["body", "scenario", "duration_s"]``)."""
+
+    loc: list[str | int]
+    msg: str
+    type: str
+
+
+class Problem(OutputModel):
+    """An RFC 9457 problem: ``type`` is stable per kind of error; ``title`` and ``detail`` are for people."""
+
+    type: str = Field(examples=["/problems/not-found"])
+    title: str
+    status: int | None = Field(default=None, description="the HTTP status (absent in a run's `error`)")
+    detail: str | None = None
+    instance: str | None = None
+    errors: list[ValidationIssue] | None = Field(default=None, description="validation errors, one per field")
+
+
+# --- runs ----------------------------------------------------------------------------------------
+
+
+class RunCreate(InputModel):
+    """A run: a preset by name with dotted-path overrides, or a complete scenario (overrides apply to either)."""
+
+    model_config = {
+        **InputModel.model_config,
+        "json_schema_extra": {
+            "examples": [
+                {"preset": "celestial-scan"},
+                {"preset": "gg-free-spin", "overrides": {"duration_s": 600, "orbit.altitude_m": 400000}},
+            ]
+        },
+    }
+
+    preset: str | None = Field(default=None, min_length=1, max_length=64, description="name from GET /v1/presets")
+    overrides: dict[str, JsonValue] = Field(
+        default_factory=dict, max_length=1000, description='dotted path -> value, e.g. {"duration_s": 600}'
+    )
+    scenario: Scenario | None = Field(default=None, description="a complete scenario (instead of a preset)")
+
+    @model_validator(mode="after")
+    def _one_source(self) -> RunCreate:
+        if (self.preset is None) == (self.scenario is None):
+            raise ValueError("give exactly one of 'preset' or 'scenario'")
+        return self
+
+
+class RunTelemetryInfo(OutputModel):
+    samples: int = Field(description="time points stored")
+    channels: list[str] = Field(description="channels stored, in catalog order (always starts with t)")
+    start_s: float | None = None
+    end_s: float | None = None
+
+
+class RunLinks(OutputModel):
+    self: str
+    cancel: str
+    telemetry: str
+    metrics: str
+    events: str
+
+
+class Run(OutputModel):
+    """A run and where it is in its life: queued -> running -> succeeded | failed | cancelled."""
+
+    id: str = Field(examples=["run_01jf3v5k9q2w8x7y6z5a4b3c2d"])
+    state: RunState
+    created_at: dt.datetime
+    updated_at: dt.datetime
+    started_at: dt.datetime | None = None
+    finished_at: dt.datetime | None = None
+    progress: float = Field(ge=0, le=1, description="simulated-time fraction done")
+    sim_time_s: float = Field(description="simulated time reached [s]")
+    duration_s: float = Field(description="simulated duration of the run [s]")
+    scenario_name: str
+    preset: str | None = None
+    overrides: dict[str, Any] | None = None
+    attempt: int = Field(description="number of times a worker claimed this run")
+    cancel_requested: bool = False
+    error: Problem | None = Field(default=None, description="why the run failed (a problem object)")
+    telemetry: RunTelemetryInfo | None = None
+    scenario: dict[str, Any] | None = Field(
+        default=None, description="the fully resolved scenario (GET /v1/runs/{id} only); POST it to repeat the run"
+    )
+    links: RunLinks
+
+
+class RunList(OutputModel):
+    runs: list[Run]
+    next_page_token: str = Field(description="pass as page_token for the next page; empty at the end")
+
+
+class RunMetrics(OutputModel):
+    run_id: str
+    metrics: dict[str, Any]
+
+
+class RunEvent(OutputModel):
+    """An event of the run: always ``t_s`` and ``type``, other fields depend on the type."""
+
+    t_s: float
+    type: str
+
+
+class RunEvents(OutputModel):
+    run_id: str
+    events: list[RunEvent]
+    next_page_token: str
+
+
+# --- telemetry -----------------------------------------------------------------------------------
+
+
+class TelemetryChannel(OutputModel):
+    name: str = Field(examples=["delta_x"])
+    unit: str = Field(examples=["deg"])
+    column: str = Field(description="CSV header: name_unit (or name when unitless)", examples=["delta_x_deg"])
+    description: str
+
+
+class ChannelCatalog(OutputModel):
+    channels: list[TelemetryChannel]
+
+
+class TelemetrySeries(OutputModel):
+    """Columnar telemetry: ``t`` [s] and one array per channel, all the same length, in time order.
+
+    With ``max_points`` the window is cut into buckets and, per bucket, every channel's minimum and
+    maximum samples are kept (the union of those samples, at their true times), so peaks and pulses
+    survive decimation. Non-finite values are ``null``.
+    """
+
+    run_id: str
+    channels: list[TelemetryChannel]
+    start_s: float
+    end_s: float
+    points: int
+    source_points: int = Field(description="samples in the window before decimation")
+    decimated: bool
+    t: list[float | None]
+    data: dict[str, list[float | None]]
+
+
+# --- presets and scenarios -----------------------------------------------------------------------
+
+
+class PresetSummary(OutputModel):
+    name: str
+    scenario_name: str
+    description: str
+    duration_s: float
+
+
+class PresetList(OutputModel):
+    presets: list[PresetSummary]
+
+
+class Preset(OutputModel):
+    name: str
+    scenario: dict[str, Any] = Field(description="the preset's resolved scenario")
+
+
+class ScenarioValidation(OutputModel):
+    valid: bool = True
+    scenario: dict[str, Any] = Field(description="the fully resolved scenario (defaults filled in)")
+    telemetry_samples: int = Field(description="time points the run would record")
+
+
+# --- health --------------------------------------------------------------------------------------
+
+
+class Health(OutputModel):
+    status: Literal["ok", "unavailable"]
+    checks: dict[str, Any] = Field(default_factory=dict)

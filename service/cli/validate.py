@@ -1,0 +1,30 @@
+"""``spinaxis validate``: the paper-reproduction report (Markdown)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from service.cli.errors import CLIError
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("validate", help="write the paper-reproduction report (Markdown)")
+    p.add_argument("--out", type=Path, default=Path("validation-report.md"), help="report file (default: %(default)s)")
+    p.set_defaults(func=validate_command)
+
+
+def validate_command(args: argparse.Namespace) -> int:
+    from service.reports.validation import build_report
+
+    def progress(step: str) -> None:
+        print(f"spinaxis validate: {step}", file=sys.stderr)
+
+    text = build_report(progress)
+    try:
+        args.out.write_text(text)
+    except OSError as exc:
+        raise CLIError(f"--out {args.out}: {exc.strerror}") from None
+    print(f"spinaxis validate: report written to {args.out}", file=sys.stderr)
+    return 0
