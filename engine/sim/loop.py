@@ -111,19 +111,13 @@ from engine.sim.state import (
     S_HTHR,
     S_SHADOW,
     S_SHADOW_T,
+    S_SUN,
+    S_SUN_K,
     S_TRIG,
     S_TRIG_K,
     S_X,
     emit,
 )
-
-
-@kernel
-def sun_I(t: float, orb: np.ndarray, cg: float, sg: float) -> tuple[float, float, float]:
-    """True Sun direction z_i in frame I at t [s]; (cg, sg) = cos/sin of the obliquity."""
-    th = orb[ORB_THETA0] + orb[ORB_THETA_RATE] * t
-    st, ct = math.sin(th), math.cos(th)
-    return st * cg, -st * sg, ct
 
 
 @kernel
@@ -254,6 +248,8 @@ def run_chunk(
     rot_coarse = half_step_rotation(coarse * Tc, orb)
     rot_fine = half_step_rotation(Tc, orb)
     cos_g, sin_g = math.cos(orb[ORB_GAMMA]), math.sin(orb[ORB_GAMMA])
+    cos_sun_c, sin_sun_c = math.cos(orb[ORB_THETA_RATE] * coarse * Tc), math.sin(orb[ORB_THETA_RATE] * coarse * Tc)
+    cos_sun_f, sin_sun_f = math.cos(orb[ORB_THETA_RATE] * Tc), math.sin(orb[ORB_THETA_RATE] * Tc)
     k = C[C_K]
     while True:
         t = k * Tc
@@ -263,7 +259,12 @@ def run_chunk(
             n0, n1, n2 = nadir_from_trig(S[S_TRIG], S[S_TRIG + 1], S[S_TRIG + 2], S[S_TRIG + 3], orb)
         else:
             n0, n1, n2 = nadir_I(t, orb)
-        s0, s1, s2 = sun_I(t, orb, cos_g, sin_g)
+        if S[S_SUN_K] == k and k % (REANCHOR_STEPS * coarse) != 0:
+            ct, st = S[S_SUN], S[S_SUN + 1]
+        else:
+            th = orb[ORB_THETA0] + orb[ORB_THETA_RATE] * t
+            ct, st = math.cos(th), math.sin(th)
+        s0, s1, s2 = st * cos_g, -st * sin_g, ct
         sh = shadow(n0, n1, n2, s0, s1, s2, orb)
         eclipse = sh < 0.0
         t_prev = S[S_SHADOW_T]
@@ -348,6 +349,15 @@ def run_chunk(
                     S[S_TRIG + j] = trig[j]
         for j in range(7):
             S[S_X + j] = x[j]
+        # The Sun's angle at the next sample by angle addition (it moves ~1e-7 rad/s).
+        dth = orb[ORB_THETA_RATE] * h
+        cdt, sdt = (
+            (cos_sun_c, sin_sun_c)
+            if nt == coarse
+            else ((cos_sun_f, sin_sun_f) if nt == 1 else (math.cos(dth), math.sin(dth)))
+        )
+        S[S_SUN], S[S_SUN + 1] = ct * cdt - st * sdt, st * cdt + ct * sdt
+        S[S_SUN_K] = k + nt
         k += nt
         C[C_K] = k
         status = check_state(x, P[P_MAX_RATE])

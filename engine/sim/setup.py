@@ -29,7 +29,7 @@ from engine.sim.fsw import (
     F_T_PREV,
     enter_mode,
 )
-from engine.sim.state import C_SIZE, S_GBIAS, S_SIZE, S_TRIG_K, S_X
+from engine.sim.state import C_SIZE, S_GBIAS, S_SIZE, S_SUN_K, S_TRIG_K, S_X
 from engine.units import DEG, RPM_RAD_S
 from schemas.scenario import MODE_CODES, AxisLaw, GainCommand, GroundUpdateCommand, ModeCommand, OffsetCommand, Scenario
 
@@ -216,6 +216,7 @@ def build(scenario: Scenario) -> RunArrays:
     for j in range(3):
         S[S_GBIAS + j] = P[L.P_GYRO_BIAS_X + j]
     S[S_TRIG_K] = -1.0
+    S[S_SUN_K] = -1.0
     A = np.zeros(A_SIZE)
     C = np.zeros(C_SIZE, dtype=np.int64)
     n_rec = k_total // sample + 1

@@ -21,7 +21,9 @@ S_SHADOW_T = 15  # [s] time of the last sample
 S_GBIAS = 16  # 3: true gyro bias [rad/s] (random walk)
 S_TRIG_K = 19  # tick at which the cached orbit trig is valid
 S_TRIG = 20  # 4: cached cos/sin alpha, cos/sin beta
-S_SIZE = 24
+S_SUN_K = 24  # tick at which the cached Sun trig is valid
+S_SUN = 25  # 2: cached cos/sin of theta_s
+S_SIZE = 27
 
 # C: counters
 C_K = 0  # current tick
