@@ -57,3 +57,19 @@ def kernel(fn: F) -> F:
     if _numba is None:
         return fn
     return _numba.njit(cache=True, error_model="numpy", fastmath={"contract"})(fn)  # type: ignore[no-any-return,unused-ignore]
+
+
+def parallel_kernel(fn: F) -> F:
+    """Like :func:`kernel`, with ``numba.prange`` loops run on threads (plain ``range`` without numba)."""
+    if _numba is None:
+        return fn
+    return _numba.njit(cache=True, error_model="numpy", fastmath={"contract"}, parallel=True)(fn)  # type: ignore[no-any-return,unused-ignore]
+
+
+def prange(*args: int) -> range:
+    """``numba.prange`` inside a parallel kernel; ``range`` in plain Python."""
+    return range(*args)
+
+
+if _numba is not None:
+    prange = _numba.prange  # noqa: F811

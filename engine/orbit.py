@@ -215,16 +215,27 @@ class CircularOrbit:
         sun = dcm_iI(th, self.gamma_rad)[2]
         return float(shadow_function(rhat_I(a, b, self.inclination_rad), self.radius_m, sun, self.r_body_m))
 
+    def shadow_batch(self, t_s: np.ndarray) -> np.ndarray:
+        """Shadow function [m] at many times (vectorised :meth:`shadow`)."""
+        a, b, th = self.angles(t_s)
+        ca, sa, cb, sb = np.cos(a), np.sin(a), np.cos(b), np.sin(b)
+        cx, sx = math.cos(self.inclination_rad), math.sin(self.inclination_rad)
+        r = np.stack([ca * sb + sa * cx * cb, sa * sx, ca * cb - sa * cx * sb], axis=-1)
+        cg, sg = math.cos(self.gamma_rad), math.sin(self.gamma_rad)
+        sun = np.stack([np.sin(th) * cg, -np.sin(th) * sg, np.cos(th)], axis=-1)
+        d = np.sum(r * sun, axis=-1)
+        perp = self.radius_m * np.sqrt(np.clip(1.0 - d * d, 0.0, None))
+        return np.where(d >= 0.0, self.radius_m - self.r_body_m + self.radius_m * d, perp - self.r_body_m)
+
     def shadow_crossings(self, t0_s: float, t1_s: float, step_s: float = 10.0) -> list[tuple[float, str]]:
         """Sunset/sunrise times in ``[t0, t1]`` as ``(t_s, "sunset" | "sunrise")``, to 1 ms."""
         from scipy.optimize import brentq
 
         n = max(2, int(math.ceil((t1_s - t0_s) / step_s)) + 1)
         ts = np.linspace(t0_s, t1_s, n)
-        f = np.array([self.shadow(float(t)) for t in ts])
+        f = self.shadow_batch(ts)
         out: list[tuple[float, str]] = []
-        for k in range(n - 1):
-            if (f[k] >= 0.0) != (f[k + 1] >= 0.0):
-                tc = brentq(self.shadow, float(ts[k]), float(ts[k + 1]), xtol=1e-3)
-                out.append((float(tc), "sunset" if f[k] >= 0.0 else "sunrise"))
+        for k in np.nonzero((f[:-1] >= 0.0) != (f[1:] >= 0.0))[0]:
+            tc = brentq(self.shadow, float(ts[k]), float(ts[k + 1]), xtol=1e-3)
+            out.append((float(tc), "sunset" if f[k] >= 0.0 else "sunrise"))
         return out

@@ -39,8 +39,25 @@ def _check_path(model: type[BaseModel], parts: list[str], path: str) -> None:
         current = _model_of(field.annotation)
 
 
+def _default_json(model: type[BaseModel] | None, name: str) -> Any:
+    """The JSON form of a field's default (so an override inside it keeps its siblings), else {}."""
+    if model is None or name not in model.model_fields:
+        return {}
+    field = model.model_fields[name]
+    if field.is_required():
+        return {}
+    value = field.get_default(call_default_factory=True)
+    if isinstance(value, BaseModel):
+        return value.model_dump(mode="json")
+    return copy.deepcopy(value) if value is not None else {}
+
+
 def apply_overrides(data: Mapping[str, Any], overrides: Mapping[str, Any], model: type[BaseModel]) -> dict[str, Any]:
-    """Return a deep copy of ``data`` with each ``path -> value`` set; nested dicts merge."""
+    """Return a deep copy of ``data`` with each ``path -> value`` set; nested dicts merge.
+
+    A missing intermediate object starts from its schema default, so ``control.scan.roll.deadzone_deg``
+    changes the deadzone and keeps the rest of the roll law.
+    """
     out: dict[str, Any] = copy.deepcopy(dict(data))
     for path, value in overrides.items():
         parts = path.split(".")
@@ -48,20 +65,23 @@ def apply_overrides(data: Mapping[str, Any], overrides: Mapping[str, Any], model
             raise OverrideError(path, "empty path segment")
         _check_path(model, parts, path)
         node: Any = out
+        current: type[BaseModel] | None = model
         for part in parts[:-1]:
             if isinstance(node, list):
                 idx = int(part)
                 if not 0 <= idx < len(node):
                     raise OverrideError(path, f"index {idx} out of range")
                 node = node[idx]
+                current = None
                 continue
             nxt = node.get(part)
             if nxt is None:
-                nxt = {}
+                nxt = _default_json(current, part)
                 node[part] = nxt
             elif isinstance(nxt, tuple):
                 nxt = list(nxt)
                 node[part] = nxt
+            current = _model_of(current.model_fields[part].annotation) if current is not None else None
             node = nxt
         last = parts[-1]
         if isinstance(node, list):
