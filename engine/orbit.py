@@ -211,9 +211,7 @@ class CircularOrbit:
 
     def shadow(self, t_s: float) -> float:
         """Shadow function [m] at time t (< 0 in Earth shadow)."""
-        a, b, th = self.angles(t_s)
-        sun = dcm_iI(th, self.gamma_rad)[2]
-        return float(shadow_function(rhat_I(a, b, self.inclination_rad), self.radius_m, sun, self.r_body_m))
+        return float(self.shadow_batch(np.array([t_s]))[0])
 
     def shadow_batch(self, t_s: np.ndarray) -> np.ndarray:
         """Shadow function [m] at many times (vectorised :meth:`shadow`)."""
@@ -228,14 +226,21 @@ class CircularOrbit:
         return np.where(d >= 0.0, self.radius_m - self.r_body_m + self.radius_m * d, perp - self.r_body_m)
 
     def shadow_crossings(self, t0_s: float, t1_s: float, step_s: float = 10.0) -> list[tuple[float, str]]:
-        """Sunset/sunrise times in ``[t0, t1]`` as ``(t_s, "sunset" | "sunrise")``, to 1 ms."""
-        from scipy.optimize import brentq
+        """Sunset/sunrise times in ``[t0, t1]`` as ``(t_s, "sunset" | "sunrise")``, to 1 ms.
 
+        Sampled every ``step_s``, then every bracket bisected at once (plain numpy: no solver import).
+        """
         n = max(2, int(math.ceil((t1_s - t0_s) / step_s)) + 1)
         ts = np.linspace(t0_s, t1_s, n)
         f = self.shadow_batch(ts)
-        out: list[tuple[float, str]] = []
-        for k in np.nonzero((f[:-1] >= 0.0) != (f[1:] >= 0.0))[0]:
-            tc = brentq(self.shadow, float(ts[k]), float(ts[k + 1]), xtol=1e-3)
-            out.append((float(tc), "sunset" if f[k] >= 0.0 else "sunrise"))
-        return out
+        idx = np.nonzero((f[:-1] >= 0.0) != (f[1:] >= 0.0))[0]
+        lo, hi = ts[idx].copy(), ts[idx + 1].copy()
+        lit_lo = f[idx] >= 0.0
+        while lo.size and float(np.max(hi - lo)) > 1e-4:
+            mid = 0.5 * (lo + hi)
+            same = (self.shadow_batch(mid) >= 0.0) == lit_lo
+            lo = np.where(same, mid, lo)
+            hi = np.where(same, hi, mid)
+        return [
+            (float(0.5 * (a + b)), "sunset" if lit else "sunrise") for a, b, lit in zip(lo, hi, lit_lo, strict=True)
+        ]
