@@ -170,4 +170,4 @@ def sun_pointing_errors_small(theta: float, phi: float, psi: float) -> tuple[flo
 
 def pointing_error_total(B: np.ndarray) -> float:
     """Angle between the body z axis and the Sun line z_i [rad]."""
-    return math.acos(min(1.0, max(-1.0, float(B[2, 2]))))
+    return math.atan2(math.hypot(float(B[2, 0]), float(B[2, 1])), float(B[2, 2]))

@@ -4,6 +4,11 @@ Every function decorated with :func:`kernel` runs unchanged as Python. When numb
 ``SPINAXIS_JIT`` is not ``0`` the same source is compiled (nopython, FMA contraction allowed, cached on
 disk so start-up stays short). Tests run both ways and compare.
 
+A process that runs a single scenario may ask for ``SPINAXIS_ENGINE=aot``: if ``spinaxis engine
+compile`` has built the ahead-of-time module for this exact source (engine/aot.py), the loop runs from
+it and numba is not even imported (its start-up is most of a short run's wall time); the kernels then
+stay plain Python for the few calls made outside the loop.
+
 numba checks a cached function against its own file only, not against the kernels it calls in other
 files, so a changed callee would be served stale. The cache therefore lives in a folder named after a
 hash of every engine source file (under ``NUMBA_CACHE_DIR`` if set, else the user's cache folder).
@@ -34,20 +39,49 @@ def _engine_source_hash() -> str:
 
 
 def _set_cache_dir() -> None:
-    base = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(
-        os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"), "spinaxis", "numba"
+    base = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(cache_base(), "numba")
+    os.environ["NUMBA_CACHE_DIR"] = os.path.join(base, SOURCE_HASH)
+
+
+def cache_base() -> str:
+    """Folder of the compiled engine: NUMBA_CACHE_DIR's parent choice, else ~/.cache/spinaxis."""
+    return os.environ.get("SPINAXIS_CACHE_DIR") or os.path.join(
+        os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"), "spinaxis"
     )
-    os.environ["NUMBA_CACHE_DIR"] = os.path.join(base, _engine_source_hash())
 
 
-_numba: Any
-try:
-    if not _numba_wanted():
-        raise ImportError("disabled by SPINAXIS_JIT")
-    _set_cache_dir()
-    import numba as _numba
-except ImportError:  # pragma: no cover - exercised by the SPINAXIS_JIT=0 tests in a subprocess
-    _numba = None
+SOURCE_HASH = _engine_source_hash()
+AOT_DIR = os.path.join(cache_base(), "aot", SOURCE_HASH)
+AOT_MODULE = "spinaxis_aot"
+
+
+def _load_aot() -> Any:
+    import glob
+    import importlib.util
+
+    found = glob.glob(os.path.join(AOT_DIR, AOT_MODULE + ".*.so")) + glob.glob(
+        os.path.join(AOT_DIR, AOT_MODULE + ".*.pyd")
+    )
+    if not found:
+        return None
+    spec = importlib.util.spec_from_file_location(AOT_MODULE, found[0])
+    if spec is None or spec.loader is None:
+        return None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+_numba: Any = None
+AOT: Any = None
+if _numba_wanted() and os.environ.get("SPINAXIS_ENGINE", "").strip().lower() == "aot":
+    AOT = _load_aot()
+if _numba_wanted() and AOT is None:
+    try:
+        _set_cache_dir()
+        import numba as _numba
+    except ImportError:  # pragma: no cover - exercised by the SPINAXIS_JIT=0 tests in a subprocess
+        _numba = None
 
 JIT_ENABLED: bool = _numba is not None
 

@@ -99,7 +99,7 @@ def truth_channels(t: np.ndarray, X: np.ndarray, orb: np.ndarray, I_B: np.ndarra
         "psi": np.arctan2(B[:, 0, 1], B[:, 1, 1]),
         "delta_x": np.arcsin(np.clip(B[:, 1, 2], -1.0, 1.0)),  # Eq. 15
         "delta_y": -np.arcsin(np.clip(B[:, 0, 2], -1.0, 1.0)),
-        "error": np.arccos(np.clip(B[:, 2, 2], -1.0, 1.0)),
+        "error": np.arctan2(np.hypot(B[:, 2, 0], B[:, 2, 1]), B[:, 2, 2]),  # well conditioned near 0
         "omega_x": w[:, 0],
         "omega_y": w[:, 1],
         "omega_z": w[:, 2],

@@ -173,14 +173,15 @@ def record(
     REC[r, REC_PROP] = A[A_PROP]
     REC[r, REC_ECLIPSE] = S[S_ECL]
     REC[r, REC_ACTIVE] = F[F_ACTIVE]
-    # True angle between z_b and the reference axis (the Sun line outside Mode 3).
+    # True angle between z_b and the reference axis (the Sun line outside Mode 3), as atan2(|z x r|, z . r):
+    # acos of the dot product loses half the digits near zero error.
     q0, q1, q2, q3 = x[0], x[1], x[2], x[3]
     zb0, zb1, zb2 = 2.0 * (q1 * q3 + q0 * q2), 2.0 * (q2 * q3 - q0 * q1), q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3
+    r0, r1, r2 = s0, s1, s2
     if int(F[F_MODE]) == MODE_OFFSET:
-        c = zb0 * F[F_REF] + zb1 * F[F_REF + 1] + zb2 * F[F_REF + 2]
-    else:
-        c = zb0 * s0 + zb1 * s1 + zb2 * s2
-    REC[r, REC_REF_ERR] = math.acos(max(-1.0, min(1.0, c)))
+        r0, r1, r2 = F[F_REF], F[F_REF + 1], F[F_REF + 2]
+    c0, c1, c2 = zb1 * r2 - zb2 * r1, zb2 * r0 - zb0 * r2, zb0 * r1 - zb1 * r0
+    REC[r, REC_REF_ERR] = math.atan2(math.sqrt(c0 * c0 + c1 * c1 + c2 * c2), zb0 * r0 + zb1 * r1 + zb2 * r2)
     C[C_N_REC] = r + 1
 
 

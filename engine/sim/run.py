@@ -9,6 +9,7 @@ from typing import Any, Literal
 
 import numpy as np
 
+from engine import jit
 from engine.integrators import STATUS_DIVERGED, STATUS_NONFINITE, STATUS_OK
 from engine.sim import layout as L
 from engine.sim.loop import run_chunk
@@ -45,8 +46,9 @@ def advance(run: RunArrays, k_stop: int) -> int:
         noise = noise_block(run.scenario, k0, k_stop)
     else:
         noise = np.zeros((1, L.NZ_WIDTH))
+    loop = jit.AOT.run_chunk if jit.AOT is not None else run_chunk
     return int(
-        run_chunk(
+        loop(
             run.S, run.F, run.A, run.C, run.P, run.PI, run.LAW, run.CMD, run.orb, run.eph,
             run.I9, run.Iinv9, noise, k0, k_stop, run.REC, run.EV, run.IV,
         )

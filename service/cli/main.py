@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 from collections.abc import Sequence
 
@@ -20,7 +21,12 @@ _COMMAND_MODULES = (
     "service.cli.run",
     "service.cli.serve",
     "service.cli.validate",
+    "service.cli.engine_cmd",
 )
+
+# Commands that run scenarios in this process use the ahead-of-time loop when it has been built
+# (`spinaxis engine compile`): numba's start-up is most of a short run's wall time.
+_AOT_COMMANDS = {"run", "validate"}
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -39,8 +45,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    words = list(sys.argv[1:] if argv is None else argv)
+    if words and words[0] in _AOT_COMMANDS:
+        os.environ.setdefault("SPINAXIS_ENGINE", "aot")
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args = parser.parse_args(words)
     try:
         return int(args.func(args) or 0)
     except CLIError as exc:

@@ -1,0 +1,52 @@
+"""Ahead-of-time build of the simulation loop (numba.pycc), for processes that run one scenario.
+
+``compile_aot()`` exports :func:`engine.sim.loop.run_chunk` with its one signature into a plain
+extension module under the engine cache (named after the hash of the engine sources, so a changed
+engine is never served by an old build). engine/jit.py loads it when ``SPINAXIS_ENGINE=aot``.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+
+from engine.jit import AOT_DIR, AOT_MODULE
+
+_BUILD = """
+import os
+from numba import types
+from numba.pycc import CC
+from engine.sim.loop import run_chunk
+f1, f2, f3, i1 = types.float64[:], types.float64[:, :], types.float64[:, :, :], types.int64[:]
+t9 = types.UniTuple(types.float64, 9)
+cc = CC({module!r})
+cc.output_dir = {out!r}
+cc.verbose = False
+cc.export("run_chunk", types.int64(f1, f1, f1, i1, f1, i1, f3, f2, f1, f1, t9, t9, f2, types.int64, types.int64,
+                                   f2, f2, f2))(run_chunk.py_func)
+cc.compile()
+"""
+
+
+class AOTUnavailableError(RuntimeError):
+    """numba's ahead-of-time compiler is missing or failed."""
+
+
+def compile_aot() -> str:
+    """Build the module (about 20 s) and return its folder; a no-op when it is already built."""
+    os.makedirs(AOT_DIR, exist_ok=True)
+    if any(name.startswith(AOT_MODULE + ".") for name in os.listdir(AOT_DIR)):
+        return AOT_DIR
+    env = dict(os.environ, SPINAXIS_ENGINE="jit", SPINAXIS_JIT="1")
+    proc = subprocess.run(
+        [sys.executable, "-c", _BUILD.format(module=AOT_MODULE, out=AOT_DIR)],
+        env=env,
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    if proc.returncode != 0:
+        last = (proc.stderr.strip().splitlines() or ["unknown error"])[-1]
+        raise AOTUnavailableError(f"ahead-of-time build failed: {last}")
+    return AOT_DIR

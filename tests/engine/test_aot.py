@@ -1,0 +1,52 @@
+"""The ahead-of-time loop: built from the same source, same results, and no numba in the process."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from engine.aot import AOTUnavailableError, compile_aot
+from engine.presets import resolve
+from engine.sim.run import simulate
+
+_RUN = """
+import json, sys
+import numpy as np
+from engine import jit
+from engine.presets import resolve
+from engine.sim.run import simulate
+r = simulate(resolve("celestial-scan", {"duration_s": 3200.0}))
+np.savez(sys.argv[1], **r.telemetry)
+print(json.dumps({"aot": jit.AOT is not None, "numba": "numba" in sys.modules,
+                  "intervals": r.metrics["control_interval_count"], "events": len(r.events)}))
+"""
+
+
+@pytest.fixture(scope="module")
+def aot_build() -> str:
+    try:
+        return compile_aot()
+    except AOTUnavailableError as exc:  # pragma: no cover - only where numba.pycc is gone
+        pytest.skip(f"numba's ahead-of-time compiler is unavailable here: {exc}")
+
+
+@pytest.mark.usefixtures("aot_build")
+def test_aot_matches_jit_without_importing_numba(tmp_path):
+    """One control interval: telemetry within 1e-9 of the JIT loop (FMA rounding), same events."""
+    out = tmp_path / "aot.npz"
+    env = dict(os.environ, SPINAXIS_ENGINE="aot")
+    proc = subprocess.run([sys.executable, "-c", _RUN, str(out)], env=env, capture_output=True, text=True, check=True)
+    info = json.loads(proc.stdout.strip().splitlines()[-1])
+    assert info["aot"] is True
+    assert info["numba"] is False
+    ref = simulate(resolve("celestial-scan", {"duration_s": 3200.0}))
+    assert info["intervals"] == ref.metrics["control_interval_count"] == 1
+    assert info["events"] == len(ref.events)
+    got = np.load(out)
+    for name, values in ref.telemetry.items():
+        np.testing.assert_allclose(got[name], values, rtol=1e-9, atol=1e-9, err_msg=name)
