@@ -78,8 +78,6 @@ class RunCreate(InputModel):
 class RunTelemetryInfo(OutputModel):
     samples: int = Field(description="time points stored")
     channels: list[str] = Field(description="channels stored, in catalog order (always starts with t)")
-    start_s: float | None = None
-    end_s: float | None = None
 
 
 class RunLinks(OutputModel):
@@ -167,6 +165,9 @@ class TelemetrySeries(OutputModel):
     points: int
     source_points: int = Field(description="samples in the window before decimation")
     decimated: bool
+    buckets: int | None = Field(
+        default=None, description="when decimated: buckets of ceil(source_points / buckets) samples each"
+    )
     t: list[float | None]
     data: dict[str, list[float | None]]
 

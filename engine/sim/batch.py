@@ -50,7 +50,7 @@ def _stack(runs: Sequence[RunArrays], name: str) -> np.ndarray:
     shape = tuple(max(a.shape[d] for a in arrays) for d in range(arrays[0].ndim))
     out = np.zeros((len(arrays), *shape), dtype=arrays[0].dtype)
     for i, a in enumerate(arrays):
-        out[(i, *tuple(slice(0, n) for n in a.shape))] = a
+        out[i][tuple(slice(0, n) for n in a.shape)] = a
     return out
 
 
