@@ -30,7 +30,9 @@ def _check_path(model: type[BaseModel], parts: list[str], path: str) -> None:
     for depth, part in enumerate(parts):
         if current is None:
             if part.isdigit():
-                continue  # inside a list or tuple: the value check is pydantic's
+                # Inside a list: its items may be of several kinds (schedule commands), so the rest of
+                # the path is checked by the schema's own validation, which forbids unknown fields.
+                return
             raise OverrideError(path, f"'{'.'.join(parts[:depth])}' has no field '{part}'")
         field = current.model_fields.get(part)
         if field is None:
@@ -59,7 +61,7 @@ def apply_overrides(data: Mapping[str, Any], overrides: Mapping[str, Any], model
     changes the deadzone and keeps the rest of the roll law.
     """
     out: dict[str, Any] = copy.deepcopy(dict(data))
-    for path, value in overrides.items():
+    for path, value in _flatten(overrides).items():
         parts = path.split(".")
         if not all(parts):
             raise OverrideError(path, "empty path segment")
@@ -89,21 +91,21 @@ def apply_overrides(data: Mapping[str, Any], overrides: Mapping[str, Any], model
             if not 0 <= idx < len(node):
                 raise OverrideError(path, f"index {idx} out of range")
             node[idx] = value
-        elif isinstance(value, Mapping) and isinstance(node.get(last), Mapping):
-            node[last] = apply_overrides(node[last], dict(value), _submodel(model, parts))
         else:
             node[last] = copy.deepcopy(value)
     return out
 
 
-def _submodel(model: type[BaseModel], parts: list[str]) -> type[BaseModel]:
-    current = model
-    for part in parts:
-        sub = _model_of(current.model_fields[part].annotation)
-        if sub is None:
-            raise OverrideError(".".join(parts), "is not an object")
-        current = sub
-    return current
+def _flatten(overrides: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
+    """Nested objects as dotted paths, so {"orbit": {"altitude_m": 4e5}} merges into the orbit."""
+    out: dict[str, Any] = {}
+    for key, value in overrides.items():
+        path = f"{prefix}{key}"
+        if isinstance(value, Mapping) and value:
+            out.update(_flatten(value, path + "."))
+        else:
+            out[path] = value
+    return out
 
 
 def parse_assignment(text: str) -> tuple[str, Any]:

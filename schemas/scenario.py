@@ -9,7 +9,8 @@ from __future__ import annotations
 import math
 from typing import Annotated, Literal
 
-from pydantic import Field, field_validator, model_validator
+from pydantic import Field, ValidationError, field_validator, model_validator
+from pydantic_core import InitErrorDetails
 
 from engine.units import ft_lb_to_n_m
 from schemas._base import InputModel
@@ -25,6 +26,13 @@ _TIME_QUANTUM_S = 1e-9  # [s] all times are whole nanoseconds
 
 def _to_ns(value_s: float) -> int:
     return round(value_s * 1e9)
+
+
+def _fail(model: str, loc: tuple[str | int, ...], value: object, message: str) -> ValidationError:
+    """A validation error that names the field it is about (a plain ValueError in a model
+    validator would carry no location)."""
+    detail = InitErrorDetails(type="value_error", loc=loc, input=value, ctx={"error": ValueError(message)})
+    return ValidationError.from_exception_data(model, [detail])
 
 
 class Thrusters(InputModel):
@@ -83,12 +91,17 @@ class Spacecraft(InputModel):
         # Eigenvalues of the symmetric tensor by the closed form for 3x3 (no numpy in schemas).
         eig = _sym3_eigenvalues(Ixx, Iyy, Izz, Ixy, Ixz, Iyz)
         if min(eig) <= 0.0:
-            raise ValueError("inertia tensor is not positive definite")
+            raise _fail(
+                "Spacecraft", ("products_kg_m2",), self.products_kg_m2, "inertia tensor is not positive definite"
+            )
         a, b, c = sorted(eig)
         if c > a + b + 1e-9 * c:
-            raise ValueError(
+            raise _fail(
+                "Spacecraft",
+                ("inertia_kg_m2",),
+                self.inertia_kg_m2,
                 f"principal moments {a:.6g}, {b:.6g}, {c:.6g} kg·m² violate the triangle inequality "
-                "(no rigid body has one moment larger than the sum of the other two)"
+                "(no rigid body has one moment larger than the sum of the other two)",
             )
         return self
 
@@ -359,21 +372,30 @@ class Scenario(InputModel):
         step_ns = _to_ns(self.step_s)
         ctrl_ns = _to_ns(self.control.control_period_s)
         if ctrl_ns <= 0 or step_ns <= 0:
-            raise ValueError("step_s and control.control_period_s must be at least 1 ns")
+            raise _fail(
+                "Scenario", ("step_s",), self.step_s, "step_s and control.control_period_s must be at least 1 ns"
+            )
         if step_ns % ctrl_ns:
-            raise ValueError(
+            raise _fail(
+                "Scenario", ("step_s",), self.step_s,
                 f"step_s ({self.step_s} s) must be a whole multiple of control.control_period_s "
-                f"({self.control.control_period_s} s)"
-            )
+                f"({self.control.control_period_s} s)",
+            )  # fmt: skip
         if _to_ns(self.duration_s) % step_ns:
-            raise ValueError(f"step_s ({self.step_s} s) does not divide duration_s ({self.duration_s} s)")
+            raise _fail(
+                "Scenario", ("duration_s",), self.duration_s,
+                f"step_s ({self.step_s} s) does not divide duration_s ({self.duration_s} s)",
+            )  # fmt: skip
         if _to_ns(self.telemetry.sample_interval_s) % step_ns:
-            raise ValueError(
+            raise _fail(
+                "Scenario", ("telemetry", "sample_interval_s"), self.telemetry.sample_interval_s,
                 f"telemetry.sample_interval_s ({self.telemetry.sample_interval_s} s) must be a whole multiple "
-                f"of step_s ({self.step_s} s)"
-            )
+                f"of step_s ({self.step_s} s)",
+            )  # fmt: skip
         if self.duration_s / self.control.control_period_s > 2e8:
-            raise ValueError("duration_s / control.control_period_s exceeds 2e8 ticks")
+            raise _fail(
+                "Scenario", ("duration_s",), self.duration_s, "duration_s / control.control_period_s exceeds 2e8 ticks"
+            )
         self._check_schedule()
         return self
 
@@ -381,14 +403,16 @@ class Scenario(InputModel):
         mode_times: set[int] = set()
         previous = -1.0
         for k, cmd in enumerate(self.schedule.commands):
-            where = f"schedule.commands[{k}]"
+            loc = ("schedule", "commands", k, "t_s")
             if cmd.t_s > self.duration_s:
-                raise ValueError(f"{where}: t_s {cmd.t_s} s is after the end of the run ({self.duration_s} s)")
+                raise _fail(
+                    "Scenario", loc, cmd.t_s, f"t_s {cmd.t_s} s is after the end of the run ({self.duration_s} s)"
+                )
             if cmd.t_s < previous:
-                raise ValueError(f"{where}: commands must be in time order (t_s {cmd.t_s} < {previous})")
+                raise _fail("Scenario", loc, cmd.t_s, f"commands must be in time order (t_s {cmd.t_s} < {previous})")
             previous = cmd.t_s
             if isinstance(cmd, ModeCommand):
                 key = _to_ns(cmd.t_s)
                 if key in mode_times:
-                    raise ValueError(f"{where}: two mode commands at t_s = {cmd.t_s} s overlap")
+                    raise _fail("Scenario", loc, cmd.t_s, f"two mode commands at t_s = {cmd.t_s} s overlap")
                 mode_times.add(key)

@@ -44,10 +44,21 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _import_engine_aot() -> None:
+    """Decide the engine's compiled form (it is fixed at import) without leaving the choice in os.environ."""
+    before = os.environ.get("SPINAXIS_ENGINE")
+    os.environ.setdefault("SPINAXIS_ENGINE", "aot")
+    try:
+        importlib.import_module("engine.jit")
+    finally:
+        if before is None:
+            os.environ.pop("SPINAXIS_ENGINE", None)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     words = list(sys.argv[1:] if argv is None else argv)
-    if words and words[0] in _AOT_COMMANDS:
-        os.environ.setdefault("SPINAXIS_ENGINE", "aot")
+    if words and words[0] in _AOT_COMMANDS and "engine.jit" not in sys.modules:
+        _import_engine_aot()
     parser = build_parser()
     args = parser.parse_args(words)
     try:

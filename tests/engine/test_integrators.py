@@ -1,0 +1,271 @@
+"""The fixed-step RK4 of engine/integrators.py: conservation, convergence order, an adaptive oracle, orbit trig.
+
+Truth:
+
+* torque-free rigid body: rotational energy and the inertial angular-momentum vector are constants;
+* RK4 is fourth order: halving the step divides the global error by 16;
+* scipy ``solve_ivp(DOP853, rtol=1e-12, atol=1e-14)`` on a right-hand side written here with numpy
+  (Hamilton product, np.cross, np.linalg.solve), the nadir from the same CircularOrbit;
+* the orbit angles' cos/sin evaluated directly;
+* the inertial momentum balance ΔH_I = ∫ torque_I dt against the step impulses rk4_step reports.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from engine.dynamics import angular_momentum_I, inertia9, rotational_energy
+from engine.integrators import (
+    ORB_K,
+    REANCHOR_STEPS,
+    STATUS_DIVERGED,
+    STATUS_NONFINITE,
+    STATUS_OK,
+    check_state,
+    half_step_rotation,
+    orbit_trig,
+    propagate,
+    rk4_step,
+)
+from engine.orbit import CircularOrbit, rhat_I
+from engine.presets import resolve
+from engine.sim.run import simulate
+from engine.sim.setup import build, initial_state, orbit_vector
+
+# Non-symmetric, non-diagonal inertia [kg·m²] (eigenvalues ~ 5.6e3, 7.2e4, 7.7e4).
+I_FULL = np.array(
+    [
+        [6210.0, 850.0, -1300.0],
+        [850.0, 72800.0, 2400.0],
+        [-1300.0, 2400.0, 75500.0],
+    ]
+)
+
+
+def _propagate(x0: np.ndarray, orb: np.ndarray, I_B: np.ndarray, h: float, n_steps: int, every: int) -> np.ndarray:
+    out = np.zeros((n_steps // every + 1, 7))
+    status, tick = propagate(
+        np.asarray(x0, dtype=float), orb, inertia9(I_B), inertia9(np.linalg.inv(I_B)), h, n_steps, every, 1.0, out
+    )
+    assert (status, tick) == (STATUS_OK, n_steps)
+    return out
+
+
+@pytest.fixture(scope="module")
+def gg_free_spin():
+    """The gg-free-spin preset's arrays (orbit at the peak secular torque, the scan vehicle, 0.109 rpm)."""
+    return build(resolve("gg-free-spin", {"duration_s": 2000.0}))
+
+
+# --- torque-free rigid body --------------------------------------------------------------------------
+
+
+def test_torque_free_tumbling_body_conserves_energy_and_momentum_vector() -> None:
+    """K = 0, full tensor, 0.57 deg/s tumble, one orbit (~5517 s) at 0.5 s: E and H_I constant to 1e-10 rel.
+
+    Measured: energy 1e-12, |ΔH_I|/|H| 1.3e-11.
+    """
+    orbit = CircularOrbit.from_altitude(370400.0, math.radians(28.5), 0.3, 0.1, 0.2)
+    orb = orbit_vector(orbit)
+    orb[ORB_K] = 0.0
+    w0 = 0.01 * np.array([0.3, -0.6, 0.75]) / np.linalg.norm([0.3, -0.6, 0.75])  # [rad/s]
+    q0 = np.array([0.8, 0.1, -0.3, 0.5]) / np.linalg.norm([0.8, 0.1, -0.3, 0.5])
+    x0 = np.concatenate([q0, w0])
+    n_steps = round(orbit.period_s / 0.5)
+    out = _propagate(x0, orb, I_FULL, 0.5, n_steps, 50)
+    E0 = rotational_energy(x0, I_FULL)
+    H0 = angular_momentum_I(x0, I_FULL)
+    dE = max(abs(rotational_energy(x, I_FULL) - E0) / E0 for x in out)
+    dH = max(float(np.linalg.norm(angular_momentum_I(x, I_FULL) - H0)) / float(np.linalg.norm(H0)) for x in out)
+    assert dE < 1e-10
+    assert dH < 1e-10
+    # The motion is a genuine tumble: the body rate vector swings by more than half its size.
+    swing = float(np.max(np.linalg.norm(out[:, 4:7] - w0, axis=1)))
+    assert swing > 0.5 * float(np.linalg.norm(w0))
+    # ... and the attitude quaternion stays unit (renormalised every step).
+    assert np.abs(np.linalg.norm(out[:, :4], axis=1) - 1.0).max() < 1e-15
+
+
+# --- convergence order with gravity gradient -----------------------------------------------------------
+
+
+def test_rk4_is_fourth_order_with_gravity_gradient(gg_free_spin) -> None:
+    """gg-free-spin over 960 s: errors at h = 16, 8, 4 s against h = 0.5 s fall by 16 (within [12, 20]).
+
+    Measured ratios 16.03 and 16.03; the gravity-gradient effect on the state (7.5e-3 over 960 s) is far
+    above the h = 4 s error (1e-8), so the torque is part of what converges.
+    """
+    run = gg_free_spin
+    x0 = initial_state(run.scenario, run.orbit)
+    T = 960.0
+
+    def final(h: float, orb: np.ndarray = run.orb) -> np.ndarray:
+        n = round(T / h)
+        return _propagate(x0, orb, run.I_B, h, n, n)[1]
+
+    ref = final(0.5)
+    errors = [float(np.abs(final(h) - ref).max()) for h in (16.0, 8.0, 4.0)]
+    assert 12.0 <= errors[0] / errors[1] <= 20.0
+    assert 12.0 <= errors[1] / errors[2] <= 20.0
+    orb_free = run.orb.copy()
+    orb_free[ORB_K] = 0.0
+    gg_effect = float(np.abs(final(0.5, orb_free) - ref).max())
+    assert gg_effect > 1e4 * errors[2]
+
+
+# --- DOP853 oracle ---------------------------------------------------------------------------------------
+
+
+def _hamilton(p: np.ndarray, q: np.ndarray) -> np.ndarray:
+    return np.array([p[0] * q[0] - p[1:] @ q[1:], *(p[0] * q[1:] + q[0] * p[1:] + np.cross(p[1:], q[1:]))])
+
+
+def _oracle_rhs(orbit: CircularOrbit, I_B: np.ndarray):
+    K = orbit.K_rad_s2
+
+    def rhs(t: float, x: np.ndarray) -> np.ndarray:
+        q, w = x[:4], x[4:7]
+        qn = q / np.linalg.norm(q)
+        alpha, beta, _ = orbit.angles(t)
+        n_I = np.asarray(rhat_I(alpha, beta, orbit.inclination_rad))
+        s = _hamilton(_hamilton(qn * np.array([1.0, -1.0, -1.0, -1.0]), np.array([0.0, *n_I])), qn)[1:]
+        gg = K * np.cross(s, I_B @ s)
+        w_dot = np.linalg.solve(I_B, gg - np.cross(w, I_B @ w))
+        q_dot = 0.5 * _hamilton(q, np.array([0.0, *w]))
+        return np.concatenate([q_dot, w_dot])
+
+    return rhs
+
+
+def test_rk4_agrees_with_dop853_oracle_on_gg_free_spin(gg_free_spin) -> None:
+    """gg-free-spin physics over 2000 s: RK4 at 0.5 s vs DOP853 (rtol 1e-12) within 1e-10 on q, 1e-13 rad/s on w.
+
+    Measured 5.6e-12 (q) and 6e-15 rad/s (w) against a gravity-gradient effect of 3e-2 on q.
+    """
+    run = gg_free_spin
+    T = 2000.0
+    x0 = initial_state(run.scenario, run.orbit)
+    ts = np.arange(0.0, T + 1.0, 10.0)
+    sol = solve_ivp(_oracle_rhs(run.orbit, run.I_B), (0.0, T), x0, method="DOP853", rtol=1e-12, atol=1e-14, t_eval=ts)
+    assert sol.success
+    out = _propagate(x0, run.orb, run.I_B, 0.5, round(T / 0.5), 20)
+    assert out.shape == sol.y.T.shape
+    assert np.abs(out[:, :4] - sol.y[:4].T).max() < 1e-10
+    assert np.abs(out[:, 4:7] - sol.y[4:7].T).max() < 1e-13
+    orb_free = run.orb.copy()
+    orb_free[ORB_K] = 0.0
+    free = _propagate(x0, orb_free, run.I_B, 0.5, round(T / 0.5), 20)
+    assert np.abs(free[:, :4] - out[:, :4]).max() > 1e-3  # the torque matters at this level
+
+
+# --- angular impulses of a step ------------------------------------------------------------------------
+
+
+def _impulse_balance(run, h: float, torque: tuple[float, float, float], T: float = 600.0) -> tuple[float, float]:
+    """(|ΔH_I - Σ(gravity-gradient + other impulses)|, |ΔH_I|) [N·m·s] over T with rk4_step(impulses=True)."""
+    x0 = initial_state(run.scenario, run.orbit)
+    rot = half_step_rotation(h, run.orb)
+    x = tuple(float(v) for v in x0)
+    total = np.zeros(3)
+    for k in range(round(T / h)):
+        x, _, hg, ht = rk4_step(x, h, orbit_trig(k * h, run.orb), rot, run.orb, run.I9, run.Iinv9, *torque, True)
+        total += np.array(hg) + np.array(ht)
+    dH = angular_momentum_I(np.array(x), run.I_B) - angular_momentum_I(x0, run.I_B)
+    return float(np.abs(dH - total).max()), float(np.linalg.norm(dH))
+
+
+def test_step_impulses_close_the_inertial_momentum_balance(gg_free_spin) -> None:
+    """dH_I/dt = torque in frame I: the impulses rk4_step reports add up to the change of H_I over 600 s.
+
+    Gravity gradient only, h = 0.5 s: closure below 1e-10 of |ΔH| (measured 1.4e-11). With a body torque
+    of (0.2, -0.1, 0.05) N·m as well, the closure is RK4's error: it falls by 16 (within [12, 20]) when h
+    halves (measured 15.9) and is below 1e-8 of |ΔH| at 0.5 s (measured 7e-10).
+    """
+    closure, dH = _impulse_balance(gg_free_spin, 0.5, (0.0, 0.0, 0.0))
+    assert closure < 1e-10 * dH
+    coarse, _ = _impulse_balance(gg_free_spin, 1.0, (0.2, -0.1, 0.05))
+    fine, dH = _impulse_balance(gg_free_spin, 0.5, (0.2, -0.1, 0.05))
+    assert 12.0 <= coarse / fine <= 20.0
+    assert fine < 1e-8 * dH
+
+
+# --- orbit trig recurrence --------------------------------------------------------------------------------
+
+
+def test_orbit_trig_recurrence_stays_on_direct_cos_sin(gg_free_spin) -> None:
+    """The step-end trig of rk4_step, re-anchored every REANCHOR_STEPS as propagate does, tracks direct
+    cos/sin of alpha and beta (J2 regression on) within 2e-14 over one orbit at 0.5 s.
+
+    Measured 3.9e-15 (without re-anchoring the drift reaches 5.6e-13 over the orbit).
+    """
+    run = gg_free_spin
+    orb = run.orb
+    h = 0.5
+    rot = half_step_rotation(h, orb)
+    x = tuple(float(v) for v in initial_state(run.scenario, run.orbit))
+    trig = orbit_trig(0.0, orb)
+    worst = 0.0
+    n_steps = round(run.orbit.period_s / h)
+    for k in range(n_steps):
+        if k % REANCHOR_STEPS == 0:
+            trig = orbit_trig(k * h, orb)
+        x, trig, _, _ = rk4_step(x, h, trig, rot, orb, run.I9, run.Iinv9, 0.0, 0.0, 0.0, False)
+        alpha, beta, _ = run.orbit.angles((k + 1) * h)
+        direct = (math.cos(alpha), math.sin(alpha), math.cos(beta), math.sin(beta))
+        worst = max(worst, max(abs(a - b) for a, b in zip(trig, direct, strict=True)))
+    assert worst < 2e-14
+
+
+def test_propagate_with_recurrence_equals_exact_trig_every_step(gg_free_spin) -> None:
+    """propagate (trig recurrence) vs exact orbit_trig at every step: 1e-14 apart after 2000 s (measured 4e-16)."""
+    run = gg_free_spin
+    h, n = 0.5, 4000
+    x0 = initial_state(run.scenario, run.orbit)
+    fast = _propagate(x0, run.orb, run.I_B, h, n, n)[1]
+    rot = half_step_rotation(h, run.orb)
+    x = tuple(float(v) for v in x0)
+    for k in range(n):
+        x, _, _, _ = rk4_step(x, h, orbit_trig(k * h, run.orb), rot, run.orb, run.I9, run.Iinv9, 0.0, 0.0, 0.0, False)
+    assert np.abs(fast - np.array(x)).max() < 1e-14
+
+
+# --- state checks --------------------------------------------------------------------------------------
+
+
+def test_check_state_flags_nonfinite_and_divergence() -> None:
+    """check_state: NaN/Inf anywhere -> NONFINITE; |w| above the limit -> DIVERGED; else OK."""
+    good = (1.0, 0.0, 0.0, 0.0, 0.1, 0.2, 0.3)
+    assert check_state(good, 1.0) == STATUS_OK
+    for j in range(7):
+        for bad in (math.nan, math.inf, -math.inf):
+            x = list(good)
+            x[j] = bad
+            assert check_state(tuple(x), 1.0) == STATUS_NONFINITE
+    rate = math.sqrt(0.1**2 + 0.2**2 + 0.3**2)
+    assert check_state(good, rate * (1.0 - 1e-9)) == STATUS_DIVERGED
+    assert check_state(good, rate * (1.0 + 1e-9)) == STATUS_OK
+
+
+def test_propagate_stops_at_the_first_bad_tick(gg_free_spin) -> None:
+    """propagate returns (NONFINITE, 1) for a NaN start and (DIVERGED, 1) when the start already exceeds the limit."""
+    run = gg_free_spin
+    x0 = initial_state(run.scenario, run.orbit)
+    out = np.zeros((11, 7))
+    bad = x0.copy()
+    bad[5] = math.nan
+    assert tuple(propagate(bad, run.orb, run.I9, run.Iinv9, 0.5, 10, 1, 1.0, out)) == (STATUS_NONFINITE, 1)
+    spin = float(np.linalg.norm(x0[4:7]))
+    assert tuple(propagate(x0, run.orb, run.I9, run.Iinv9, 0.5, 10, 1, 0.5 * spin, out)) == (STATUS_DIVERGED, 1)
+
+
+def test_simulate_reports_divergence_as_a_failed_run() -> None:
+    """A body rate above max_rate_deg_s fails the run with a numerical-divergence error at the first step."""
+    result = simulate(resolve("gg-free-spin", {"duration_s": 10.0, "max_rate_deg_s": 0.5}))  # spin 0.654 deg/s
+    assert result.status == "failed"
+    assert result.error is not None
+    assert result.error["type"] == "numerical-divergence"
+    assert result.error["t_s"] == pytest.approx(0.5, abs=1e-9)
