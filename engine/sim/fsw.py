@@ -239,6 +239,7 @@ def fsw_apply_command(
     elif kind == CMD_GROUND:
         for j in range(4):
             F[F_QEST + j] = uplink_q[j]
+        F[F_T_PREV] = t  # the uplinked attitude is of this instant: no gyro propagation up to t
         if cmd[CMD_A + 1] > 0.5:
             for j in range(3):
                 F[F_BIAS_EST + j] = uplink_bias[j]

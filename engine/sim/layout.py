@@ -53,7 +53,8 @@ PI_SAMPLE_TICKS = 1  # ticks per telemetry sample
 PI_INITIAL_MODE = 2
 PI_AUTO_SCAN = 3  # 1: acquisition -> celestial scan when complete
 PI_NOISE = 4  # 1: any noise source is on
-PI_SIZE = 5
+PI_K_TOTAL = 5  # the run's last tick
+PI_SIZE = 6
 
 # --- LAW[mode_set, axis, field]: rate-plus-position law and modulator (mutable by commands) -----
 LAW_ACQ = 0

@@ -3,9 +3,9 @@
 One pass per flight-software sample at tick k (t = k * Tc, never accumulated):
 
 1. truth environment at t (orbit, Sun, shadow) and the sensor measurements (engine/sim/sensors.py);
-2. a telemetry record when k is a sample tick;
-3. time-tagged commands due, then the flight software (engine/sim/fsw.py), which sees only the
+2. time-tagged commands due, then the flight software (engine/sim/fsw.py), which sees only the
    measurement tuple, ground uplinks and its own state, and sets thruster on/off commands;
+3. a telemetry record when k is a sample tick (the run's last tick is processed up to here);
 4. the valves (engine/sim/actuators.py) turn commands into on-windows, honouring the minimum pulse;
 5. RK4 over the next step with the torque held, split exactly where a valve closes inside it.
 
@@ -78,6 +78,7 @@ from engine.sim.layout import (
     P_MAX_RATE,
     P_TC,
     PI_COARSE_TICKS,
+    PI_K_TOTAL,
     PI_SAMPLE_TICKS,
     REC_ACTIVE,
     REC_ECLIPSE,
@@ -251,8 +252,11 @@ def run_chunk(
     cos_g, sin_g = math.cos(orb[ORB_GAMMA]), math.sin(orb[ORB_GAMMA])
     cos_sun_c, sin_sun_c = math.cos(orb[ORB_THETA_RATE] * coarse * Tc), math.sin(orb[ORB_THETA_RATE] * coarse * Tc)
     cos_sun_f, sin_sun_f = math.cos(orb[ORB_THETA_RATE] * Tc), math.sin(orb[ORB_THETA_RATE] * Tc)
+    k_total = PI[PI_K_TOTAL]
     k = C[C_K]
     while True:
+        if k >= k_stop and k < k_total:
+            break  # tick k belongs to the next chunk: every tick is processed exactly once
         t = k * Tc
         x = (S[S_X], S[S_X + 1], S[S_X + 2], S[S_X + 3], S[S_X + 4], S[S_X + 5], S[S_X + 6])
         # 1. truth environment and sensors
@@ -277,12 +281,7 @@ def run_chunk(
         S[S_SHADOW_T] = t
         row = noise[k - noise_k0] if noisy else noise[0]
         meas = sense(x, s0, s1, s2, eclipse, t - t_prev if k > 0 else 0.0, P, row, S)
-        # 2. telemetry
-        if k % sample_ticks == 0 and C[C_N_REC] == k // sample_ticks:  # once, also across chunks
-            record(REC, C, t, x, meas, S, F, A, eph, sample_ticks * Tc, s0, s1, s2)
-        if k >= k_stop:
-            break
-        # 3. commands due, then the flight software
+        # 2. commands due, then the flight software
         while C[C_CMD] < CMD.shape[0] and CMD[C[C_CMD], CMD_TICK] <= k:
             cmd = CMD[C[C_CMD]]
             uq = (x[0], x[1], x[2], x[3])
@@ -294,6 +293,11 @@ def run_chunk(
         fsw_step(t, meas, F, P, PI, LAW, eph, EV, C)
         if (F[F_INTERVAL] > 0.5) != was_in_interval:
             interval_edge(IV, C, not was_in_interval, t, x, S, A)
+        # 3. telemetry: truth, measurements and the flight software's outputs of this same sample
+        if k % sample_ticks == 0:
+            record(REC, C, t, x, meas, S, F, A, eph, sample_ticks * Tc, s0, s1, s2)
+        if k >= k_total:
+            break
         # 4. valves: commands -> on-windows over the next step
         cmd3 = (F[F_RELAY], F[F_RELAY + 1], F[F_RELAY + 2])
         fine = F[F_ACTIVE] > 0.5 or A[A_SIGN] != 0.0 or A[A_SIGN + 1] != 0.0 or A[A_SIGN + 2] != 0.0

@@ -188,6 +188,7 @@ def build(scenario: Scenario) -> RunArrays:
     PI[L.PI_SAMPLE_TICKS] = sample
     PI[L.PI_INITIAL_MODE] = MODE_CODES[scenario.schedule.initial_mode]
     PI[L.PI_AUTO_SCAN] = 1 if scenario.schedule.auto_scan_after_acquisition else 0
+    PI[L.PI_K_TOTAL] = k_total
     noisy = any(
         v > 0.0
         for v in (
