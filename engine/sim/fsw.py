@@ -9,8 +9,8 @@ attitude, drift-bias estimate) and its own state F; it returns thruster on/off c
   when |e| falls below deadzone (1 - hysteresis). See docs/paper-notes.md, "Modulator".
 * Mode 1, sun acquisition: errors from the coarse sensor, fine sensors below the hand-over angle.
 * Mode 2, celestial scan: armed at two clock points 180 deg of orbit apart, referenced to sunrise;
-  each control interval starts at the next pitch sun-sensor zero crossing (|delta_y| within the
-  tolerance) and lasts control_interval_s; loops open otherwise.
+  each control interval starts at the next pitch sun-sensor zero crossing (a sign change of delta_y
+  seen within the tolerance) and lasts control_interval_s; loops open otherwise.
 * Mode 3, offset scan: the same law on gyro-derived errors about a reference axis offset from the
   Sun ("fictitious sun", Eq. 19, integrated exactly as an attitude quaternion).
 """
@@ -80,7 +80,8 @@ F_ERR_X = 26  # [rad] roll error used by the law (after limiting)
 F_ERR_Y = 27  # [rad] pitch error used by the law
 F_OFFSET = 28  # [rad] current Mode 3 offset
 F_OFFSET_AZ = 29  # [rad] its azimuth
-F_SIZE = 30
+F_EY_PREV = 30  # [rad] pitch error at the previous sample (NaN when invalid)
+F_SIZE = 31
 
 # eph: the flight software's Sun ephemeris (uploaded): theta_s at t = 0, its rate, obliquity
 EPH_THETA0 = 0
@@ -321,7 +322,12 @@ def fsw_step(
                     F[F_ARMED] = 1.0
                     emit(EV, C, EV_ARM, t, -1, 0, 0.0)
                 F[F_NEXT_ARM] = next_arm_time(t, F, P)
-            if F[F_ARMED] > 0.5 and pos_ok and abs(ey) <= P[P_ZC_TOL]:
+            # The pitch sensor's zero crossing: a sign change since the previous sample, seen within the
+            # tolerance; an error already inside the tolerance on both axes has nothing to phase.
+            prev = F[F_EY_PREV]
+            crossed = math.isfinite(prev) and (ey == 0.0 or (ey > 0.0) != (prev > 0.0))
+            settled = abs(ex) <= P[P_ZC_TOL]
+            if F[F_ARMED] > 0.5 and pos_ok and abs(ey) <= P[P_ZC_TOL] and (crossed or settled):
                 F[F_ARMED] = 0.0
                 F[F_INTERVAL] = 1.0
                 F[F_INTERVAL_END] = t + P[P_INTERVAL]
@@ -342,6 +348,7 @@ def fsw_step(
         elif F[F_ACQ_TIMER] != math.inf:
             F[F_ACQ_TIMER] = -1.0
 
+    F[F_EY_PREV] = ey if pos_ok else math.nan
     active = mode == MODE_ACQ or ((mode == MODE_SCAN or mode == MODE_OFFSET) and F[F_INTERVAL] > 0.5)
     F[F_ACTIVE] = 1.0 if active else 0.0
     law = LAW_ACQ if mode == MODE_ACQ else LAW_SCAN

@@ -4,7 +4,8 @@ Definitions (docs/paper-notes.md, "Metrics"):
 
 * ``acquisition_time_s``: in a run that starts in Mode 1, the first time from which the Sun-pointing
   error stays below 1 deg until acquisition ends (the run's end, or the hand-over to scan).
-* ``spin_rate_variation_pct``: max |omega_z - mean| / mean over the samples with the loops open.
+* ``spin_rate_variation_pct``: max |omega_z - mean| / mean over the uncontrolled samples (loops open,
+  spin set up: see :func:`uncontrolled_mask`).
 * ``precession_rate_deg_per_hr``: angular rate of the inertial angular-momentum direction over the
   stretches with the loops open (at least 10 minutes each), weighted by duration.
 * per control interval, ``efficiency``: the gravity-gradient angular impulse accumulated since the
@@ -47,6 +48,24 @@ def secular_torque_nm(run: RunArrays, t_s: float) -> float:
     Ixx, Iyy, Izz = np.diag(run.I_B)
     KI = o.K_rad_s2 * abs(spin_axis_inertia_excess(Ixx, Iyy, Izz))
     return float(KI * normalized_secular_torque(theta, beta, o.inclination_rad, o.gamma_rad))
+
+
+def uncontrolled_mask(tel: dict[str, np.ndarray], IV: np.ndarray) -> np.ndarray:
+    """Samples of uncontrolled spin: loops open, and the spin already set up.
+
+    That is: from the start while the run is still in its initial free or scan mode, and after the
+    end of the first control interval; not in acquisition, and not between a hand-over to scan and
+    the interval that spins the vehicle up.
+    """
+    t, mode = tel["t"], tel["mode"]
+    open_loop = (tel["control_active"] < 0.5) & (mode != 1)
+    changed = np.nonzero(mode != mode[0])[0] if len(mode) else np.array([], dtype=int)
+    t_first_change = float(t[changed[0]]) if changed.size else math.inf
+    initial_ok = (t < t_first_change) & (mode[0] != 1) if len(mode) else open_loop
+    ends = IV[:, L.IV_END] if len(IV) else np.array([])
+    ends = ends[np.isfinite(ends)]
+    after_interval = t >= float(ends[0]) if ends.size else np.zeros_like(open_loop)
+    return open_loop & (initial_ok | after_interval)
 
 
 def acquisition_time(t: np.ndarray, err_deg: np.ndarray, mode: np.ndarray) -> float | None:
@@ -96,13 +115,14 @@ def summary_metrics(run: RunArrays, tel: dict[str, np.ndarray], IV: np.ndarray) 
     t = tel["t"]
     ref_err = tel["ref_error"]
     wz = tel["omega_z"]
-    open_mask = (tel["control_active"] < 0.5) & (tel["mode"] != 1)
+    open_mask = uncontrolled_mask(tel, IV)
     H = np.stack([tel["h_x"], tel["h_y"], tel["h_z"]], axis=1)
     stretches = open_stretches(t, open_mask)
     w_open = wz[open_mask]
     mean_w = float(np.mean(w_open)) if w_open.size else math.nan
     spin_var = float(np.max(np.abs(w_open - mean_w)) / abs(mean_w) * 100.0) if w_open.size and mean_w else math.nan
-    H0 = float(np.linalg.norm(H[0])) if len(H) else math.nan
+    # The momentum that precesses is that of the uncontrolled spin, not a tumbling start's.
+    H0 = float(np.mean(np.linalg.norm(H[open_mask], axis=1))) if open_mask.any() else math.nan
     Ts0 = secular_torque_nm(run, 0.0)
     A = run.A
     metrics: dict[str, Any] = {

@@ -25,6 +25,7 @@ from engine.sim.fsw import (
     F_QEST,
     F_SIZE,
     F_SUN_PREV,
+    F_EY_PREV,
     F_SUNRISE,
     F_T_PREV,
     enter_mode,
@@ -231,6 +232,7 @@ def build(scenario: Scenario) -> RunArrays:
     F[F_QEST : F_QEST + 4] = x0[:4]  # the flight software starts with the attitude known
     F[F_ACQ_TIMER] = -1.0
     F[F_T_PREV] = -1.0
+    F[F_EY_PREV] = np.nan
     F[F_SUN_PREV] = 1.0  # no spurious "sunrise" at t = 0
     F[F_OFFSET] = P[L.P_OFFSET]
     F[F_OFFSET_AZ] = P[L.P_OFFSET_AZ]
