@@ -87,7 +87,9 @@ F_SIZE = 31
 EPH_THETA0 = 0
 EPH_THETA_RATE = 1
 EPH_GAMMA = 2
-EPH_SIZE = 3
+EPH_COS_GAMMA = 3  # cached
+EPH_SIN_GAMMA = 4
+EPH_SIZE = 5
 
 
 @kernel
@@ -150,7 +152,7 @@ def ephemeris_frame(t: float, eph: np.ndarray) -> tuple[float, float, float, flo
     """Rows x_i, y_i, z_i of the quasi-inertial frame in frame I, from the onboard Sun ephemeris."""
     th = eph[EPH_THETA0] + eph[EPH_THETA_RATE] * t
     ct, st = math.cos(th), math.sin(th)
-    cg, sg = math.cos(eph[EPH_GAMMA]), math.sin(eph[EPH_GAMMA])
+    cg, sg = eph[EPH_COS_GAMMA], eph[EPH_SIN_GAMMA]
     return -sg, -cg, 0.0, ct * cg, -ct * sg, -st, st * cg, -st * sg, ct
 
 

@@ -100,6 +100,8 @@ def coarse_sun_sensor(
     if eclipse:
         return 0.0, 0.0, 0.0, 0.0
     sig = P[P_COARSE_NOISE]
+    if sig == 0.0:
+        return sb0, sb1, sb2, 1.0  # already a unit vector
     v0, v1, v2 = sb0 + sig * n0, sb1 + sig * n1, sb2 + sig * n2
     norm = math.sqrt(v0 * v0 + v1 * v1 + v2 * v2)
     return v0 / norm, v1 / norm, v2 / norm, 1.0

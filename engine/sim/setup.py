@@ -14,18 +14,20 @@ from engine.orbit import CircularOrbit, dcm_iI
 from engine.sim import layout as L
 from engine.sim.actuators import A_SIZE
 from engine.sim.fsw import (
+    EPH_COS_GAMMA,
     EPH_GAMMA,
+    EPH_SIN_GAMMA,
     EPH_SIZE,
     EPH_THETA0,
     EPH_THETA_RATE,
     F_ACQ_TIMER,
+    F_EY_PREV,
     F_MODE,
     F_OFFSET,
     F_OFFSET_AZ,
     F_QEST,
     F_SIZE,
     F_SUN_PREV,
-    F_EY_PREV,
     F_SUNRISE,
     F_T_PREV,
     enter_mode,
@@ -211,6 +213,8 @@ def build(scenario: Scenario) -> RunArrays:
     eph[EPH_THETA0] = orbit.theta_s0_rad
     eph[EPH_THETA_RATE] = orbit.theta_s_rate_rad_s
     eph[EPH_GAMMA] = orbit.gamma_rad
+    eph[EPH_COS_GAMMA] = math.cos(orbit.gamma_rad)
+    eph[EPH_SIN_GAMMA] = math.sin(orbit.gamma_rad)
 
     x0 = initial_state(scenario, orbit)
     S = np.zeros(S_SIZE)
