@@ -1,0 +1,161 @@
+"""Sweep expansion and aggregation: members from a grid or Monte Carlo dispersions, stats of metrics.
+
+Member i of a Monte Carlo draws from ``SeedSequence(entropy=sweep_seed, spawn_key=(i,))``, so its
+values, and the noise seed it gets, do not depend on how members are chunked or who runs them; the
+member's fully resolved scenario is what gets stored, so any member re-runs bit for bit alone.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Iterator
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from pydantic import ValidationError
+
+from engine.presets import get_preset
+from schemas.overrides import OverrideError, apply_overrides
+from schemas.scenario import Scenario
+from schemas.sweeps import Dispersion, SweepCreate
+
+PERCENTILES = (5, 50, 95)
+
+
+@dataclass
+class Member:
+    """One member: its index, the values it was given, and its scenario or why it has none."""
+
+    index: int
+    params: dict[str, Any]
+    scenario: Scenario | None
+    error: str | None = None
+
+
+def base_scenario(request: SweepCreate) -> dict[str, Any]:
+    """The sweep's base as a complete scenario dict (every default explicit)."""
+    base = get_preset(request.preset) if request.preset is not None else dict(request.scenario or {})
+    resolved = Scenario.model_validate(apply_overrides(base, request.overrides, Scenario))
+    return resolved.model_dump(mode="json")
+
+
+def member_count(request: SweepCreate) -> int:
+    if request.monte_carlo is not None:
+        return request.monte_carlo.count
+    return math.prod(len(axis.values) for axis in request.grid or [])
+
+
+def _read(data: Any, path: str) -> Any:
+    node = data
+    for part in path.split("."):
+        node = node[int(part)] if isinstance(node, list) else node[part]
+    return node
+
+
+def _draw(rng: np.random.Generator, d: Dispersion, base: Any) -> Any:
+    """A dispersed value: the draw replaces the base, or scales it by (1 + draw) when relative.
+
+    For a vector field one draw serves every element unless ``per_axis``.
+    """
+
+    def sample(b: float) -> float:
+        if d.kind == "uniform":
+            assert d.low is not None and d.high is not None  # checked by the schema
+            return float(rng.uniform(d.low, d.high))
+        assert d.sigma is not None
+        mean = (0.0 if d.relative else b) if d.mean is None else d.mean
+        return float(rng.normal(mean, d.sigma))
+
+    def apply(b: float, v: float) -> float:
+        return b * (1.0 + v) if d.relative else v
+
+    if isinstance(base, list):
+        if d.per_axis:
+            return [apply(float(b), sample(float(b))) for b in base]
+        shared = sample(float(base[0]))
+        return [apply(float(b), shared) for b in base]
+    return apply(float(base), sample(float(base)))
+
+
+def member_seed(sweep_seed: int, index: int) -> int:
+    """The noise seed of member ``index`` [-], from the sweep seed alone."""
+    state = np.random.SeedSequence(entropy=sweep_seed, spawn_key=(index,)).generate_state(1, np.uint64)[0]
+    return int(state) % (2**63)
+
+
+def expand(request: SweepCreate, base: dict[str, Any] | None = None) -> Iterator[Member]:
+    """Every member in index order (lazily: a 100 000-member sweep is never held in memory)."""
+    base = base if base is not None else base_scenario(request)
+    if request.grid is not None:
+        paths = [axis.path for axis in request.grid]
+        for index, values in enumerate(itertools.product(*(axis.values for axis in request.grid))):
+            yield _member(index, dict(zip(paths, values, strict=True)), base)
+        return
+    mc = request.monte_carlo
+    assert mc is not None
+    for index in range(mc.count):
+        rng = np.random.default_rng(np.random.SeedSequence(entropy=mc.seed, spawn_key=(index, 0)))
+        params: dict[str, Any] = {}
+        try:
+            for d in mc.dispersions:
+                params[d.path] = _draw(rng, d, _read(base, d.path))
+        except (KeyError, IndexError, ValueError, TypeError) as exc:
+            yield Member(index, params, None, f"cannot disperse: {exc}")
+            continue
+        params["seed"] = member_seed(mc.seed, index)
+        yield _member(index, params, base)
+
+
+def _member(index: int, params: dict[str, Any], base: dict[str, Any]) -> Member:
+    try:
+        scenario = Scenario.model_validate(apply_overrides(base, params, Scenario))
+    except OverrideError as exc:
+        return Member(index, params, None, str(exc))
+    except ValidationError as exc:
+        err = exc.errors()[0]
+        loc = ".".join(str(p) for p in err["loc"])
+        return Member(index, params, None, f"{loc}: {err['msg']}")
+    return Member(index, params, scenario)
+
+
+def check_paths(request: SweepCreate, base: dict[str, Any]) -> None:
+    """Refuse a sweep whose swept paths do not exist (before anything is queued)."""
+    paths = [a.path for a in request.grid] if request.grid else [d.path for d in request.monte_carlo.dispersions]  # type: ignore[union-attr]
+    for path in paths:
+        try:
+            _read(base, path)
+        except (KeyError, IndexError, ValueError, TypeError):
+            raise OverrideError(path, "no such field in the scenario") from None
+
+
+def scalar_metrics(metrics: dict[str, Any]) -> dict[str, float]:
+    """The numeric summary metrics of one run, flattened one level (pulses.x, impulse_nms.y, ...)."""
+    out: dict[str, float] = {}
+    for key, value in metrics.items():
+        if isinstance(value, bool):
+            continue
+        if isinstance(value, int | float) and math.isfinite(float(value)):
+            out[key] = float(value)
+        elif isinstance(value, dict):
+            for sub, v in value.items():
+                if isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(float(v)):
+                    out[f"{key}.{sub}"] = float(v)
+    return out
+
+
+def aggregate(rows: list[dict[str, float]]) -> dict[str, dict[str, float]]:
+    """count, min, p5, p50, p95, max and mean of every metric over the members that have it."""
+    names = sorted({k for row in rows for k in row})
+    out: dict[str, dict[str, float]] = {}
+    for name in names:
+        values = np.array([row[name] for row in rows if name in row], dtype=float)
+        if values.size == 0:
+            continue
+        stats = {"count": float(values.size), "min": float(values.min()), "max": float(values.max())}
+        stats["mean"] = float(values.mean())
+        for p, v in zip(PERCENTILES, np.percentile(values, PERCENTILES), strict=True):
+            stats[f"p{p}"] = float(v)
+        out[name] = stats
+    return out

@@ -1,0 +1,105 @@
+"""Sweep expansion (grid, Monte Carlo) and the aggregate statistics of member metrics."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from pydantic import ValidationError
+
+from engine.sweeps import aggregate, base_scenario, check_paths, expand, member_count, member_seed, scalar_metrics
+from schemas.overrides import OverrideError
+from schemas.sweeps import SweepCreate
+
+
+def test_grid_is_the_product_in_order():
+    """Two axes of 3 and 2 values give 6 members, the last axis varying fastest, values applied."""
+    req = SweepCreate(
+        preset="celestial-scan",
+        overrides={"duration_s": 3000.0},
+        grid=[
+            {"path": "control.scan.roll.deadzone_deg", "values": [0.2, 0.3, 0.4]},
+            {"path": "initial.spin_rate_rpm", "values": [0.1, 0.12]},
+        ],
+    )
+    members = list(expand(req))
+    assert member_count(req) == len(members) == 6
+    assert [m.params["control.scan.roll.deadzone_deg"] for m in members] == [0.2, 0.2, 0.3, 0.3, 0.4, 0.4]
+    assert [m.params["initial.spin_rate_rpm"] for m in members] == [0.1, 0.12] * 3
+    assert members[5].scenario.control.scan.roll.deadzone_deg == 0.4
+    assert members[5].scenario.control.scan.roll.rate_gain_s == 30.0  # siblings kept
+    assert members[5].scenario.duration_s == 3000.0
+
+
+def test_monte_carlo_members_depend_only_on_seed_and_index():
+    """Member 7's draws and noise seed are the same whether 10 or 50 members are expanded."""
+    disp = [
+        {"path": "spacecraft.inertia_kg_m2", "kind": "normal", "sigma": 0.02, "relative": True, "per_axis": True},
+        {"path": "initial.transverse_rates_deg_s", "kind": "uniform", "low": -0.01, "high": 0.01, "per_axis": True},
+    ]
+    small = list(
+        expand(SweepCreate(preset="celestial-scan", monte_carlo={"count": 10, "seed": 42, "dispersions": disp}))
+    )
+    big = list(expand(SweepCreate(preset="celestial-scan", monte_carlo={"count": 50, "seed": 42, "dispersions": disp})))
+    assert small[7].params == big[7].params
+    assert small[7].scenario == big[7].scenario
+    assert small[7].params["seed"] == member_seed(42, 7)
+    assert small[3].params != small[4].params
+    other = list(
+        expand(SweepCreate(preset="celestial-scan", monte_carlo={"count": 10, "seed": 43, "dispersions": disp}))
+    )
+    assert other[7].params != small[7].params
+
+
+def test_monte_carlo_statistics():
+    """A relative normal dispersion of 2 % on Izz over 2000 members: mean and sigma within 3 standard errors."""
+    req = SweepCreate(
+        preset="gg-free-spin",
+        monte_carlo={
+            "count": 2000,
+            "seed": 1,
+            "dispersions": [{"path": "initial.spin_rate_rpm", "kind": "normal", "sigma": 0.02, "relative": True}],
+        },
+    )
+    base = base_scenario(req)["initial"]["spin_rate_rpm"]
+    values = np.array([m.params["initial.spin_rate_rpm"] for m in expand(req)]) / base - 1.0
+    assert abs(values.mean()) < 3 * 0.02 / np.sqrt(2000)
+    assert abs(values.std(ddof=1) - 0.02) < 3 * 0.02 / np.sqrt(2 * 1999)
+
+
+def test_invalid_member_is_reported_not_raised():
+    """A draw that breaks the scenario (negative inertia) marks that member with the field's error."""
+    req = SweepCreate(
+        preset="gg-free-spin",
+        grid=[{"path": "spacecraft.inertia_kg_m2", "values": [[1.0, 1.0, 1.5], [1.0, 1.0, 3.0]]}],
+    )
+    good, bad = list(expand(req))
+    assert good.scenario is not None and good.error is None
+    assert bad.scenario is None and "spacecraft.inertia_kg_m2" in bad.error
+
+
+def test_requests_refused():
+    """Exactly one base and one kind of sweep; a bad path is refused before anything runs."""
+    with pytest.raises(ValidationError):
+        SweepCreate(preset="gg-free-spin", grid=[{"path": "duration_s", "values": [1.0]}], monte_carlo={
+            "count": 2, "dispersions": [{"path": "duration_s", "kind": "normal", "sigma": 1.0}]})  # fmt: skip
+    with pytest.raises(ValidationError):
+        SweepCreate(grid=[{"path": "duration_s", "values": [1.0]}])
+    with pytest.raises(ValidationError):
+        SweepCreate(preset="gg-free-spin", monte_carlo={"count": 2, "dispersions": [{"path": "x", "kind": "uniform"}]})
+    req = SweepCreate(preset="gg-free-spin", grid=[{"path": "orbit.nope", "values": [1.0]}])
+    with pytest.raises(OverrideError):
+        check_paths(req, base_scenario(req))
+
+
+def test_aggregate_matches_numpy():
+    """min/max/mean/percentiles of each flattened metric equal numpy's over the members that have it."""
+    rows = [scalar_metrics({"a": float(i), "pulses": {"x": i % 3}, "skip": None, "flag": True}) for i in range(101)]
+    rows.append({"b": 5.0})
+    agg = aggregate(rows)
+    a = np.arange(101, dtype=float)
+    assert agg["a"]["count"] == 101 and agg["a"]["min"] == 0.0 and agg["a"]["max"] == 100.0
+    assert agg["a"]["p50"] == pytest.approx(np.percentile(a, 50), abs=1e-12)
+    assert agg["a"]["p95"] == pytest.approx(np.percentile(a, 95), abs=1e-12)
+    assert agg["pulses.x"]["mean"] == pytest.approx(np.mean(np.arange(101) % 3), abs=1e-12)
+    assert agg["b"]["count"] == 1.0
+    assert "skip" not in agg and "flag" not in agg
