@@ -51,6 +51,8 @@ def _default_json(model: type[BaseModel] | None, name: str) -> Any:
     value = field.get_default(call_default_factory=True)
     if isinstance(value, BaseModel):
         return value.model_dump(mode="json")
+    if isinstance(value, tuple | list):
+        return [copy.deepcopy(v) for v in value]  # JSON form: lists, so an item can be set
     return copy.deepcopy(value) if value is not None else {}
 
 
@@ -68,7 +70,9 @@ def apply_overrides(data: Mapping[str, Any], overrides: Mapping[str, Any], model
         _check_path(model, parts, path)
         node: Any = out
         current: type[BaseModel] | None = model
-        for part in parts[:-1]:
+        for depth, part in enumerate(parts[:-1]):
+            if not isinstance(node, dict | list):
+                raise OverrideError(path, f"'{'.'.join(parts[:depth])}' is a value, not an object or a list")
             if isinstance(node, list):
                 idx = int(part)
                 if not 0 <= idx < len(node):
@@ -86,6 +90,8 @@ def apply_overrides(data: Mapping[str, Any], overrides: Mapping[str, Any], model
             current = _model_of(current.model_fields[part].annotation) if current is not None else None
             node = nxt
         last = parts[-1]
+        if not isinstance(node, dict | list):
+            raise OverrideError(path, f"'{'.'.join(parts[:-1])}' is a value, not an object or a list")
         if isinstance(node, list):
             idx = int(last)
             if not 0 <= idx < len(node):

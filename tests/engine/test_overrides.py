@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import pytest
+
 from engine.presets import resolve
+from schemas.overrides import OverrideError
 
 
 def test_override_inside_a_default_object_keeps_its_siblings():
@@ -13,3 +16,17 @@ def test_override_inside_a_default_object_keeps_its_siblings():
     assert s.control.scan.roll.hysteresis_pct == 95.0
     assert s.control.scan.roll.error_limit_deg == 1.0
     assert s.control.scan.pitch.deadzone_deg == 0.4
+
+
+def test_override_an_item_of_a_defaulted_vector():
+    """initial.transverse_rates_deg_s.1 on a preset that leaves the vector to its default sets that item."""
+    s = resolve("celestial-scan", {"initial.transverse_rates_deg_s.1": 0.5})
+    assert s.initial.transverse_rates_deg_s == (0.0, 0.5)
+
+
+@pytest.mark.parametrize("path", ["orbit.altitude_m.0", "duration_s.x"])
+def test_path_through_a_number_is_refused(path):
+    """A path that continues past a number is an OverrideError naming it, not a TypeError."""
+    with pytest.raises(OverrideError) as info:
+        resolve("celestial-scan", {path: 1})
+    assert info.value.path == path

@@ -1,0 +1,1 @@
+"""Alembic migrations of the service database (``spinaxis db upgrade``; see service.db.upgrade)."""

@@ -1,0 +1,127 @@
+"""The FastAPI application factory: ``create_app(settings)``."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from fastapi import APIRouter, FastAPI
+from fastapi.responses import Response
+from fastapi.routing import APIRoute
+
+from schemas.api import Problem, RunCreate
+from service import health
+from service.db import Database
+from service.deps import AppState
+from service.problems import PROBLEM_TYPES, ProblemError, install_problem_handlers
+from service.queue import JobQueue, NullQueue
+from service.runs import endpoints as runs_endpoints
+from service.scenarios import endpoints as scenario_endpoints
+from service.settings import Settings
+from service.version import service_version
+
+API_DESCRIPTION = """\
+Simulation service for the periodic attitude control of a slowly spinning spacecraft.
+
+Submit a run (`POST /v1/runs`, 202 + `Location`), poll it (`GET /v1/runs/{id}`) and fetch its
+telemetry, metrics and events. Every error is an RFC 9457 `application/problem+json` document with
+a stable `type` (see `GET /problems`).
+"""
+
+
+def _unique_id(route: APIRoute) -> str:
+    """``tag-name`` operation ids, so generated clients get clean method names."""
+    tag = str(route.tags[0]) if route.tags else "default"
+    return f"{tag}-{route.name}"
+
+
+def _problems_for_validation_errors(schema: dict[str, Any]) -> None:
+    """FastAPI documents its own 422 body; ours is a problem (validation-error) instead."""
+    problem = {
+        "description": "`/problems/validation-error`: Request validation failed (see `errors`)",
+        "content": {"application/problem+json": {"schema": {"$ref": "#/components/schemas/Problem"}}},
+    }
+    for path in schema.get("paths", {}).values():
+        for operation in path.values():
+            responses = operation.get("responses", {})
+            body = responses.get("422", {}).get("content", {}).get("application/json", {})
+            if body.get("schema", {}).get("$ref", "").endswith("/HTTPValidationError"):
+                responses["422"] = problem
+    components = schema.get("components", {}).get("schemas", {})
+    for name in ("HTTPValidationError", "ValidationError"):
+        components.pop(name, None)
+
+
+problems_router = APIRouter(tags=["problems"])
+
+
+@problems_router.get("/problems", summary="Problem types")
+def list_problem_types() -> dict[str, Any]:
+    """Every problem ``type`` the service answers with (or stores as a run's ``error``)."""
+    return {
+        "problems": [
+            {"type": t.uri, "title": t.title, "status": t.status, "description": t.description}
+            for t in PROBLEM_TYPES.values()
+        ]
+    }
+
+
+@problems_router.get("/problems/{slug}", summary="Describe a problem type")
+def get_problem_type(slug: str) -> dict[str, Any]:
+    kind = PROBLEM_TYPES.get(slug)
+    if kind is None:
+        raise ProblemError("not-found", f"no problem type {slug!r}")
+    return {"type": kind.uri, "title": kind.title, "status": kind.status, "description": kind.description}
+
+
+def create_app(
+    settings: Settings,
+    *,
+    queue: JobQueue | None = None,
+    db: Database | None = None,
+    require_workers: bool = True,
+) -> FastAPI:
+    """The API over ``settings.database_url`` (already migrated); ``queue`` wakes the workers."""
+    app = FastAPI(
+        title="spinaxis",
+        version=service_version(),
+        description=API_DESCRIPTION,
+        openapi_url="/v1/openapi.json",
+        docs_url="/v1/docs",
+        redoc_url=None,
+        generate_unique_id_function=_unique_id,
+    )
+    database = db or Database(settings.database_url, busy_timeout_ms=settings.sqlite_busy_timeout_ms)
+    app.state.spinaxis = AppState(
+        settings=settings, db=database, queue=queue or NullQueue(), require_workers=require_workers
+    )
+    install_problem_handlers(app)
+    app.include_router(runs_endpoints.router)
+    app.include_router(scenario_endpoints.router)
+    app.include_router(health.router)
+    app.include_router(problems_router)
+
+    def openapi() -> dict[str, Any]:
+        if app.openapi_schema is None:
+            from fastapi.openapi.utils import get_openapi
+
+            schema = get_openapi(title=app.title, version=app.version, description=app.description, routes=app.routes)
+            components = schema.setdefault("components", {}).setdefault("schemas", {})
+            for model in (RunCreate, Problem):
+                extra = model.model_json_schema(ref_template="#/components/schemas/{model}")
+                for name, sub in extra.pop("$defs", {}).items():
+                    components.setdefault(name, sub)
+                components.setdefault(model.__name__, extra)
+            _problems_for_validation_errors(schema)
+            app.openapi_schema = schema
+        return app.openapi_schema
+
+    app.openapi = openapi  # type: ignore[method-assign]
+
+    @app.get("/", include_in_schema=False)
+    def root() -> Response:
+        return Response('{"service": "spinaxis", "api": "/v1", "docs": "/v1/docs"}', media_type="application/json")
+
+    from service.dashboard import mount_dashboard
+
+    mount_dashboard(app)
+    return app

@@ -1,0 +1,67 @@
+"""Per-application state and the FastAPI dependencies that hand it to endpoints."""
+
+from __future__ import annotations
+
+import threading
+from dataclasses import dataclass, field
+from typing import Annotated
+
+import sqlalchemy as sa
+from fastapi import Depends, Request
+
+from service.db import Database
+from service.idempotency import IdempotencyStore
+from service.models import service_meta
+from service.pagination import PageTokens
+from service.queue import JobQueue
+from service.runs.fastread import RunReader
+from service.settings import Settings
+
+
+@dataclass
+class AppState:
+    settings: Settings
+    db: Database
+    queue: JobQueue
+    require_workers: bool = True
+    _tokens: PageTokens | None = field(default=None, repr=False)
+    _reader: RunReader | None = field(default=None, repr=False)
+    _lock: threading.Lock = field(default_factory=threading.Lock, repr=False)
+
+    @property
+    def idempotency(self) -> IdempotencyStore:
+        return IdempotencyStore(
+            self.db, ttl_s=self.settings.idempotency_ttl_s, in_flight_s=self.settings.idempotency_in_flight_s
+        )
+
+    @property
+    def run_reader(self) -> RunReader:
+        if self._reader is None:
+            self._reader = RunReader(self.db.engine)
+        return self._reader
+
+    @property
+    def tokens(self) -> PageTokens:
+        """Page tokens keyed by SPINAXIS_PAGE_TOKEN_SECRET, else by the database's own key."""
+        with self._lock:
+            if self._tokens is None:
+                secret = self.settings.page_token_secret
+                if secret is not None:
+                    key = secret.get_secret_value().encode()
+                else:
+                    with self.db.read() as conn:
+                        value = conn.execute(
+                            sa.select(service_meta.c.value).where(service_meta.c.key == "page_token_key")
+                        ).scalar_one()
+                    key = bytes.fromhex(value)
+                self._tokens = PageTokens(key)
+            return self._tokens
+
+
+async def get_state(request: Request) -> AppState:
+    """The application's state (async: FastAPI would run a plain function in its threadpool)."""
+    state: AppState = request.app.state.spinaxis
+    return state
+
+
+StateDep = Annotated[AppState, Depends(get_state)]

@@ -1,0 +1,61 @@
+"""/healthz (the process answers) and /readyz (database reachable and migrated, workers alive)."""
+
+from __future__ import annotations
+
+import json
+import logging
+
+from fastapi import APIRouter
+from fastapi.responses import Response
+
+from schemas.api import Health
+from service.db import current_revision, head_revision
+from service.deps import StateDep
+from service.problems import PROBLEM_MEDIA_TYPE, problem_openapi
+from service.workers import live_workers
+
+log = logging.getLogger(__name__)
+router = APIRouter(tags=["health"])
+
+
+@router.get("/healthz", response_model=Health, summary="Liveness")
+def healthz() -> Response:
+    return Response('{"status": "ok", "checks": {}}', media_type="application/json")
+
+
+@router.get("/readyz", response_model=Health, summary="Readiness", responses=problem_openapi(503))
+def readyz(state: StateDep) -> Response:
+    """200 when the database answers at the current schema and (if required) a worker is alive."""
+    checks: dict[str, object] = {}
+    ok = True
+    try:
+        state.db.ping()
+        with state.db.read() as conn:
+            current = current_revision(conn)
+        head = head_revision()
+        checks["database"] = {"ok": True, "revision": current, "head": head}
+        if current != head:
+            ok = False
+            checks["database"] = {"ok": False, "revision": current, "head": head, "error": "migrations not applied"}
+        alive = live_workers(state.db, state.settings.worker_alive_s)
+        checks["workers"] = {
+            "ok": bool(alive) or not state.require_workers,
+            "alive": len(alive),
+            "busy": sum(1 for w in alive if w["state"] == "busy"),
+        }
+        ok = ok and bool(checks["workers"]["ok"])  # type: ignore[index]
+    except Exception as exc:  # the point of the check: any failure means not ready
+        log.warning("readiness check failed: %s", exc)
+        checks["database"] = {"ok": False, "error": f"{type(exc).__name__}: {exc}"[:500]}
+        ok = False
+    if ok:
+        return Response(json.dumps({"status": "ok", "checks": checks}, default=str), media_type="application/json")
+    body = {
+        "type": "/problems/not-ready",
+        "title": "Service not ready",
+        "status": 503,
+        "detail": "; ".join(f"{k} not ready" for k, v in checks.items() if isinstance(v, dict) and not v.get("ok")),
+        "checks": checks,
+    }
+    return Response(json.dumps(body, default=str), status_code=503, media_type=PROBLEM_MEDIA_TYPE,
+                    headers={"Retry-After": "5"})  # fmt: skip

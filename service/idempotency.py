@@ -1,0 +1,132 @@
+"""``Idempotency-Key`` for POST requests (draft-ietf-httpapi-idempotency-key-header, Stripe semantics).
+
+The first request with a key owns it (``in_flight``) until its response is stored (``done``); the
+response is stored in the same transaction as the resource it created. Then:
+
+- same key, same body: the stored response is replayed (``Idempotent-Replayed: true``);
+- same key, different body: 422 ``/problems/idempotency-key-mismatch``;
+- same key while the first request is still in flight: 409 ``/problems/idempotency-conflict``.
+
+Requests refused before execution (malformed or invalid bodies) do not consume the key. Keys are
+scoped by method and path and pruned after ``idempotency_ttl_s``; an in-flight key older than
+``idempotency_in_flight_s`` is taken over (its request died).
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import hashlib
+import json
+import re
+from dataclasses import dataclass
+from typing import Any
+
+import sqlalchemy as sa
+from sqlalchemy.engine import Connection
+
+from service.db import Database, utcnow
+from service.models import idempotency_keys
+from service.problems import ProblemError
+
+HEADER = "Idempotency-Key"
+_KEY_RE = re.compile(r"^[\x21-\x7e](?:[\x20-\x7e]{0,253}[\x21-\x7e])?$")
+_c = idempotency_keys.c
+
+
+def check_key(key: str) -> str:
+    """The key, or ProblemError(invalid-idempotency-key)."""
+    if not _KEY_RE.match(key):
+        raise ProblemError(
+            "invalid-idempotency-key",
+            "the Idempotency-Key must be 1-255 printable ASCII characters without surrounding spaces "
+            "(a UUID is recommended)",
+        )
+    return key
+
+
+def request_hash(body: Any) -> str:
+    """Digest of the parsed body: the same JSON document in other formatting hashes the same."""
+    canonical = json.dumps(body, sort_keys=True, separators=(",", ":"), ensure_ascii=False, allow_nan=False)
+    return hashlib.sha256(canonical.encode()).hexdigest()
+
+
+@dataclass(frozen=True)
+class StoredResponse:
+    status_code: int
+    body: str
+    headers: dict[str, str]
+
+
+@dataclass(frozen=True)
+class KeyScope:
+    key: str
+    method: str
+    path: str
+
+    def where(self) -> sa.ColumnElement[bool]:
+        return sa.and_(_c.key == self.key, _c.method == self.method, _c.path == self.path)
+
+
+class IdempotencyStore:
+    def __init__(self, db: Database, *, ttl_s: float, in_flight_s: float) -> None:
+        self.db = db
+        self.ttl_s = ttl_s
+        self.in_flight_s = in_flight_s
+
+    def begin(self, scope: KeyScope, digest: str) -> StoredResponse | None:
+        """Own the key (None) or get the response to replay; raise the 409/422 problems."""
+        now = utcnow()
+        with self.db.write() as conn:
+            conn.execute(idempotency_keys.delete().where(_c.created_at < now - dt.timedelta(seconds=self.ttl_s)))
+            row = conn.execute(sa.select(idempotency_keys).where(scope.where())).mappings().first()
+            if row is None:
+                conn.execute(
+                    idempotency_keys.insert().values(
+                        key=scope.key,
+                        method=scope.method,
+                        path=scope.path,
+                        request_hash=digest,
+                        state="in_flight",
+                        created_at=now,
+                    )
+                )
+                return None
+            if row["request_hash"] != digest:
+                raise ProblemError(
+                    "idempotency-key-mismatch",
+                    "this Idempotency-Key was used with a different request body; use a new key",
+                )
+            if row["state"] == "in_flight":
+                if row["created_at"] < now - dt.timedelta(seconds=self.in_flight_s):
+                    conn.execute(idempotency_keys.update().where(scope.where()).values(created_at=now))
+                    return None
+                raise ProblemError(
+                    "idempotency-conflict",
+                    "a request with this Idempotency-Key is still in progress; retry shortly",
+                    headers={"Retry-After": "1"},
+                )
+            return StoredResponse(
+                status_code=int(row["status_code"]),
+                body=str(row["response_body"]),
+                headers=dict(row["response_headers"] or {}),
+            )
+
+    @staticmethod
+    def complete(conn: Connection, scope: KeyScope, response: StoredResponse) -> None:
+        """Store the response (inside the transaction that created the resource)."""
+        conn.execute(
+            idempotency_keys.update()
+            .where(scope.where())
+            .values(
+                state="done",
+                status_code=response.status_code,
+                response_body=response.body,
+                response_headers=response.headers,
+                completed_at=utcnow(),
+            )
+        )
+
+    def abandon(self, scope: KeyScope) -> None:
+        """Free the key after the request failed before storing a response."""
+        with self.db.write() as conn:
+            conn.execute(idempotency_keys.delete().where(scope.where(), _c.state == "in_flight"))

@@ -1,0 +1,1 @@
+"""Runs: the state machine, the API endpoints and the queries behind them."""

@@ -1,0 +1,143 @@
+"""Run operations behind the endpoints: create (idempotent), read, list, cancel, delete."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from typing import Any
+
+from sqlalchemy.engine import RowMapping
+
+from schemas.api import PAGE_SIZE_DEFAULT, PAGE_SIZE_MAX, RunCreate
+from service.db import utcnow
+from service.deps import AppState
+from service.idempotency import KeyScope, StoredResponse, check_key, request_hash
+from service.ids import is_run_id, new_run_id
+from service.problems import ProblemError
+from service.queue import Job
+from service.runs import repository
+from service.runs.views import run_document
+from service.scenarios.resolve import check_limits, resolve_run
+from service.version import service_version
+
+
+def not_found(run_id: str) -> ProblemError:
+    return ProblemError("not-found", f"no run with id {run_id!r}")
+
+
+def load_run(state: AppState, run_id: str, *, with_scenario: bool = True) -> RowMapping:
+    """The run row, or 404 (also for strings that cannot be run ids)."""
+    if not is_run_id(run_id):
+        raise not_found(run_id)
+    with state.db.read() as conn:
+        row = repository.get_run(conn, run_id, with_scenario=with_scenario)
+    if row is None:
+        raise not_found(run_id)
+    return row
+
+
+@dataclass(frozen=True)
+class Created:
+    status_code: int
+    body: str
+    headers: dict[str, str]
+    replayed: bool
+
+
+def create_run(state: AppState, body: Any, request: RunCreate, idempotency_key: str | None) -> Created:
+    """Validate, store the run (and the idempotent response) in one transaction, then enqueue it."""
+    resolved = resolve_run(request)
+    check_limits(resolved, state.settings)
+    scope = None
+    if idempotency_key is not None:
+        scope = KeyScope(check_key(idempotency_key), "POST", "/v1/runs")
+        stored = state.idempotency.begin(scope, request_hash(body))
+        if stored is not None:
+            return Created(stored.status_code, stored.body, stored.headers, replayed=True)
+    run_id = new_run_id()
+    try:
+        with state.db.write() as conn:
+            repository.insert_run(
+                conn,
+                run_id=run_id,
+                scenario=resolved.scenario_json,
+                preset=resolved.preset,
+                overrides=resolved.overrides,
+                version=service_version(),
+                now=utcnow(),
+            )
+            row = repository.get_run(conn, run_id, with_scenario=False)
+            assert row is not None
+            doc = json.dumps(run_document(row, with_scenario=False), allow_nan=False)
+            headers = {"Location": f"/v1/runs/{run_id}"}
+            if scope is not None:
+                state.idempotency.complete(conn, scope, StoredResponse(202, doc, headers))
+    except BaseException:
+        if scope is not None:
+            state.idempotency.abandon(scope)
+        raise
+    state.queue.enqueue(Job(run_id, 1))
+    return Created(202, doc, headers, replayed=False)
+
+
+def page_size(requested: int, default: int = PAGE_SIZE_DEFAULT, maximum: int = PAGE_SIZE_MAX) -> int:
+    """AIP-158: 0 means the default; larger than the maximum is coerced down."""
+    return default if requested == 0 else min(requested, maximum)
+
+
+def list_runs(state: AppState, states: list[str], size: int, token: str | None) -> dict[str, Any]:
+    query = {"state": sorted(states)}
+    before = None
+    if token:
+        position = state.tokens.decode(token, "runs", query)
+        before = position.get("seq")
+        if not isinstance(before, int):
+            raise ProblemError("invalid-page-token", "the page_token is not one this service issued")
+    limit = page_size(size)
+    with state.db.read() as conn:
+        rows = repository.list_runs(conn, states=states or None, before_seq=before, limit=limit + 1)
+    more = len(rows) > limit
+    rows = rows[:limit]
+    next_token = state.tokens.encode("runs", query, {"seq": int(rows[-1]["seq"])}) if more and rows else ""
+    return {"runs": [run_document(r, with_scenario=False) for r in rows], "next_page_token": next_token}
+
+
+def cancel_run(state: AppState, run_id: str) -> tuple[int, dict[str, Any]]:
+    """200 with the cancelled run, 202 while a running run is being cancelled."""
+    if not is_run_id(run_id):
+        raise not_found(run_id)
+    with state.db.write() as conn:
+        outcome = repository.request_cancel(conn, run_id, utcnow())
+        row = repository.get_run(conn, run_id, with_scenario=False)
+    if outcome is None or row is None:
+        raise not_found(run_id)
+    if outcome in ("succeeded", "failed"):
+        raise ProblemError("run-finished", f"run {run_id} already {outcome}", state=outcome)
+    status = 202 if outcome == "running" else 200
+    return status, run_document(row, with_scenario=False)
+
+
+def delete_run(state: AppState, run_id: str) -> None:
+    if not is_run_id(run_id):
+        raise not_found(run_id)
+    with state.db.write() as conn:
+        outcome = repository.delete_run(conn, run_id)
+    if outcome is None:
+        raise not_found(run_id)
+    if outcome == "running":
+        raise ProblemError("run-active", f"run {run_id} is running; cancel it, then delete it")
+
+
+def results_row(state: AppState, run_id: str) -> RowMapping:
+    """A run that has stored results, or the 404/409 problem explaining why not."""
+    row = load_run(state, run_id, with_scenario=False)
+    if row["state"] in ("queued", "running"):
+        raise ProblemError(
+            "run-not-finished",
+            f"run {run_id} is {row['state']} ({float(row['progress']):.0%}); results exist once it finishes",
+            state=row["state"],
+            headers={"Retry-After": "1"},
+        )
+    if not row["results_stored"]:
+        raise ProblemError("results-unavailable", f"run {run_id} {row['state']} without results", state=row["state"])
+    return row

@@ -1,0 +1,1 @@
+"""Scenarios and presets: resolving run requests, validation without running."""

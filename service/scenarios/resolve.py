@@ -1,0 +1,147 @@
+"""Turn a run request (preset + overrides, or a full scenario) into one validated Scenario.
+
+Errors carry the JSON path of the request field to fix: an override that caused an error is
+reported at ``["body", "overrides", "<dotted.path>"]``, a field of an inline scenario at
+``["body", "scenario", ...]``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from pydantic import ValidationError
+
+from engine.presets import get_preset, preset_names
+from schemas.api import RunCreate
+from schemas.overrides import OverrideError, apply_overrides
+from schemas.scenario import Scenario
+from service.problems import ProblemError, validation_problem
+from service.settings import Settings
+from service.validation import Loc, issues_from_pydantic
+
+_NS = 1_000_000_000
+
+
+@dataclass(frozen=True)
+class ResolvedRun:
+    """A validated scenario and where it came from."""
+
+    scenario: Scenario
+    scenario_json: dict[str, Any]
+    preset: str | None
+    overrides: dict[str, Any] | None
+
+
+def _override_loc(path: str) -> Loc:
+    return tuple(int(p) if p.isdigit() else p for p in path.split("."))
+
+
+def _overlaps(a: Loc, b: Loc) -> bool:
+    n = min(len(a), len(b))
+    return a[:n] == b[:n]
+
+
+def preset_scenario(name: str) -> dict[str, Any]:
+    """The preset's scenario dict; a validation problem at ``body.preset`` if unknown."""
+    try:
+        return get_preset(name)
+    except KeyError:
+        raise validation_problem(
+            [
+                {
+                    "loc": ["body", "preset"],
+                    "msg": f"unknown preset '{name}' (known: {', '.join(preset_names())})",
+                    "type": "unknown_preset",
+                }
+            ]
+        ) from None
+
+
+def resolve_run(request: RunCreate) -> ResolvedRun:
+    """Apply overrides to the preset or scenario and validate the result."""
+    if request.scenario is not None:
+        base = request.scenario.model_dump(mode="json")
+        source: Loc = ("body", "scenario")
+    else:
+        assert request.preset is not None
+        base = preset_scenario(request.preset)
+        source = ("body", "preset")
+    overrides = dict(request.overrides)
+    data = _apply(base, overrides)
+    override_locs = {path: _override_loc(path) for path in overrides}
+    try:
+        scenario = Scenario.model_validate(data)
+    except ValidationError as exc:
+        issues = issues_from_pydantic(exc, Scenario, prefer=list(override_locs.values()))
+        raise validation_problem([_relocate(i, override_locs, source) for i in issues]) from None
+    return ResolvedRun(
+        scenario=scenario,
+        scenario_json=scenario.model_dump(mode="json"),
+        preset=request.preset,
+        overrides=overrides or None,
+    )
+
+
+def _apply(base: dict[str, Any], overrides: dict[str, Any]) -> dict[str, Any]:
+    """Apply the overrides in order, one path at a time, so a failure names its path.
+
+    Besides OverrideError, apply_overrides can raise TypeError/ValueError/... for paths that index
+    into a scalar or a defaulted tuple (``orbit.altitude_m.0``); those are the client's to fix too.
+    """
+    data = base
+    for path, value in overrides.items():
+        try:
+            data = apply_overrides(data, {path: value}, Scenario)
+        except OverrideError as exc:
+            raise validation_problem(
+                [{"loc": ["body", "overrides", path], "msg": str(exc), "type": "override_invalid"}]
+            ) from None
+        except (TypeError, ValueError, KeyError, IndexError, AttributeError) as exc:
+            msg = f"{path}: cannot be applied to this scenario ({type(exc).__name__}: {exc})"
+            raise validation_problem(
+                [{"loc": ["body", "overrides", path], "msg": msg, "type": "override_invalid"}]
+            ) from None
+    return data
+
+
+def _relocate(issue: dict[str, Any], override_locs: dict[str, Loc], source: Loc) -> dict[str, Any]:
+    """Move an issue found in the resolved scenario to the request field responsible for it."""
+    loc: Loc = tuple(issue["loc"])
+    dotted = ".".join(str(p) for p in loc)
+    for path, oloc in override_locs.items():
+        if _overlaps(loc, oloc):
+            msg = issue["msg"] if loc == oloc else f"{dotted}: {issue['msg']}"
+            return {**issue, "loc": ["body", "overrides", path], "msg": msg}
+    if source == ("body", "scenario"):
+        return {**issue, "loc": [*source, *loc]}
+    return {**issue, "loc": list(source), "msg": f"{dotted or 'scenario'}: {issue['msg']}"}
+
+
+def telemetry_samples(scenario: Scenario) -> int:
+    """Time points the run records: one every sample interval from t = 0 to the end, inclusive."""
+    duration_ns = round(scenario.duration_s * _NS)
+    interval_ns = round(scenario.telemetry.sample_interval_s * _NS)
+    return duration_ns // interval_ns + 1
+
+
+def check_limits(resolved: ResolvedRun, settings: Settings) -> None:
+    """Refuse runs longer, or with more telemetry, than this service allows."""
+    scenario = resolved.scenario
+    where = (
+        ["body", "overrides", "duration_s"]
+        if resolved.overrides and "duration_s" in resolved.overrides
+        else ["body", "scenario", "duration_s"]
+        if resolved.preset is None
+        else ["body", "preset"]
+    )
+    if scenario.duration_s > settings.max_duration_s:
+        msg = f"duration_s {scenario.duration_s:g} s exceeds this service's limit of {settings.max_duration_s:g} s"
+        raise ProblemError("limit-exceeded", msg, errors=[{"loc": where, "msg": msg, "type": "limit_exceeded"}])
+    samples = telemetry_samples(scenario)
+    if samples > settings.max_telemetry_samples:
+        msg = (
+            f"the run would record {samples} telemetry samples; the limit is {settings.max_telemetry_samples} "
+            "(raise telemetry.sample_interval_s or shorten duration_s)"
+        )
+        raise ProblemError("limit-exceeded", msg, errors=[{"loc": where, "msg": msg, "type": "limit_exceeded"}])

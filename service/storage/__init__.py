@@ -1,0 +1,1 @@
+"""Result storage: telemetry chunks, metrics, events."""

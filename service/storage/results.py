@@ -1,0 +1,97 @@
+"""Metrics and events of a run, and the one write that stores all of a run's results."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+import sqlalchemy as sa
+from sqlalchemy.engine import Connection
+
+from service.models import run_events, run_metrics
+from service.storage.telemetry import delete_telemetry, write_telemetry
+
+
+def json_safe(value: Any) -> Any:
+    """A copy of ``value`` that JSON can encode strictly: numpy scalars unwrapped, NaN/inf -> None."""
+    if isinstance(value, Mapping):
+        return {str(k): json_safe(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [json_safe(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return [json_safe(v) for v in value.tolist()]
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def delete_results(conn: Connection, run_id: str) -> None:
+    """Remove every stored result of the run (telemetry, metrics, events)."""
+    delete_telemetry(conn, run_id)
+    conn.execute(run_metrics.delete().where(run_metrics.c.run_id == run_id))
+    conn.execute(run_events.delete().where(run_events.c.run_id == run_id))
+
+
+def write_results(
+    conn: Connection,
+    run_id: str,
+    attempt: int,
+    *,
+    telemetry: Mapping[str, np.ndarray],
+    events: Sequence[Mapping[str, Any]],
+    metrics: Mapping[str, Any],
+    chunk_samples: int,
+) -> int:
+    """Replace the run's results inside the caller's transaction; returns the telemetry sample count."""
+    delete_results(conn, run_id)
+    samples = write_telemetry(conn, run_id, telemetry, chunk_samples) if "t" in telemetry else 0
+    conn.execute(run_metrics.insert(), {"run_id": run_id, "attempt": attempt, "metrics": json_safe(metrics)})
+    ordered = sorted(enumerate(events), key=lambda item: (float(item[1].get("t_s", 0.0)), item[0]))
+    rows = []
+    for seq, (_, event) in enumerate(ordered):
+        data = json_safe(event)
+        t_s = data.get("t_s")
+        rows.append(
+            {
+                "run_id": run_id,
+                "seq": seq,
+                "t_s": float(t_s) if isinstance(t_s, int | float) else 0.0,
+                "type": str(data.get("type", "event"))[:64],
+                "data": data,
+            }
+        )
+    for start in range(0, len(rows), 1000):
+        conn.execute(run_events.insert(), rows[start : start + 1000])
+    return samples
+
+
+def read_metrics(conn: Connection, run_id: str) -> dict[str, Any] | None:
+    row = conn.execute(sa.select(run_metrics.c.metrics).where(run_metrics.c.run_id == run_id)).first()
+    return None if row is None else dict(row.metrics)
+
+
+def read_events(
+    conn: Connection,
+    run_id: str,
+    *,
+    after_seq: int,
+    limit: int,
+    types: Sequence[str] | None = None,
+    start_s: float | None = None,
+    end_s: float | None = None,
+) -> list[tuple[int, dict[str, Any]]]:
+    """Up to ``limit`` events after ``after_seq`` in time order, as ``(seq, event)``."""
+    c = run_events.c
+    query = sa.select(c.seq, c.data).where(c.run_id == run_id, c.seq > after_seq)
+    if types:
+        query = query.where(c.type.in_(list(types)))
+    if start_s is not None:
+        query = query.where(c.t_s >= start_s)
+    if end_s is not None:
+        query = query.where(c.t_s <= end_s)
+    rows = conn.execute(query.order_by(c.seq).limit(limit)).all()
+    return [(r.seq, dict(r.data)) for r in rows]

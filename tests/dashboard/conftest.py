@@ -1,0 +1,250 @@
+"""Fixtures of the dashboard tests: a live server (uvicorn on a free 127.0.0.1 port, a migrated SQLite
+file, one real worker process) with the dashboard mounted, real runs, and headless Chromium.
+
+Browser tests skip with the reason when Debian's chromium or Playwright's Python package is missing;
+Playwright's own browser downloads are never used (``executable_path`` is the system chromium).
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import os
+import socket
+import threading
+import time
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import httpx
+import pytest
+
+from service.db import upgrade
+from service.settings import Settings
+
+ROOT = Path(__file__).resolve().parents[2]
+ARTIFACTS = ROOT / "test-artifacts" / "dashboard"
+CHROMIUM = os.environ.get("SPINAXIS_CHROMIUM", "/usr/bin/chromium")
+CHROMIUM_ARGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+]
+
+SCAN = {"preset": "celestial-scan"}  # the paper's Figs. 5-8: 200 min, four control intervals
+FREE = {"preset": "gg-free-spin", "overrides": {"duration_s": 600}}
+ACQUISITION = {"preset": "sun-acquisition"}  # Fig. 4
+MISSION = {"preset": "mission"}  # acquisition, hand-over to the scan, then the 30 deg offset scan
+# Seconds of work for the one worker, with sparse telemetry: long enough to watch it run.
+LIVE = {"preset": "celestial-scan", "overrides": {"duration_s": 2.0e6, "telemetry.sample_interval_s": 100.0}}
+CANCEL = {"preset": "celestial-scan", "overrides": {"duration_s": 5.0e6, "telemetry.sample_interval_s": 100.0}}
+
+
+def wait_for(predicate: Callable[[], Any], timeout_s: float = 60.0, interval_s: float = 0.05) -> Any:
+    deadline = time.monotonic() + timeout_s
+    while True:
+        value = predicate()
+        if value:
+            return value
+        if time.monotonic() > deadline:
+            raise AssertionError(f"timed out after {timeout_s} s")
+        time.sleep(interval_s)
+
+
+@dataclass
+class LiveServer:
+    """The real app (create_app + mount_dashboard) served by uvicorn in a thread, with a worker pool."""
+
+    base_url: str
+    settings: Settings
+    stop: Callable[[], None]
+    client: httpx.Client = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.client = httpx.Client(base_url=self.base_url, timeout=30.0)
+
+    def submit(self, body: dict[str, Any]) -> str:
+        response = self.client.post("/v1/runs", json=body)
+        assert response.status_code == 202, response.text
+        return str(response.json()["id"])
+
+    def run(self, run_id: str) -> dict[str, Any]:
+        doc: dict[str, Any] = self.client.get(f"/v1/runs/{run_id}").json()
+        return doc
+
+    def wait_finished(self, run_id: str, timeout_s: float = 120.0) -> dict[str, Any]:
+        doc: dict[str, Any] = wait_for(
+            lambda: (d := self.run(run_id))["state"] not in ("queued", "running") and d, timeout_s, 0.1
+        )
+        return doc
+
+
+def start_live_server(directory: Path, workers: int = 1) -> LiveServer:
+    """Migrate a database in ``directory``, start the workers and serve the app on a free port."""
+    import uvicorn
+
+    from service.app import create_app
+    from service.dashboard import mount_dashboard
+    from service.pool import WorkerPool
+
+    url = f"sqlite:///{directory / 'spinaxis.db'}"
+    upgrade(url)
+    settings = Settings(
+        database_url=url,
+        workers=workers,
+        lease_s=5.0,
+        heartbeat_s=0.1,
+        worker_poll_s=0.2,
+        reconcile_s=0.2,
+        shutdown_grace_s=10.0,
+        max_duration_s=5e6,
+    )
+    pool = WorkerPool(settings)
+    app = create_app(settings, queue=pool.queue)
+    mount_dashboard(app)
+    sock = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+    sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+    sock.bind(("127.0.0.1", 0))
+    sock.listen(128)
+    port = sock.getsockname()[1]
+    server = uvicorn.Server(uvicorn.Config(app, log_level="warning", access_log=False, lifespan="off"))
+    thread = threading.Thread(target=server.run, kwargs={"sockets": [sock]}, name="dashboard-uvicorn", daemon=True)
+    pool.start()
+    thread.start()
+    wait_for(lambda: server.started, 30.0)
+
+    def stop() -> None:
+        server.should_exit = True
+        thread.join(timeout=15.0)
+        pool.stop()
+        sock.close()
+
+    live = LiveServer(base_url=f"http://127.0.0.1:{port}", settings=settings, stop=stop)
+    if not pool.wait_ready(timeout_s=240.0):  # the first worker compiles the engine (or loads its cache)
+        stop()
+        raise RuntimeError("the worker did not become ready")
+    return live
+
+
+@pytest.fixture(scope="session")
+def live_server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[LiveServer]:
+    live = start_live_server(tmp_path_factory.mktemp("dashboard"))
+    try:
+        yield live
+    finally:
+        live.client.close()
+        live.stop()
+
+
+@dataclass(frozen=True)
+class Runs:
+    scan: str
+    free: str
+    acquisition: str
+    mission: str
+
+
+@pytest.fixture(scope="session")
+def runs(live_server: LiveServer) -> Runs:
+    """Finished real runs: the paper's celestial scan (Figs. 5-8), a free spin, a sun acquisition (Fig. 4)
+    and the mission (all three modes)."""
+    ids = Runs(
+        scan=live_server.submit(SCAN),
+        free=live_server.submit(FREE),
+        acquisition=live_server.submit(ACQUISITION),
+        mission=live_server.submit(MISSION),
+    )
+    for run_id in (ids.scan, ids.free, ids.acquisition, ids.mission):
+        doc = live_server.wait_finished(run_id)
+        assert doc["state"] == "succeeded", doc
+    return ids
+
+
+# --- the browser ---------------------------------------------------------------------------------
+
+
+def browser_missing() -> str | None:
+    """Why the browser tests cannot run here, or None."""
+    if not Path(CHROMIUM).exists():
+        return f"no chromium at {CHROMIUM} (apt-get install -y chromium, or set SPINAXIS_CHROMIUM)"
+    if importlib.util.find_spec("playwright") is None:
+        return "the playwright Python package is not installed (pip install playwright; no playwright install needed)"
+    return None
+
+
+@dataclass
+class PageLog:
+    """What a page said: console errors, uncaught exceptions, failed requests, every URL it asked for."""
+
+    errors: list[str] = field(default_factory=list)
+    requests: list[str] = field(default_factory=list)
+
+    def clear(self) -> None:
+        self.errors.clear()
+        self.requests.clear()
+
+
+@pytest.fixture(scope="session")
+def browser_context(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Any]:
+    reason = browser_missing()
+    if reason:
+        pytest.skip(reason)
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as p:
+        try:
+            context = p.chromium.launch_persistent_context(
+                str(tmp_path_factory.mktemp("chromium-profile")),
+                executable_path=CHROMIUM,
+                args=CHROMIUM_ARGS,
+                headless=True,
+                viewport={"width": 1280, "height": 900},
+                device_scale_factor=1,
+            )
+        except Exception as exc:  # a chromium that cannot start here is an environment problem, not ours
+            pytest.skip(f"chromium at {CHROMIUM} did not start: {exc}")
+        try:
+            yield context
+        finally:
+            context.close()
+
+
+def open_page(context: Any) -> tuple[Any, PageLog]:
+    """A new tab that records its console errors, uncaught exceptions and requests."""
+    log = PageLog()
+    pg = context.new_page()
+    pg.on("console", lambda m: log.errors.append(f"console.{m.type}: {m.text} ({m.location.get('url')})")
+          if m.type in ("error", "warning") else None)  # fmt: skip
+    pg.on("pageerror", lambda exc: log.errors.append(f"pageerror: {exc}"))
+    pg.on("requestfailed", lambda r: log.errors.append(f"requestfailed: {r.url} {r.failure}"))
+    pg.on("request", lambda r: log.requests.append(r.url))
+    return pg, log
+
+
+@pytest.fixture
+def page(browser_context: Any) -> Iterator[tuple[Any, PageLog]]:
+    pg, log = open_page(browser_context)
+    try:
+        yield pg, log
+    finally:
+        pg.close()
+
+
+@pytest.fixture(scope="session")
+def artifacts() -> Path:
+    """test-artifacts/dashboard/, emptied of the last session's screenshots."""
+    ARTIFACTS.mkdir(parents=True, exist_ok=True)
+    for old in ARTIFACTS.glob("*.png"):
+        old.unlink()
+    return ARTIFACTS
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    # starlette.testclient still works on httpx; its deprecation notice is not ours to fix.
+    config.addinivalue_line("filterwarnings", "ignore:.*httpx2.*")

@@ -1,0 +1,176 @@
+"""The dashboard without a browser: mounting, pages, assets, the Fig. 9 endpoint and its 422 problems."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import re
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+from fastapi import APIRouter, FastAPI
+from fastapi.testclient import TestClient
+
+from engine.secular import normalized_secular_torque
+from service.dashboard import STATIC_DIR, mount_dashboard
+from service.dashboard.pages import PAGES_DIR
+from service.db import upgrade
+from service.settings import Settings
+
+PAGES = ("/runs/run_00000000000000000000000000", "/sweeps/sweep_1", "/analysis/secular")
+
+
+def _app(tmp_path: Path) -> FastAPI:
+    from service.app import create_app
+
+    url = f"sqlite:///{tmp_path / 'spinaxis.db'}"
+    upgrade(url)
+    return create_app(Settings(database_url=url, workers=0), require_workers=False)
+
+
+@pytest.fixture
+def app(tmp_path: Path) -> FastAPI:
+    app = _app(tmp_path)
+    mount_dashboard(app)
+    return app
+
+
+@pytest.fixture
+def client(app: FastAPI) -> Iterator[TestClient]:
+    with TestClient(app) as c:
+        yield c
+
+
+HTML = {"Accept": "text/html,application/xhtml+xml,application/xml;q=0.9,*/*;q=0.8"}
+
+
+def _assert_problem(response: Any, status: int, slug: str) -> dict[str, Any]:
+    assert response.status_code == status, response.text
+    assert response.headers["content-type"].startswith("application/problem+json")
+    body: dict[str, Any] = response.json()
+    assert body["type"] == f"/problems/{slug}" and body["status"] == status
+    return body
+
+
+def test_mount_is_idempotent(tmp_path: Path) -> None:
+    app = _app(tmp_path)
+    mount_dashboard(app)
+    routes = len(app.router.routes)
+    mount_dashboard(app)
+    assert len(app.router.routes) == routes
+    with TestClient(app) as c:
+        assert c.get("/analysis/secular").status_code == 200
+
+
+def test_home_is_html_for_browsers_and_json_for_api_clients(client: TestClient) -> None:
+    page = client.get("/", headers=HTML)
+    assert page.status_code == 200
+    assert page.headers["content-type"].startswith("text/html")
+    assert "default-src 'self'" in page.headers["content-security-policy"]
+    assert 'id="runs-table"' in page.text and 'id="launch-form"' in page.text
+    api = client.get("/", headers={"Accept": "application/json"})
+    assert api.status_code == 200 and api.json()["api"] == "/v1"
+    assert client.get("/").json()["service"] == "spinaxis"  # no Accept header at all (curl's */*)
+
+
+@pytest.mark.parametrize("path", PAGES)
+def test_pages_are_served_with_their_assets(client: TestClient, path: str) -> None:
+    page = client.get(path, headers=HTML)
+    assert page.status_code == 200 and page.headers["content-type"].startswith("text/html")
+    assets = re.findall(r'(?:src|href)="(/dashboard/static/[^"]+)"', page.text)
+    assert any(a.endswith(".js") for a in assets) and any(a.endswith(".css") for a in assets)
+    for asset in assets:
+        response = client.get(asset)
+        assert response.status_code == 200, asset
+        kind = "javascript" if asset.endswith(".js") else "css"
+        assert kind in response.headers["content-type"], (asset, response.headers["content-type"])
+    # Nothing from elsewhere: every script and stylesheet is this service's own.
+    assert not re.search(r'(?:src|href)="(?:https?:)?//', page.text)
+
+
+def test_no_page_or_script_refers_to_another_host() -> None:
+    for path in [*PAGES_DIR.glob("*.html"), *(STATIC_DIR / "js").glob("*.js"), *(STATIC_DIR / "css").glob("*.css")]:
+        text = path.read_text()
+        assert not re.search(r"https?://", text), path
+
+
+def test_every_module_import_resolves() -> None:
+    js = STATIC_DIR / "js"
+    for module in js.glob("*.js"):
+        for target in re.findall(r'from "(\./[^"]+)"', module.read_text()):
+            assert (js / target).is_file(), (module.name, target)
+    for page in PAGES_DIR.glob("*.html"):
+        for src in re.findall(r'src="/dashboard/static/([^"]+)"', page.read_text()):
+            assert (STATIC_DIR / src).is_file(), (page.name, src)
+
+
+def test_vendored_uplot_matches_its_record() -> None:
+    record = json.loads((STATIC_DIR / "vendor" / "vendor.json").read_text())["uplot"]
+    assert record["version"] == "1.6.32"
+    for name, digest in record["files"].items():
+        assert hashlib.sha256((STATIC_DIR / "vendor" / name).read_bytes()).hexdigest() == digest, name
+    head = (STATIC_DIR / "vendor" / "uplot" / "uPlot.iife.min.js").read_text()[:80]
+    assert f"(v{record['version']})" in head
+
+
+def test_missing_static_file_is_a_problem(client: TestClient) -> None:
+    _assert_problem(client.get("/dashboard/static/js/nope.js"), 404, "not-found")
+
+
+def test_secular_curves_are_the_engine_values(client: TestClient) -> None:
+    response = client.get("/dashboard/api/secular", params={"inclination_deg": 28.5, "theta_step_deg": 5})
+    assert response.status_code == 200, response.text
+    doc = response.json()
+    thetas = np.array(doc["theta_s_deg"])
+    assert thetas[0] == 0.0 and thetas[-1] == 180.0 and len(thetas) == 37
+    assert [c["beta_deg"] for c in doc["curves"]] == [0, 45, 90, 135, 180, 225, 270, 315, 360]
+    for curve in doc["curves"]:
+        expected = normalized_secular_torque(np.radians(thetas), math.radians(curve["beta_deg"]), math.radians(28.5))
+        np.testing.assert_allclose(curve["ts_over_ki"], expected, rtol=0, atol=1e-15)
+        assert max(curve["ts_over_ki"]) <= doc["peak_ts_over_ki"] + 1e-12
+    assert doc["maxima_count"] == 160 and doc["maxima_count_paper"] == 160  # the Appendix's computer search
+    for zero in doc["zeros"]:  # Eq. A20 (corrected): the torque vanishes there
+        s = normalized_secular_torque(
+            math.radians(zero["theta_s_deg"]), math.radians(zero["beta_deg"]), math.radians(28.5)
+        )
+        assert abs(s) < 1e-12
+
+
+def test_secular_default_is_the_papers_orbit(client: TestClient) -> None:
+    doc = client.get("/dashboard/api/secular").json()
+    assert doc["inclination_deg"] == 28.5 and len(doc["theta_s_deg"]) == 181 and len(doc["curves"]) == 9
+
+
+@pytest.mark.parametrize(
+    ("query", "field"),
+    [
+        ({"inclination_deg": "200"}, "inclination_deg"),
+        ({"inclination_deg": "-1"}, "inclination_deg"),
+        ({"inclination_deg": "abc"}, "inclination_deg"),
+        ({"inclination_deg": "nan"}, "inclination_deg"),
+        ({"theta_step_deg": "0"}, "theta_step_deg"),
+        ({"theta_step_deg": "inf"}, "theta_step_deg"),
+        ({"beta_step_deg": "1"}, "beta_step_deg"),
+    ],
+)
+def test_secular_bad_query_is_a_422_problem(client: TestClient, query: dict[str, str], field: str) -> None:
+    body = _assert_problem(client.get("/dashboard/api/secular", params=query), 422, "validation-error")
+    assert [e["loc"] for e in body["errors"]] == [["query", field]]
+
+
+def test_capabilities_follow_the_routes_the_app_has(app: FastAPI, client: TestClient) -> None:
+    assert client.get("/dashboard/api/capabilities").json() == {"sweeps": False}
+    # A server that has the sweeps API (added later) reports it; here, a route at its path is enough.
+    router = APIRouter()
+    router.add_api_route("/v1/sweeps/{sweep_id}", lambda sweep_id: {"id": sweep_id}, methods=["GET"])
+    app.include_router(router)
+    assert client.get("/dashboard/api/capabilities").json() == {"sweeps": True}
+
+
+def test_dashboard_routes_stay_out_of_the_api_document(client: TestClient) -> None:
+    paths = client.get("/v1/openapi.json").json()["paths"]
+    assert not [p for p in paths if p.startswith(("/dashboard", "/runs", "/sweeps", "/analysis"))]

@@ -1,0 +1,316 @@
+"""The dashboard in headless Chromium against a live server with real runs.
+
+Each page must load without console errors, uncaught exceptions or failed requests, ask nothing of
+any host but the server, and draw its plots from the API's data (the chart elements carry the number
+of points they were given; their canvases must hold coloured pixels). A screenshot of every page is
+kept in test-artifacts/dashboard/.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from tests.dashboard.conftest import CANCEL, LIVE, LiveServer, PageLog, Runs, browser_missing, wait_for
+
+pytestmark = pytest.mark.skipif(browser_missing() is not None, reason=browser_missing() or "")
+
+RUN_CHARTS = (
+    "chart-errors",
+    "chart-timeline",
+    "chart-rates-xy",
+    "chart-rates-z",
+    "chart-interval-errors",
+    "chart-interval-pulses",
+    "chart-locus",
+)
+INK = "id => window.spinaxisCharts.inkCount(document.getElementById(id))"
+XSCALE = "id => window.spinaxisCharts.xScale(document.getElementById(id))"
+CHART = "id => { const d = document.getElementById(id).dataset; return [d.rendered, +d.points, +d.finite]; }"
+
+
+def _open(pg: Any, live: LiveServer, path: str, *, loaded: str = "true", timeout_ms: float = 30_000) -> None:
+    pg.goto(live.base_url + path)
+    pg.wait_for_selector("body[data-loaded]", state="attached", timeout=timeout_ms)
+    assert pg.get_attribute("body", "data-loaded") == loaded, pg.inner_text("main")
+
+
+def _clean(log: PageLog, live: LiveServer, *, expected: tuple[str, ...] = ()) -> None:
+    """No errors but the ``expected`` ones (substrings), and every request went to the server."""
+    errors = [e for e in log.errors if not any(x in e for x in expected)]
+    assert errors == [], errors
+    foreign = [u for u in log.requests if not (u.startswith(live.base_url + "/") or u.startswith("data:"))]
+    assert foreign == [], foreign
+
+
+def _assert_chart(pg: Any, chart_id: str, min_points: int = 2, min_ink: int = 150) -> int:
+    rendered, points, finite = pg.evaluate(CHART, chart_id)
+    assert rendered == "true", chart_id
+    assert points >= min_points and finite > 0, (chart_id, points, finite)
+    ink = pg.evaluate(INK, chart_id)
+    assert ink >= min_ink, (chart_id, ink)
+    return int(points)
+
+
+def _shot(pg: Any, artifacts: Path, name: str) -> None:
+    pg.screenshot(path=str(artifacts / name), full_page=True)
+
+
+def test_home_lists_runs_and_launches_a_preset(
+    page: tuple[Any, PageLog], live_server: LiveServer, runs: Runs, artifacts: Path
+) -> None:
+    pg, log = page
+    _open(pg, live_server, "/")
+    pg.wait_for_selector("#launch-form[data-ready]", state="attached")
+    for run_id in (runs.scan, runs.free, runs.acquisition):
+        row = pg.locator(f'tr[data-run-id="{run_id}"]')
+        assert row.get_attribute("data-state") == "succeeded"
+    # Key metrics come from GET /v1/runs/{id}/metrics (column 8: control intervals).
+    cells = f'tr[data-run-id="{runs.scan}"] td'
+    pg.wait_for_selector(f'{cells}:nth-child(8):text-is("4")')
+    metrics = live_server.client.get(f"/v1/runs/{runs.scan}/metrics").json()["metrics"]
+    assert pg.inner_text(f"{cells}:nth-child(6)") == f"{metrics['final_pointing_error_deg']:.4g}°"
+    assert pg.locator("#sweeps-section").is_hidden()  # this server has no /v1/sweeps
+    assert not [u for u in log.requests if "/v1/sweeps" in u]
+    presets = pg.locator("#preset option").all_inner_texts()
+    assert {"gg-free-spin", "celestial-scan", "sun-acquisition"} <= {p.split(" ")[0] for p in presets}
+    _shot(pg, artifacts, "home.png")
+
+    # Launch a preset with overrides: the page follows the new run and draws it.
+    pg.select_option("#preset", "gg-free-spin")
+    pg.fill("#duration", "900")
+    pg.fill("#extra", "telemetry.sample_interval_s = 2")
+    with pg.expect_navigation(url=f"{live_server.base_url}/runs/run_*"):
+        pg.click("#launch-button")
+    pg.wait_for_selector("body[data-loaded]", state="attached", timeout=30_000)
+    run_id = pg.url.rsplit("/", 1)[1]
+    run = live_server.run(run_id)
+    assert run["preset"] == "gg-free-spin" and run["state"] == "succeeded"
+    assert run["overrides"] == {"duration_s": 900, "telemetry.sample_interval_s": 2}
+    assert _assert_chart(pg, "chart-errors") == 451  # 900 s at 2 s
+    _clean(log, live_server)
+
+
+@pytest.mark.usefixtures("runs")
+def test_launch_form_shows_the_problem_of_a_bad_override(page: tuple[Any, PageLog], live_server: LiveServer) -> None:
+    pg, log = page
+    _open(pg, live_server, "/")
+    pg.wait_for_selector("#launch-form[data-ready]", state="attached")
+    pg.select_option("#preset", "celestial-scan")
+    pg.fill("#extra", "control.scan.roll.deadzone_deg = -1")
+    pg.click("#launch-button")
+    status = pg.locator("#launch-status.error")
+    status.wait_for()
+    assert "deadzone_deg" in status.inner_text()
+    assert pg.url == live_server.base_url + "/"
+    # The browser itself logs the 422 answer of POST /v1/runs; nothing else may be wrong.
+    _clean(log, live_server, expected=("status of 422",))
+
+
+def test_run_page_draws_the_papers_figures(
+    page: tuple[Any, PageLog], live_server: LiveServer, runs: Runs, artifacts: Path
+) -> None:
+    pg, log = page
+    _open(pg, live_server, f"/runs/{runs.scan}")
+    for chart in RUN_CHARTS:
+        _assert_chart(pg, chart)
+    # Fig. 5 shows what the API sends for its query (decimated: 12001 samples, max_points 3000).
+    api = live_server.client.get(
+        f"/v1/runs/{runs.scan}/telemetry",
+        params={"format": "json", "channels": "delta_x,delta_y,error,ref_error", "max_points": 3000},
+    ).json()
+    assert api["decimated"] and api["source_points"] == 12001
+    assert pg.evaluate(CHART, "chart-errors")[1] == api["points"]
+    telemetry = [u for u in log.requests if "/telemetry?" in u]
+    assert telemetry and all("max_points=" in u for u in telemetry)
+    # Four control intervals, as in the paper; Fig. 7 shows the pulses of the chosen one.
+    metrics = live_server.client.get(f"/v1/runs/{runs.scan}/metrics").json()["metrics"]
+    assert pg.locator("#interval-select option").count() == metrics["control_interval_count"] == 4
+    second = metrics["control_intervals"][1]
+    pulses = int(pg.get_attribute("#chart-interval-pulses", "data-pulses") or 0)
+    assert pulses == sum(second["pulses"].values()) > 0
+    assert pg.locator("#intervals-table tbody tr").count() == 4
+    assert pg.locator('#metrics-table tr[data-metric="propellant_kg"]').count() == 1
+    assert pg.locator("#acquisition").is_hidden()  # no sun acquisition in this run
+    for link in ("#dl-csv", "#dl-json", "#dl-metrics", "#dl-events", "#dl-run"):
+        href = pg.get_attribute(link, "href")
+        assert href and live_server.client.get(href).status_code == 200, link
+    _shot(pg, artifacts, "run-celestial-scan.png")
+
+    # Drag to zoom Fig. 5: the charts of the same time axis follow; a double-click resets them.
+    full = pg.evaluate(XSCALE, "chart-rates-z")
+    box = pg.locator("#chart-errors .u-over").bounding_box()
+    y = box["y"] + box["height"] / 2
+    pg.mouse.move(box["x"] + 0.25 * box["width"], y)
+    pg.mouse.down()
+    pg.mouse.move(box["x"] + 0.5 * box["width"], y, steps=5)
+    pg.mouse.up()
+    for chart in ("chart-errors", "chart-timeline", "chart-rates-xy", "chart-rates-z"):
+        lo, hi = pg.evaluate(XSCALE, chart)
+        assert full[0] + 0.2 * (full[1] - full[0]) < lo < hi < full[0] + 0.55 * (full[1] - full[0]), chart
+    pg.locator("#chart-errors .u-over").dblclick()
+    assert pg.evaluate(XSCALE, "chart-rates-z") == full
+
+    # Another interval: Fig. 7 is redrawn for it.
+    pg.select_option("#interval-select", "3")
+    pg.locator("#interval-note", has_text="Interval #4").wait_for()
+    fourth = metrics["control_intervals"][3]
+    pg.wait_for_selector(f'#chart-interval-pulses[data-pulses="{sum(fourth["pulses"].values())}"]', state="attached")
+    _assert_chart(pg, "chart-interval-pulses")
+    _clean(log, live_server)
+
+
+def test_run_page_of_a_sun_acquisition_is_fig_4(
+    page: tuple[Any, PageLog], live_server: LiveServer, runs: Runs, artifacts: Path
+) -> None:
+    pg, log = page
+    _open(pg, live_server, f"/runs/{runs.acquisition}")
+    assert pg.inner_text("#errors h2") == "Sun-pointing errors (Fig. 4)"
+    for chart in ("chart-errors", "chart-timeline", "chart-rates-xy", "chart-rates-z", "chart-locus"):
+        _assert_chart(pg, chart)
+    assert "No control interval" in pg.inner_text("#interval-note")
+    assert pg.locator("#interval-picker").is_hidden()
+    _shot(pg, artifacts, "run-sun-acquisition.png")
+    _clean(log, live_server)
+
+
+def test_run_page_of_the_mission_shows_every_mode(
+    page: tuple[Any, PageLog], live_server: LiveServer, runs: Runs, artifacts: Path
+) -> None:
+    pg, log = page
+    _open(pg, live_server, f"/runs/{runs.mission}")
+    assert pg.locator("#acquisition").is_visible()  # Fig. 4 on its own: the run goes on after the acquisition
+    for chart in ("chart-acq-errors", "chart-acq-rates", *RUN_CHARTS):
+        _assert_chart(pg, chart)
+    caption = pg.inner_text("#errors .caption:last-of-type")
+    assert "sun acquisition, celestial scan, offset scan" in caption, caption
+    # The offset scan points 30 deg off the Sun: the error to the reference axis is shown with the rest.
+    legend = pg.locator("#chart-errors .u-legend .u-series", has_text="error to reference")
+    assert "u-off" not in (legend.get_attribute("class") or "")
+    _shot(pg, artifacts, "run-mission.png")
+    _clean(log, live_server)
+
+
+def test_run_page_of_a_free_spin(
+    page: tuple[Any, PageLog], live_server: LiveServer, runs: Runs, artifacts: Path
+) -> None:
+    pg, log = page
+    _open(pg, live_server, f"/runs/{runs.free}")
+    assert _assert_chart(pg, "chart-errors") == 601  # not decimated: 600 s at 1 s
+    _assert_chart(pg, "chart-locus", min_ink=50)
+    assert pg.locator("#intervals-empty").is_visible()
+    _shot(pg, artifacts, "run-gg-free-spin.png")
+    _clean(log, live_server)
+
+
+@pytest.mark.usefixtures("runs")  # the short runs first: this one keeps the worker busy for seconds
+def test_run_page_follows_a_run_live_until_it_finishes(
+    page: tuple[Any, PageLog], live_server: LiveServer, artifacts: Path
+) -> None:
+    pg, log = page
+    run_id = live_server.submit(LIVE)
+    pg.goto(f"{live_server.base_url}/runs/{run_id}")
+    pg.wait_for_selector('body[data-state="running"] #run-progress .progress', timeout=30_000)
+    progress = pg.locator("#run-progress .progress")
+    wait_for(lambda: progress.count() == 0 or float(progress.get_attribute("aria-valuenow") or 0) >= 25, 60.0, 0.05)
+    if progress.count():  # still running: the progress bar moves, the figures wait for the results
+        assert pg.locator("#results").is_hidden() and pg.locator("#cancel").is_visible()
+        _shot(pg, artifacts, "run-live.png")
+    pg.wait_for_selector('body[data-loaded="true"]', state="attached", timeout=90_000)
+    assert pg.get_attribute("body", "data-state") == "succeeded"
+    points = _assert_chart(pg, "chart-errors")
+    assert points <= 3000 < live_server.run(run_id)["telemetry"]["samples"]  # decimated by the API
+    assert "min/max decimated" in pg.inner_text("#errors")
+    _assert_chart(pg, "chart-interval-pulses")
+    # Hundreds of control intervals: the table shows the first 50 until asked for all.
+    count = live_server.client.get(f"/v1/runs/{run_id}/metrics").json()["metrics"]["control_interval_count"]
+    assert count > 50 and pg.locator("#intervals-table tbody tr").count() == 50
+    _shot(pg, artifacts, "run-live-finished.png")
+    pg.click("#intervals-more")
+    assert pg.locator("#intervals-table tbody tr").count() == count
+    _clean(log, live_server)
+
+
+@pytest.mark.usefixtures("runs")
+def test_home_shows_progress_and_the_run_page_cancels(
+    page: tuple[Any, PageLog], live_server: LiveServer, artifacts: Path
+) -> None:
+    pg, log = page
+    run_id = live_server.submit(CANCEL)
+    _open(pg, live_server, "/")
+    row = f'tr[data-run-id="{run_id}"]'
+    pg.wait_for_selector(f'{row}[data-state="running"] .progress', timeout=30_000)
+    bar = pg.locator(f"{row} .progress")
+    first = float(bar.get_attribute("aria-valuenow") or 0)
+    wait_for(lambda: float(bar.get_attribute("aria-valuenow") or 0) > first, 30.0, 0.05)  # polled every second
+    _shot(pg, artifacts, "home-running.png")
+
+    pg.click(f"{row} a")
+    pg.wait_for_selector('body[data-state="running"] #cancel:not([hidden])', timeout=30_000)
+    pg.click("#cancel")
+    pg.wait_for_selector('body[data-state="cancelled"]', state="attached", timeout=30_000)
+    assert live_server.run(run_id)["state"] == "cancelled"
+    assert pg.locator("#cancel").is_hidden() and pg.locator("#results").is_hidden()
+    _clean(log, live_server)
+
+
+def test_unknown_run_says_so(page: tuple[Any, PageLog], live_server: LiveServer) -> None:
+    pg, log = page
+    _open(pg, live_server, "/runs/run_00000000000000000000000000")
+    assert pg.inner_text("#run-title") == "Run not found"
+    assert "No run with id run_00000000000000000000000000" in pg.inner_text("#run-error")
+    _clean(log, live_server, expected=("status of 404",))  # the browser logs the API's 404 itself
+
+
+def test_secular_page_plots_fig_9(page: tuple[Any, PageLog], live_server: LiveServer, artifacts: Path) -> None:
+    pg, log = page
+    _open(pg, live_server, "/analysis/secular")
+    assert _assert_chart(pg, "chart-secular", min_ink=2000) == 181
+    assert pg.get_attribute("#chart-secular", "data-series") == "9"
+    assert "160 (paper: 160)" in pg.inner_text("#secular-facts")
+    assert pg.locator("#zeros-table tbody tr").count() == 9
+    _shot(pg, artifacts, "analysis-secular.png")
+
+    pg.fill("#inclination", "60")
+    pg.fill("#theta-step", "2")
+    pg.click("#secular-form button")
+    pg.wait_for_selector('#chart-secular[data-points="91"][data-rendered="true"]', state="attached")
+    assert pg.url.endswith("?inclination_deg=60&theta_step_deg=2")
+    expected = live_server.client.get("/dashboard/api/secular", params={"inclination_deg": 60}).json()
+    facts = pg.inner_text("#secular-facts")
+    assert f"computer search\n{expected['maxima_count']}\n" in facts  # the paper's 160 is for 28.5° only
+    _assert_chart(pg, "chart-secular", min_ink=2000)
+    _clean(log, live_server)
+
+
+def test_secular_page_reports_a_bad_inclination(page: tuple[Any, PageLog], live_server: LiveServer) -> None:
+    pg, log = page
+    _open(pg, live_server, "/analysis/secular?inclination_deg=200", loaded="error")
+    assert "inclination_deg" in pg.inner_text("#secular-error")
+    _clean(log, live_server, expected=("status of 422",))
+
+
+def test_sweep_page_degrades_without_a_sweeps_api(
+    page: tuple[Any, PageLog], live_server: LiveServer, artifacts: Path
+) -> None:
+    pg, log = page
+    assert live_server.client.get("/v1/sweeps").status_code == 404
+    _open(pg, live_server, "/sweeps/sweep_01", loaded="unavailable")
+    notice = pg.locator("#sweep-unavailable")
+    assert notice.is_visible() and "Sweeps are not available on this server" in notice.inner_text()
+    assert pg.locator("#results").is_hidden()
+    assert not [u for u in log.requests if "/v1/sweeps" in u]  # asked /dashboard/api/capabilities instead
+    _shot(pg, artifacts, "sweep-unavailable.png")
+    _clean(log, live_server)
+
+
+@pytest.mark.parametrize("which", ["home", "run", "secular"])
+def test_pages_fit_a_narrow_window(page: tuple[Any, PageLog], live_server: LiveServer, runs: Runs, which: str) -> None:
+    pg, log = page
+    pg.set_viewport_size({"width": 700, "height": 900})
+    _open(pg, live_server, {"home": "/", "run": f"/runs/{runs.scan}", "secular": "/analysis/secular"}[which])
+    width = pg.evaluate("() => document.documentElement.scrollWidth")
+    assert width <= 700, width
+    _clean(log, live_server)

@@ -1,0 +1,424 @@
+"""Every kind of bad input gets an RFC 9457 problem with a 4xx status and a stable type; never a 500."""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Iterator
+from typing import Any
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from engine.presets import get_preset
+from service.db import Database, upgrade
+from service.settings import Settings
+from tests.service.conftest import SHORT, assert_problem, make_settings
+
+JSON = {"content-type": "application/json"}
+
+
+@pytest.fixture(scope="module")
+def module_settings(tmp_path_factory: pytest.TempPathFactory) -> Settings:
+    """One migrated database for the whole module (bad requests leave it unchanged)."""
+    url = f"sqlite:///{tmp_path_factory.mktemp('bad') / 'spinaxis.db'}"
+    upgrade(url)
+    return make_settings(url)
+
+
+@pytest.fixture(scope="module")
+def client(module_settings: Settings) -> Iterator[Any]:
+    from fastapi.testclient import TestClient
+
+    from service.app import create_app
+
+    with TestClient(create_app(module_settings, require_workers=False)) as c:
+        yield c
+
+
+@pytest.fixture(scope="module")
+def ids(client: Any, module_settings: Settings) -> dict[str, str]:
+    """A finished run and a queued one."""
+    from service.queue import LocalQueue
+    from service.worker import WorkerContext, process_run
+
+    done = client.post("/v1/runs", json=SHORT).json()["id"]
+    db = Database(module_settings.database_url)
+    queue = LocalQueue(db)
+    job = queue.reserve(0.01)
+    assert job is not None
+    ctx = WorkerContext(db=db, settings=module_settings, worker_id="t", queue=queue)
+    assert process_run(ctx, job) == "succeeded"
+    db.dispose()
+    queued = client.post("/v1/runs", json=SHORT).json()["id"]
+    return {"done": done, "queued": queued}
+
+
+def _scenario(**changes: Any) -> dict[str, Any]:
+    return {"scenario": {**get_preset("gg-free-spin"), "duration_s": 600.0, **changes}}
+
+
+# (method, path, request kwargs, status, problem type, expected loc of the first error or None)
+CASES: list[tuple[str, str, dict[str, Any], int, str, list[Any] | None]] = [
+    # bodies
+    ("POST", "/v1/runs", {"content": b"{not json", "headers": JSON}, 400, "malformed-json", None),
+    ("POST", "/v1/runs", {"content": b"", "headers": JSON}, 400, "malformed-json", None),
+    (
+        "POST",
+        "/v1/runs",
+        {"content": b'{"preset": "gg-free-spin"} trailing', "headers": JSON},
+        400,
+        "malformed-json",
+        None,
+    ),
+    (
+        "POST",
+        "/v1/runs",
+        {"content": b'{"preset": "gg-free-spin", "overrides": {"duration_s": NaN}}', "headers": JSON},
+        400,
+        "malformed-json",
+        None,
+    ),
+    (
+        "POST",
+        "/v1/runs",
+        {"content": b'{"preset": "gg-free-spin", "overrides": {"duration_s": Infinity}}', "headers": JSON},
+        400,
+        "malformed-json",
+        None,
+    ),
+    (
+        "POST",
+        "/v1/runs",
+        {"content": b'{"preset": "gg-free-spin", "overrides": {"duration_s": 1e999}}', "headers": JSON},
+        400,
+        "malformed-json",
+        None,
+    ),
+    ("POST", "/v1/runs", {"content": b"[" * 100_000, "headers": JSON}, 400, "malformed-json", None),
+    ("POST", "/v1/runs", {"content": b"\xff\xfe{}", "headers": JSON}, 400, "malformed-json", None),
+    (
+        "POST",
+        "/v1/runs",
+        {"content": ('{"preset": "' + "9" * 5000 + '"}').encode(), "headers": JSON},
+        422,
+        "validation-error",
+        ["body", "preset"],
+    ),
+    (
+        "POST",
+        "/v1/runs",
+        {"content": ('{"overrides": {"seed": ' + "9" * 5000 + '}, "preset": "x"}').encode(), "headers": JSON},
+        400,
+        "malformed-json",
+        None,
+    ),
+    (
+        "POST",
+        "/v1/runs",
+        {"content": b'{"preset": "gg-free-spin"}', "headers": {"content-type": "text/plain"}},
+        415,
+        "unsupported-media-type",
+        None,
+    ),
+    ("POST", "/v1/runs", {"content": b'{"preset": "gg-free-spin"}'}, 415, "unsupported-media-type", None),
+    ("POST", "/v1/runs", {"data": {"preset": "gg-free-spin"}}, 415, "unsupported-media-type", None),
+    (
+        "POST",
+        "/v1/runs",
+        {"content": b'{"preset": "' + b"x" * 2_000_000 + b'"}', "headers": JSON},
+        413,
+        "request-too-large",
+        None,
+    ),
+    ("POST", "/v1/runs", {"json": []}, 422, "validation-error", ["body"]),
+    ("POST", "/v1/runs", {"json": "celestial-scan"}, 422, "validation-error", ["body"]),
+    ("POST", "/v1/runs", {"json": {}}, 422, "validation-error", ["body", "preset"]),
+    (
+        "POST",
+        "/v1/runs",
+        {"json": {"preset": "celestial-scan", "scenario": get_preset("celestial-scan")}},
+        422,
+        "validation-error",
+        ["body", "preset"],
+    ),
+    ("POST", "/v1/runs", {"json": {"preset": "nope"}}, 422, "validation-error", ["body", "preset"]),
+    ("POST", "/v1/runs", {"json": {"preset": 5}}, 422, "validation-error", ["body", "preset"]),
+    ("POST", "/v1/runs", {"json": {"preset": "gg-free-spin", "extra": 1}}, 422, "validation-error", ["body", "extra"]),
+    (
+        "POST",
+        "/v1/runs",
+        {"json": {"preset": "gg-free-spin", "overrides": {"orbit.nope": 1}}},
+        422,
+        "validation-error",
+        ["body", "overrides", "orbit.nope"],
+    ),
+    (
+        "POST",
+        "/v1/runs",
+        {"json": {"preset": "gg-free-spin", "overrides": {"orbit..x": 1}}},
+        422,
+        "validation-error",
+        ["body", "overrides", "orbit..x"],
+    ),
+    (
+        "POST",
+        "/v1/runs",
+        {"json": {"preset": "gg-free-spin", "overrides": {"orbit.altitude_m": "high"}}},
+        422,
+        "validation-error",
+        ["body", "overrides", "orbit.altitude_m"],
+    ),
+    (
+        "POST",
+        "/v1/runs",
+        {"json": {"preset": "gg-free-spin", "overrides": {"duration_s": 600.3}}},
+        422,
+        "validation-error",
+        ["body", "overrides", "duration_s"],
+    ),
+    (
+        "POST",
+        "/v1/runs",
+        {"json": {"preset": "gg-free-spin", "overrides": {"spacecraft.inertia_kg_m2": [1, 1, 5]}}},
+        422,
+        "validation-error",
+        ["body", "overrides", "spacecraft.inertia_kg_m2"],
+    ),
+    (
+        "POST",
+        "/v1/runs",
+        {
+            "json": {
+                "preset": "gg-free-spin",
+                "overrides": {"schedule.commands": [{"t_s": 99999, "command": "mode", "mode": "free"}]},
+            }
+        },
+        422,
+        "validation-error",
+        ["body", "overrides", "schedule.commands"],
+    ),
+    ("POST", "/v1/runs", {"json": _scenario(step_s=0.35)}, 422, "validation-error", ["body", "scenario", "duration_s"]),
+    (
+        "POST",
+        "/v1/runs",
+        {"json": _scenario(step_s=0.5, control={"control_period_s": 0.3})},
+        422,
+        "validation-error",
+        ["body", "scenario", "step_s"],
+    ),
+    (
+        "POST",
+        "/v1/runs",
+        {"json": _scenario(telemetry={"sample_interval_s": 0.7})},
+        422,
+        "validation-error",
+        ["body", "scenario", "telemetry", "sample_interval_s"],
+    ),
+    (
+        "POST",
+        "/v1/runs",
+        {"json": _scenario(schedule={"commands": [{"t_s": 9e5, "command": "mode", "mode": "free"}]})},
+        422,
+        "validation-error",
+        ["body", "scenario", "schedule", "commands", 0, "t_s"],
+    ),
+    (
+        "POST",
+        "/v1/runs",
+        {"json": _scenario(spacecraft={"inertia_kg_m2": [1.0, 1.0, 5.0]})},
+        422,
+        "validation-error",
+        ["body", "scenario", "spacecraft", "inertia_kg_m2"],
+    ),
+    (
+        "POST",
+        "/v1/runs",
+        {"json": _scenario(spacecraft={"inertia_kg_m2": [1.0, -1.0, 1.0]})},
+        422,
+        "validation-error",
+        ["body", "scenario", "spacecraft", "inertia_kg_m2", 1],
+    ),
+    (
+        "POST",
+        "/v1/runs",
+        {"json": _scenario(telemetry={"channels": ["error", "nope"]})},
+        422,
+        "validation-error",
+        ["body", "scenario", "telemetry", "channels"],
+    ),
+    (
+        "POST",
+        "/v1/runs",
+        {"json": _scenario(unknown_field=1)},
+        422,
+        "validation-error",
+        ["body", "scenario", "unknown_field"],
+    ),
+    (
+        "POST",
+        "/v1/runs",
+        {"json": {"preset": "gg-free-spin", "overrides": {"duration_s": 6e6}}},
+        422,
+        "limit-exceeded",
+        ["body", "overrides", "duration_s"],
+    ),
+    (
+        "POST",
+        "/v1/runs",
+        {"json": {"preset": "gg-free-spin", "overrides": {"duration_s": 5e5, "telemetry.sample_interval_s": 0.5}}},
+        422,
+        "limit-exceeded",
+        ["body", "overrides", "duration_s"],
+    ),
+    (
+        "POST",
+        "/v1/runs",
+        {"json": SHORT, "headers": {"Idempotency-Key": "x" * 256}},
+        400,
+        "invalid-idempotency-key",
+        None,
+    ),
+    (
+        "POST",
+        "/v1/runs",
+        {"json": SHORT, "headers": {"Idempotency-Key": " padded "}},
+        400,
+        "invalid-idempotency-key",
+        None,
+    ),
+    ("POST", "/v1/scenarios/validate", {"content": b"nope", "headers": JSON}, 400, "malformed-json", None),
+    (
+        "POST",
+        "/v1/scenarios/validate",
+        {"json": {"preset": "gg-free-spin", "overrides": {"duration_s": -1}}},
+        422,
+        "validation-error",
+        ["body", "overrides", "duration_s"],
+    ),
+    (
+        "POST",
+        "/v1/scenarios/validate",
+        {"content": b"{}", "headers": {"content-type": "application/xml"}},
+        415,
+        "unsupported-media-type",
+        None,
+    ),
+    # ids and routes
+    ("GET", "/v1/runs/run_00000000000000000000000000", {}, 404, "not-found", None),
+    ("GET", "/v1/runs/not-a-run-id", {}, 404, "not-found", None),
+    ("GET", "/v1/runs/%00%ff", {}, 404, "not-found", None),
+    ("GET", "/v1/runs/" + "a" * 5000, {}, 404, "not-found", None),
+    ("POST", "/v1/runs/nope/cancel", {}, 404, "not-found", None),
+    ("DELETE", "/v1/runs/nope", {}, 404, "not-found", None),
+    ("GET", "/v1/runs/nope/telemetry", {}, 404, "not-found", None),
+    ("GET", "/v1/runs/nope/metrics", {}, 404, "not-found", None),
+    ("GET", "/v1/runs/nope/events", {}, 404, "not-found", None),
+    ("GET", "/v1/no/such/route", {}, 404, "not-found", None),
+    ("GET", "/problems/no-such-type", {}, 404, "not-found", None),
+    ("PUT", "/v1/runs", {}, 405, "method-not-allowed", None),
+    ("PATCH", "/v1/runs/{done}", {}, 405, "method-not-allowed", None),
+    # list parameters
+    ("GET", "/v1/runs?page_size=-1", {}, 422, "validation-error", ["query", "page_size"]),
+    ("GET", "/v1/runs?page_size=abc", {}, 422, "validation-error", ["query", "page_size"]),
+    ("GET", "/v1/runs?page_size=1e3", {}, 422, "validation-error", ["query", "page_size"]),
+    ("GET", "/v1/runs?state=bogus", {}, 422, "validation-error", ["query", "state"]),
+    ("GET", "/v1/runs?page_token=garbage", {}, 400, "invalid-page-token", None),
+    ("GET", "/v1/runs?page_token=" + "A" * 1990, {}, 400, "invalid-page-token", None),
+    ("GET", "/v1/runs?page_token=" + "A" * 3000, {}, 422, "validation-error", ["query", "page_token"]),
+    ("GET", "/v1/runs/{done}/events?page_token=%%%", {}, 400, "invalid-page-token", None),
+    ("GET", "/v1/runs/{done}/events?page_size=-5", {}, 422, "validation-error", ["query", "page_size"]),
+    ("GET", "/v1/runs/{done}/events?start_s=nan", {}, 422, "validation-error", ["query", "start_s"]),
+    # telemetry parameters
+    ("GET", "/v1/runs/{done}/telemetry?format=xml", {}, 422, "validation-error", ["query", "format"]),
+    ("GET", "/v1/runs/{done}/telemetry?channels=bogus", {}, 422, "validation-error", ["query", "channels"]),
+    ("GET", "/v1/runs/{done}/telemetry?channels=error,,%00", {}, 422, "validation-error", ["query", "channels"]),
+    ("GET", "/v1/runs/{done}/telemetry?start_s=abc", {}, 422, "validation-error", ["query", "start_s"]),
+    ("GET", "/v1/runs/{done}/telemetry?start_s=nan", {}, 422, "validation-error", ["query", "start_s"]),
+    ("GET", "/v1/runs/{done}/telemetry?end_s=inf", {}, 422, "validation-error", ["query", "end_s"]),
+    ("GET", "/v1/runs/{done}/telemetry?start_s=-1", {}, 422, "validation-error", ["query", "start_s"]),
+    ("GET", "/v1/runs/{done}/telemetry?start_s=10&end_s=5", {}, 422, "validation-error", ["query", "end_s"]),
+    ("GET", "/v1/runs/{done}/telemetry?start_s=1e6", {}, 422, "window-out-of-range", None),
+    ("GET", "/v1/runs/{done}/telemetry?start_s=601", {}, 422, "window-out-of-range", None),
+    ("GET", "/v1/runs/{done}/telemetry?max_points=1", {}, 422, "validation-error", ["query", "max_points"]),
+    ("GET", "/v1/runs/{done}/telemetry?max_points=0", {}, 422, "validation-error", ["query", "max_points"]),
+    ("GET", "/v1/runs/{done}/telemetry?max_points=ten", {}, 422, "validation-error", ["query", "max_points"]),
+    ("GET", "/v1/runs/{done}/telemetry?max_points=10", {}, 422, "validation-error", ["query", "max_points"]),
+    # state conflicts
+    ("GET", "/v1/runs/{queued}/telemetry", {}, 409, "run-not-finished", None),
+    ("GET", "/v1/runs/{queued}/metrics", {}, 409, "run-not-finished", None),
+    ("GET", "/v1/runs/{queued}/events", {}, 409, "run-not-finished", None),
+    ("POST", "/v1/runs/{done}/cancel", {}, 409, "run-finished", None),
+]
+
+
+@pytest.mark.parametrize(("method", "path", "kwargs", "status", "slug", "loc"), CASES,
+                         ids=[f"{c[0]} {c[1][:60]} -> {c[4]}" for c in CASES])  # fmt: skip
+def test_bad_input_gets_a_problem(
+    client: Any, ids: dict[str, str], method: str, path: str, kwargs: dict[str, Any], status: int, slug: str,
+    loc: list[Any] | None,
+) -> None:  # fmt: skip
+    r = client.request(method, path.format(**ids), **kwargs)
+    body = assert_problem(r, status, slug)
+    if loc is not None:
+        assert body["errors"], body
+        assert body["errors"][0]["loc"] == loc, body["errors"]
+        assert all(set(e) == {"loc", "msg", "type"} for e in body["errors"])
+    assert body.get("instance", path.format(**ids).split("?")[0]).startswith("/")
+
+
+@pytest.mark.usefixtures("ids")
+def test_bad_requests_do_not_create_runs(client: Any) -> None:
+    before = client.get("/v1/runs").json()["runs"]
+    for _, path, kwargs, *_ in CASES:
+        if path == "/v1/runs":
+            client.post(path, **kwargs)
+    assert client.get("/v1/runs").json()["runs"] == before
+
+
+JSON_VALUES = st.recursive(
+    st.none() | st.booleans() | st.integers(-(10**20), 10**20) | st.floats(allow_nan=False, allow_infinity=False)
+    | st.text(max_size=20),
+    lambda children: st.lists(children, max_size=4) | st.dictionaries(st.text(max_size=12), children, max_size=4),
+    max_leaves=20,
+)  # fmt: skip
+OVERRIDE_PATHS = st.sampled_from(
+    ["duration_s", "step_s", "seed", "orbit.altitude_m", "orbit", "spacecraft.inertia_kg_m2", "spacecraft",
+     "schedule.commands", "schedule.commands.0.t_s", "telemetry.channels", "telemetry.sample_interval_s",
+     "control.scan.roll.deadzone_deg", "initial.transverse_rates_deg_s.1", "name", "x.y"]
+) | st.text(max_size=30)  # fmt: skip
+
+
+@settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(
+    body=st.one_of(
+        JSON_VALUES,
+        st.fixed_dictionaries({"preset": st.sampled_from(["gg-free-spin", "celestial-scan", "x"]),
+                               "overrides": st.dictionaries(OVERRIDE_PATHS, JSON_VALUES, max_size=3)}),
+    )
+)  # fmt: skip
+@pytest.mark.usefixtures("ids")
+def test_fuzzed_bodies_never_cause_a_server_error(client: Any, body: Any) -> None:
+    for path in ("/v1/scenarios/validate", "/v1/runs"):
+        r = client.post(path, content=json.dumps(body).encode(), headers=JSON)
+        assert r.status_code < 500, r.text
+        if r.status_code >= 400:
+            assert r.headers["content-type"].startswith("application/problem+json")
+            problem = r.json()
+            assert problem["status"] == r.status_code and problem["type"].startswith("/problems/")
+
+
+@settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(
+    params=st.dictionaries(
+        st.sampled_from(["format", "channels", "start_s", "end_s", "max_points", "page_size", "page_token", "state"]),
+        st.text(max_size=12) | st.integers(-5, 10**6).map(str) | st.floats().map(str),
+        max_size=4,
+    )
+)
+def test_fuzzed_query_parameters_never_cause_a_server_error(client: Any, ids: dict[str, str], params: Any) -> None:
+    for path in (f"/v1/runs/{ids['done']}/telemetry", f"/v1/runs/{ids['done']}/events", "/v1/runs"):
+        r = client.get(path, params=params)
+        assert r.status_code < 500, r.text
+        if r.status_code >= 400:
+            assert r.headers["content-type"].startswith("application/problem+json")

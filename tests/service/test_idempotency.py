@@ -1,0 +1,113 @@
+"""Idempotency-Key on POST /v1/runs: replay, mismatch (422), in flight (409), races, expiry."""
+
+from __future__ import annotations
+
+import datetime as dt
+import json
+import threading
+from typing import Any
+
+import sqlalchemy as sa
+
+from service.db import Database, utcnow
+from service.idempotency import IdempotencyStore, KeyScope, request_hash
+from service.models import idempotency_keys, runs
+from tests.service.conftest import SHORT, assert_problem
+
+
+def _count_runs(db: Database) -> int:
+    with db.read() as conn:
+        return int(conn.execute(sa.select(sa.func.count()).select_from(runs)).scalar_one())
+
+
+def test_same_key_same_body_replays_the_first_response(client: Any, db: Database) -> None:
+    first = client.post("/v1/runs", json=SHORT, headers={"Idempotency-Key": "k-1"})
+    assert first.status_code == 202 and "idempotent-replayed" not in first.headers
+    # The same document in other formatting and key order is the same body.
+    text = json.dumps({"overrides": {"duration_s": 600.0}, "preset": "gg-free-spin"}, indent=3)
+    again = client.post("/v1/runs", content=text, headers={"Idempotency-Key": "k-1",
+                                                          "content-type": "application/json"})  # fmt: skip
+    assert again.status_code == 202
+    assert again.headers["idempotent-replayed"] == "true"
+    assert again.headers["location"] == first.headers["location"]
+    assert again.json() == first.json()
+    assert _count_runs(db) == 1
+    other = client.post("/v1/runs", json=SHORT, headers={"Idempotency-Key": "k-2"})
+    assert other.json()["id"] != first.json()["id"] and _count_runs(db) == 2
+    plain = client.post("/v1/runs", json=SHORT)
+    assert plain.json()["id"] not in (first.json()["id"], other.json()["id"]) and _count_runs(db) == 3
+
+
+def test_same_key_different_body_is_refused(client: Any, db: Database) -> None:
+    client.post("/v1/runs", json=SHORT, headers={"Idempotency-Key": "k"})
+    body = {"preset": "gg-free-spin", "overrides": {"duration_s": 1200.0}}
+    assert_problem(
+        client.post("/v1/runs", json=body, headers={"Idempotency-Key": "k"}), 422, "idempotency-key-mismatch"
+    )
+    assert _count_runs(db) == 1
+
+
+def test_same_key_while_the_first_is_in_flight_conflicts(client: Any, db: Database, settings: Any) -> None:
+    store = IdempotencyStore(db, ttl_s=settings.idempotency_ttl_s, in_flight_s=settings.idempotency_in_flight_s)
+    scope = KeyScope("busy", "POST", "/v1/runs")
+    assert store.begin(scope, request_hash(SHORT)) is None  # another request now owns the key
+    r = client.post("/v1/runs", json=SHORT, headers={"Idempotency-Key": "busy"})
+    assert_problem(r, 409, "idempotency-conflict")
+    assert r.headers["retry-after"] == "1"
+    assert _count_runs(db) == 0
+
+
+def test_an_abandoned_in_flight_key_is_taken_over(client: Any, db: Database, settings: Any) -> None:
+    store = IdempotencyStore(db, ttl_s=settings.idempotency_ttl_s, in_flight_s=settings.idempotency_in_flight_s)
+    assert store.begin(KeyScope("dead", "POST", "/v1/runs"), request_hash(SHORT)) is None
+    with db.write() as conn:
+        conn.execute(idempotency_keys.update().values(created_at=utcnow() - dt.timedelta(seconds=600)))
+    r = client.post("/v1/runs", json=SHORT, headers={"Idempotency-Key": "dead"})
+    assert r.status_code == 202 and _count_runs(db) == 1
+    assert client.post("/v1/runs", json=SHORT, headers={"Idempotency-Key": "dead"}).json()["id"] == r.json()["id"]
+
+
+def test_expired_keys_are_pruned(client: Any, db: Database) -> None:
+    first = client.post("/v1/runs", json=SHORT, headers={"Idempotency-Key": "old"}).json()["id"]
+    with db.write() as conn:
+        conn.execute(idempotency_keys.update().values(created_at=utcnow() - dt.timedelta(days=2)))
+    second = client.post("/v1/runs", json=SHORT, headers={"Idempotency-Key": "old"}).json()["id"]
+    assert second != first and _count_runs(db) == 2
+
+
+def test_refused_requests_do_not_consume_the_key(client: Any, db: Database) -> None:
+    bad = {"preset": "gg-free-spin", "overrides": {"duration_s": -5}}
+    assert_problem(client.post("/v1/runs", json=bad, headers={"Idempotency-Key": "k"}), 422, "validation-error")
+    r = client.post("/v1/runs", json=SHORT, headers={"Idempotency-Key": "k"})
+    assert r.status_code == 202 and "idempotent-replayed" not in r.headers
+    with db.read() as conn:
+        assert conn.execute(sa.select(idempotency_keys.c.state)).scalar_one() == "done"
+
+
+def test_concurrent_requests_with_one_key_create_one_run(client: Any, db: Database) -> None:
+    results: list[Any] = []
+    barrier = threading.Barrier(8)
+
+    def post() -> None:
+        barrier.wait()
+        results.append(client.post("/v1/runs", json=SHORT, headers={"Idempotency-Key": "race"}))
+
+    threads = [threading.Thread(target=post) for _ in range(8)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert _count_runs(db) == 1
+    accepted = [r for r in results if r.status_code == 202]
+    assert accepted and {r.json()["id"] for r in accepted} == {accepted[0].json()["id"]}
+    for r in results:
+        if r.status_code != 202:
+            assert_problem(r, 409, "idempotency-conflict")
+
+
+def test_replays_are_stable_after_the_run_changes(client: Any, run_inline: Any) -> None:
+    first = client.post("/v1/runs", json=SHORT, headers={"Idempotency-Key": "stable"})
+    run_inline()
+    replay = client.post("/v1/runs", json=SHORT, headers={"Idempotency-Key": "stable"})
+    assert replay.json() == first.json() and replay.json()["state"] == "queued"  # the first response, as sent
+    assert client.get(first.headers["location"]).json()["state"] == "succeeded"

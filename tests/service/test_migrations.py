@@ -1,0 +1,103 @@
+"""Migrations on an empty database, model/migration agreement, SQLite tuning, ``spinaxis db``."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import sqlalchemy as sa
+from alembic import command
+from alembic.autogenerate import compare_metadata
+from alembic.migration import MigrationContext
+
+from service.db import Database, alembic_config, current_revision, head_revision, upgrade
+from service.models import Base
+
+TABLES = {
+    "runs", "run_attempts", "telemetry_chunks", "run_metrics", "run_events", "idempotency_keys", "workers",
+    "service_meta", "alembic_version",
+}  # fmt: skip
+
+
+def test_upgrade_creates_every_table_at_head(tmp_path: Path) -> None:
+    url = f"sqlite:///{tmp_path / 'a.db'}"
+    upgrade(url)
+    engine = sa.create_engine(url)
+    assert set(sa.inspect(engine).get_table_names()) == TABLES
+    with engine.connect() as conn:
+        assert current_revision(conn) == head_revision()
+        key = conn.exec_driver_sql("SELECT value FROM service_meta WHERE key = 'page_token_key'").scalar_one()
+    assert len(bytes.fromhex(key)) == 32
+    engine.dispose()
+
+
+def test_models_match_the_migrations(db_url: str) -> None:
+    engine = sa.create_engine(db_url)
+    with engine.connect() as conn:
+        diff = compare_metadata(MigrationContext.configure(conn), Base.metadata)
+    engine.dispose()
+    assert diff == []
+
+
+def test_downgrade_then_upgrade_again(db_url: str) -> None:
+    command.downgrade(alembic_config(db_url), "base")
+    engine = sa.create_engine(db_url)
+    assert set(sa.inspect(engine).get_table_names()) == {"alembic_version"}
+    engine.dispose()
+    upgrade(db_url)
+    engine = sa.create_engine(db_url)
+    assert set(sa.inspect(engine).get_table_names()) == TABLES
+    engine.dispose()
+
+
+def test_sqlite_connections_use_wal_and_a_busy_timeout(db_url: str) -> None:
+    db = Database(db_url, busy_timeout_ms=4321)
+    with db.read() as conn:
+        assert conn.exec_driver_sql("PRAGMA journal_mode").scalar_one() == "wal"
+        assert conn.exec_driver_sql("PRAGMA busy_timeout").scalar_one() == 4321
+        assert conn.exec_driver_sql("PRAGMA foreign_keys").scalar_one() == 1
+    db.dispose()
+
+
+def test_writes_take_the_write_lock_up_front(db_url: str) -> None:
+    """A write transaction is BEGIN IMMEDIATE: a second writer waits (busy timeout), it cannot sneak in."""
+    fast = Database(db_url, busy_timeout_ms=50)
+    with fast.write() as conn:
+        conn.exec_driver_sql("UPDATE service_meta SET value = value WHERE key = 'x'")
+        other = Database(db_url, busy_timeout_ms=50)
+        try:
+            with other.write():
+                raise AssertionError("second writer got the lock")
+        except sa.exc.OperationalError as exc:
+            assert "locked" in str(exc)
+        with other.read() as reader:  # readers are not blocked (WAL)
+            assert reader.exec_driver_sql("SELECT count(*) FROM runs").scalar_one() == 0
+        other.dispose()
+    fast.dispose()
+
+
+def test_cli_db_upgrade_defaults_to_a_file_in_the_working_directory(tmp_path: Path) -> None:
+    env = {k: v for k, v in os.environ.items() if not k.startswith("SPINAXIS_")}
+    out = subprocess.run(
+        [sys.executable, "-m", "service.cli.main", "db", "upgrade"],
+        cwd=tmp_path, env=env, capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    assert out.returncode == 0, out.stderr
+    assert f"revision {head_revision()}" in out.stdout
+    assert (tmp_path / "spinaxis.db").exists()
+    current = subprocess.run(
+        [sys.executable, "-m", "service.cli.main", "db", "current"],
+        cwd=tmp_path, env=env, capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    assert current.returncode == 0 and f"current {head_revision()}" in current.stdout
+
+
+def test_cli_db_upgrade_refuses_a_bad_url_in_one_line(tmp_path: Path) -> None:
+    out = subprocess.run(
+        [sys.executable, "-m", "service.cli.main", "db", "upgrade", "--database-url", "nosuchdb://x"],
+        cwd=tmp_path, capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    assert out.returncode == 2
+    assert out.stderr.startswith("spinaxis: error: ") and out.stderr.count("\n") == 1, out.stderr

@@ -1,0 +1,155 @@
+"""``spinaxis serve`` as a process: stopping it loses nothing, and runs continue on the next start."""
+
+from __future__ import annotations
+
+import os
+import re
+import signal
+import subprocess
+import sys
+import time
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any
+
+import httpx
+import sqlalchemy as sa
+
+from service.db import Database
+from service.models import run_attempts
+from tests.service.conftest import SHORT, long_run, wait_for
+
+
+@contextmanager
+def serve(db_url: str, workers: int, cwd: Path, **env: str) -> Iterator[tuple[httpx.Client, subprocess.Popen[str]]]:
+    """Start ``spinaxis serve --port 0`` and yield a client on its address."""
+    environment = {
+        **{k: v for k, v in os.environ.items() if not k.startswith("SPINAXIS_")},
+        "SPINAXIS_DATABASE_URL": db_url,
+        "SPINAXIS_MAX_DURATION_S": "5e6",
+        "SPINAXIS_HEARTBEAT_S": "0.1",
+        **env,
+    }
+    process = subprocess.Popen(
+        [sys.executable, "-m", "service.cli.main", "serve", "--port", "0", "--workers", str(workers),
+         "--log-level", "warning"],
+        cwd=cwd, env=environment, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    assert process.stderr is not None
+    address = None
+    deadline = time.monotonic() + 60
+    while address is None and time.monotonic() < deadline:
+        line = process.stderr.readline()
+        if not line and process.poll() is not None:
+            raise AssertionError(f"serve exited with {process.returncode}")
+        found = re.search(r"listening on (http://\S+)", line)
+        address = found.group(1) if found else None
+    assert address, "serve did not report its address"
+    client = httpx.Client(base_url=address, timeout=10)
+    try:
+        yield client, process
+    finally:
+        client.close()
+        if process.poll() is None:
+            process.terminate()  # a graceful stop, so no worker is left behind
+            try:
+                process.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                process.kill()
+        process.wait(timeout=30)
+
+
+def stop(process: subprocess.Popen[str]) -> str:
+    """SIGTERM and wait: the exit status is 0 and the workers are stopped."""
+    process.send_signal(signal.SIGTERM)
+    _, err = process.communicate(timeout=60)
+    assert process.returncode == 0, err
+    assert "spinaxis: stopped" in err
+    return err
+
+
+def _state(client: httpx.Client, run_id: str) -> dict[str, Any]:
+    doc: dict[str, Any] = client.get(f"/v1/runs/{run_id}").json()
+    return doc
+
+
+def test_stop_and_restart_loses_nothing(tmp_path: Path) -> None:
+    db_url = f"sqlite:///{tmp_path / 'spinaxis.db'}"
+    # 1. An API-only service: runs are accepted and wait in the queue.
+    with serve(db_url, 0, tmp_path) as (client, process):
+        queued = [client.post("/v1/runs", json=SHORT).json()["id"] for _ in range(2)]
+        assert client.get("/readyz").status_code == 503  # no worker alive
+        stop(process)
+    # 2. One worker: a long run is interrupted by the stop and goes back to the queue.
+    with serve(db_url, 1, tmp_path) as (client, process):
+        wait_for(lambda: all(_state(client, i)["state"] == "succeeded" for i in queued), timeout_s=60)
+        wait_for(lambda: client.get("/readyz").status_code == 200, timeout_s=30)
+        long_id = client.post("/v1/runs", json=long_run(1.5e6)).json()["id"]
+        behind = client.post("/v1/runs", json=SHORT).json()["id"]
+        wait_for(lambda: _state(client, long_id)["progress"] > 0.02, timeout_s=30)
+        assert _state(client, behind)["state"] == "queued"
+        t0 = time.monotonic()
+        stop(process)
+        assert time.monotonic() - t0 < 10
+    db = Database(db_url)
+    with db.read() as conn:
+        states: dict[str, str] = {str(i): str(s) for i, s in conn.execute(sa.text("SELECT id, state FROM runs")).all()}
+        attempts = conn.execute(
+            sa.select(run_attempts.c.attempt, run_attempts.c.outcome).where(run_attempts.c.run_id == long_id)
+        ).all()
+        workers = conn.execute(sa.text("SELECT state FROM workers")).scalars().all()
+    db.dispose()
+    assert states[long_id] == "queued" and states[behind] == "queued"
+    assert [tuple(a) for a in attempts] == [(1, "interrupted")]
+    assert set(workers) == {"stopped"}
+    # 3. The next start runs both; the interrupted run restarts from the beginning.
+    with serve(db_url, 2, tmp_path) as (client, process):
+        wait_for(lambda: _state(client, behind)["state"] == "succeeded", timeout_s=60)
+        wait_for(lambda: _state(client, long_id)["state"] == "succeeded", timeout_s=90)
+        doc = _state(client, long_id)
+        assert doc["attempt"] == 2 and doc["telemetry"]["samples"] == 15001
+        stop(process)
+
+
+def test_serve_refuses_a_busy_port_in_one_line(tmp_path: Path) -> None:
+    import socket
+
+    with socket.socket() as busy:
+        busy.bind(("127.0.0.1", 0))
+        busy.listen(1)
+        port = busy.getsockname()[1]
+        out = subprocess.run(
+            [sys.executable, "-m", "service.cli.main", "serve", "--port", str(port), "--workers", "0",
+             "--database-url", f"sqlite:///{tmp_path / 'x.db'}"],
+            capture_output=True, text=True, timeout=60,
+        )  # fmt: skip
+    assert out.returncode == 2
+    assert out.stderr.strip().splitlines()[-1].startswith(f"spinaxis: error: cannot listen on 127.0.0.1:{port}")
+
+
+def test_the_listening_socket_lets_asyncio_disable_nagle() -> None:
+    """Regression: a socket made without IPPROTO_TCP made every response wait ~40 ms for a delayed ACK."""
+    import asyncio
+    import socket
+
+    from service.cli.serve import _listen
+
+    sock = _listen("127.0.0.1", 0)
+    assert sock.proto == socket.IPPROTO_TCP
+    seen: list[int] = []
+
+    async def check() -> None:
+        def on_connect(_reader: asyncio.StreamReader, writer: asyncio.StreamWriter) -> None:
+            peer = writer.get_extra_info("socket")
+            seen.append(peer.getsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY))
+            writer.close()
+
+        srv = await asyncio.start_server(on_connect, sock=sock)
+        _, w = await asyncio.open_connection(*sock.getsockname()[:2])
+        await asyncio.sleep(0.1)
+        w.close()
+        srv.close()
+
+    asyncio.run(check())
+    assert seen and seen[0] != 0
