@@ -74,8 +74,8 @@ def _state(client: httpx.Client, run_id: str) -> dict[str, Any]:
     return doc
 
 
-def test_stop_and_restart_loses_nothing(tmp_path: Path) -> None:
-    db_url = f"sqlite:///{tmp_path / 'spinaxis.db'}"
+def test_stop_and_restart_loses_nothing(tmp_path: Path, databases: Any) -> None:
+    db_url = databases.new(migrated=False)
     # 1. An API-only service: runs are accepted and wait in the queue.
     with serve(db_url, 0, tmp_path) as (client, process):
         queued = [client.post("/v1/runs", json=SHORT).json()["id"] for _ in range(2)]
@@ -151,5 +151,10 @@ def test_the_listening_socket_lets_asyncio_disable_nagle() -> None:
         w.close()
         srv.close()
 
-    asyncio.run(check())
+    # A thread of its own: another test's library (the browser driver) may leave a loop running here.
+    import threading
+
+    runner = threading.Thread(target=lambda: asyncio.run(check()))
+    runner.start()
+    runner.join(timeout=30)
     assert seen and seen[0] != 0
