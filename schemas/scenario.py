@@ -18,6 +18,9 @@ from schemas.telemetry import CHANNEL_NAMES
 
 Vec3 = tuple[float, float, float]
 PositiveVec3 = tuple[Annotated[float, Field(gt=0)], Annotated[float, Field(gt=0)], Annotated[float, Field(gt=0)]]
+# Physical bounds that also keep the inertia checks' arithmetic finite [kg·m²].
+_INERTIA = Annotated[float, Field(gt=0, le=1e12)]
+_PRODUCT = Annotated[float, Field(ge=-1e12, le=1e12)]
 ModeName = Literal["free", "acquisition", "celestial_scan", "offset_scan"]
 MODE_CODES: dict[str, int] = {"free": 0, "acquisition": 1, "celestial_scan": 2, "offset_scan": 3}
 
@@ -74,10 +77,10 @@ class Thrusters(InputModel):
 
 
 class Spacecraft(InputModel):
-    inertia_kg_m2: PositiveVec3 = Field(
-        description="moments of inertia Ixx, Iyy, Izz about the body axes [kg·m²]",
+    inertia_kg_m2: tuple[_INERTIA, _INERTIA, _INERTIA] = Field(
+        description="moments of inertia Ixx, Iyy, Izz about the body axes [kg·m²], at most 1e12",
     )
-    products_kg_m2: Vec3 = Field(
+    products_kg_m2: tuple[_PRODUCT, _PRODUCT, _PRODUCT] = Field(
         default=(0.0, 0.0, 0.0),
         description="tensor elements Ixy, Ixz, Iyz [kg·m²] (the paper's vehicle is principal: zeros)",
     )
@@ -274,7 +277,7 @@ class OffsetParams(InputModel):
 class Control(InputModel):
     control_period_s: float = Field(
         default=0.05,
-        gt=0,
+        ge=1e-4,
         le=10,
         description="flight-software period while loops are closed [s]; unstated in the paper",
     )
@@ -327,7 +330,7 @@ class Schedule(InputModel):
 
 
 class TelemetrySettings(InputModel):
-    sample_interval_s: float = Field(default=1.0, gt=0, le=3600, description="telemetry sample interval [s]")
+    sample_interval_s: float = Field(default=1.0, ge=1e-3, le=3600, description="telemetry sample interval [s]")
     channels: list[str] | None = Field(default=None, description="channels to keep; None = all")
 
     @field_validator("channels")
@@ -351,7 +354,7 @@ class Scenario(InputModel):
     duration_s: float = Field(gt=0, le=1e7, description="simulated duration [s]")
     step_s: float = Field(
         default=0.5,
-        gt=0,
+        ge=1e-3,
         le=60,
         description="RK4 step while the loops are open [s]; a whole multiple of the control period",
     )

@@ -9,14 +9,16 @@ from fastapi.responses import Response
 from fastapi.routing import APIRoute
 
 from schemas.api import Problem, RunCreate
+from schemas.sweeps import SweepCreate
 from service import health
 from service.db import Database
 from service.deps import AppState
-from service.problems import PROBLEM_TYPES, ProblemError, install_problem_handlers
+from service.problems import PROBLEM_TYPES, ProblemError, install_problem_handlers, problem_openapi
 from service.queue import JobQueue, NullQueue
 from service.runs import endpoints as runs_endpoints
 from service.scenarios import endpoints as scenario_endpoints
 from service.settings import Settings
+from service.sweeps import endpoints as sweep_endpoints
 from service.version import service_version
 
 API_DESCRIPTION = """\
@@ -65,7 +67,7 @@ def list_problem_types() -> dict[str, Any]:
     }
 
 
-@problems_router.get("/problems/{slug}", summary="Describe a problem type")
+@problems_router.get("/problems/{slug}", summary="Describe a problem type", responses=problem_openapi(404))
 def get_problem_type(slug: str) -> dict[str, Any]:
     kind = PROBLEM_TYPES.get(slug)
     if kind is None:
@@ -97,6 +99,7 @@ def create_app(
     install_problem_handlers(app)
     app.include_router(runs_endpoints.router)
     app.include_router(scenario_endpoints.router)
+    app.include_router(sweep_endpoints.router)
     app.include_router(health.router)
     app.include_router(problems_router)
 
@@ -106,7 +109,7 @@ def create_app(
 
             schema = get_openapi(title=app.title, version=app.version, description=app.description, routes=app.routes)
             components = schema.setdefault("components", {}).setdefault("schemas", {})
-            for model in (RunCreate, Problem):
+            for model in (RunCreate, SweepCreate, Problem):
                 extra = model.model_json_schema(ref_template="#/components/schemas/{model}")
                 for name, sub in extra.pop("$defs", {}).items():
                     components.setdefault(name, sub)

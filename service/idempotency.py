@@ -75,6 +75,16 @@ class IdempotencyStore:
 
     def begin(self, scope: KeyScope, digest: str) -> StoredResponse | None:
         """Own the key (None) or get the response to replay; raise the 409/422 problems."""
+        # SQLite serializes writers (BEGIN IMMEDIATE); on PostgreSQL two first requests can both
+        # see no row, and the second INSERT fails on the primary key: read again, it is there now.
+        for _ in range(2):
+            try:
+                return self._begin(scope, digest)
+            except sa.exc.IntegrityError:
+                continue
+        return self._begin(scope, digest)
+
+    def _begin(self, scope: KeyScope, digest: str) -> StoredResponse | None:
         now = utcnow()
         with self.db.write() as conn:
             conn.execute(idempotency_keys.delete().where(_c.created_at < now - dt.timedelta(seconds=self.ttl_s)))

@@ -58,6 +58,7 @@ class RunRow(Base):
     __table_args__ = (
         sa.CheckConstraint(f"state IN {RUN_STATES!r}", name="state"),
         sa.Index("ix_runs_state_seq", "state", "seq"),
+        sa.Index("ix_runs_sweep_member", "sweep_id", "member_index", unique=True),
         {"sqlite_autoincrement": True},
     )
 
@@ -84,6 +85,29 @@ class RunRow(Base):
     results_stored: Mapped[bool] = mapped_column(sa.Boolean, default=False)
     telemetry_samples: Mapped[int | None] = mapped_column(sa.Integer)
     telemetry_channels: Mapped[list[Any] | None]
+    service_version: Mapped[str] = mapped_column(sa.String(40))
+    sweep_id: Mapped[str | None] = mapped_column(sa.String(40))  # a sweep member: its sweep ...
+    member_index: Mapped[int | None] = mapped_column(sa.Integer)  # ... its index in the sweep ...
+    member_params: Mapped[dict[str, Any] | None]  # ... and the values it was given
+
+
+class SweepRow(Base):
+    """A sweep: its request, resolved base scenario and member count; members are ``runs`` rows."""
+
+    __tablename__ = "sweeps"
+    __table_args__ = ({"sqlite_autoincrement": True},)
+
+    seq: Mapped[int] = mapped_column(sa.Integer, primary_key=True, autoincrement=True)
+    id: Mapped[str] = mapped_column(sa.String(40), unique=True)
+    name: Mapped[str] = mapped_column(sa.String(200))
+    created_at: Mapped[dt.datetime]
+    updated_at: Mapped[dt.datetime]
+    request: Mapped[dict[str, Any]]
+    base_scenario: Mapped[dict[str, Any]]
+    kind: Mapped[str] = mapped_column(sa.String(16))  # grid | monte_carlo
+    seed: Mapped[int | None] = mapped_column(sa.BigInteger)
+    count: Mapped[int] = mapped_column(sa.Integer)
+    cancel_requested: Mapped[bool] = mapped_column(sa.Boolean, default=False)
     service_version: Mapped[str] = mapped_column(sa.String(40))
 
 
@@ -189,3 +213,4 @@ run_events = _table(RunEventRow)
 idempotency_keys = _table(IdempotencyKeyRow)
 workers = _table(WorkerRow)
 service_meta = _table(ServiceMetaRow)
+sweeps = _table(SweepRow)

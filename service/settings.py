@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+from typing import Literal
 
 from pydantic import Field, SecretStr, field_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
@@ -33,6 +34,7 @@ class Settings(BaseSettings):
     max_telemetry_samples: int = Field(
         default=1_000_000, ge=1, description="most telemetry samples (time points) one run may record"
     )
+    max_sweep_members: int = Field(default=10_000, ge=1, le=100_000, description="most members one sweep may have")
     max_request_bytes: int = Field(default=1_048_576, ge=1024, description="largest accepted request body [bytes]")
 
     # Queue and workers.
@@ -48,6 +50,28 @@ class Settings(BaseSettings):
     worker_warmup: bool = Field(default=True, description="compile the engine once when a worker starts")
     worker_alive_s: float = Field(default=10.0, gt=0, description="a worker silent longer than this is not alive [s]")
     shutdown_grace_s: float = Field(default=15.0, ge=0, description="time workers get to stop on shutdown [s]")
+
+    # Queue backend.
+    queue: Literal["local", "dramatiq"] = Field(
+        default="local",
+        description="local: `spinaxis serve` workers poll the database; dramatiq: Redis + `spinaxis worker`",
+    )
+    redis_url: str = Field(default="redis://127.0.0.1:6379/0", description="Redis of the dramatiq queue")
+    redis_namespace: str = Field(
+        default="spinaxis", min_length=1, max_length=100, description="prefix of every Redis key of the queue"
+    )
+    dramatiq_queue_name: str = Field(default="spinaxis-runs", min_length=1, max_length=100)
+    dramatiq_max_retries: int = Field(
+        default=2, ge=0, le=20, description="broker retries of a job, for infrastructure errors only"
+    )
+    run_time_limit_base_s: float = Field(default=60.0, gt=0, description="time limit of a run: this base [s] ...")
+    run_time_limit_per_sim_s: float = Field(
+        default=0.001, ge=0, description="... plus this many wall seconds per simulated second [s/s] ..."
+    )
+    run_time_limit_cap_s: float = Field(default=21600.0, gt=0, description="... at most this [s]")
+    dramatiq_heartbeat_timeout_s: float = Field(
+        default=60.0, gt=0, description="Redis: messages of a worker silent this long are redelivered [s]"
+    )
 
     # Storage.
     telemetry_chunk_samples: int = Field(

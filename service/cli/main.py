@@ -22,6 +22,8 @@ _COMMAND_MODULES = (
     "service.cli.serve",
     "service.cli.validate",
     "service.cli.engine_cmd",
+    "service.cli.worker",
+    "service.cli.sweep",
 )
 
 # Commands that run scenarios in this process use the ahead-of-time loop when it has been built

@@ -157,11 +157,18 @@ def run_serve(args: argparse.Namespace) -> int:
     _upgrade(settings.database_url)
     sock = _listen(settings.host, settings.port)
     host, port = sock.getsockname()[:2]
-    pool = WorkerPool(settings)
+    pool: Any
+    if settings.queue == "dramatiq":  # the workers are `spinaxis worker` processes, anywhere
+        from service.queue_dramatiq import RemoteWorkers
+
+        pool = RemoteWorkers(settings)
+    else:
+        pool = WorkerPool(settings)
     app = create_app(settings, queue=pool.queue)
     config = uvicorn.Config(app, log_level=args.log_level, access_log=False, lifespan="off")
     server = uvicorn.Server(config)
-    print(f"spinaxis: listening on http://{host}:{port} with {pool.n} worker(s)", file=sys.stderr, flush=True)
+    where = "dramatiq queue" if settings.queue == "dramatiq" else f"{pool.n} worker(s)"
+    print(f"spinaxis: listening on http://{host}:{port} with {where}", file=sys.stderr, flush=True)
     # uvicorn handles SIGINT/SIGTERM while it runs and re-raises them afterwards; these handlers
     # receive that re-raise, so the workers below are always stopped gracefully.
     received: list[int] = []

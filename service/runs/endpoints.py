@@ -144,7 +144,7 @@ async def get_run(state: StateDep, run_id: str) -> Response:
     response_model=Run,
     summary="Cancel a run",
     responses={
-        202: {"description": "cancellation requested; the worker stops within a second"},
+        202: {"description": "cancellation requested; the worker stops within a second", "model": Run},
         **problem_openapi(404, 409),
     },  # fmt: skip
 )

@@ -5,13 +5,13 @@ from __future__ import annotations
 import time
 import warnings
 from collections.abc import Callable, Iterator
-from pathlib import Path
 from typing import Any
 
 import pytest
 
-from service.db import Database, upgrade
+from service.db import Database
 from service.settings import Settings
+from tests.service._backends import Databases, PostgresServer, backend, postgres_missing
 
 SHORT = {"preset": "gg-free-spin", "overrides": {"duration_s": 600.0}}
 
@@ -38,11 +38,38 @@ def long_run(duration_s: float = 1.0e6) -> dict[str, Any]:
     }
 
 
+@pytest.fixture(scope="session")
+def postgres_server() -> Iterator[PostgresServer]:
+    """This session's PostgreSQL databases (skips when there is no server)."""
+    missing = postgres_missing()
+    if missing is not None:
+        pytest.skip(f"PostgreSQL needed: {missing}")
+    server = PostgresServer()
+    try:
+        yield server
+    finally:
+        server.drop_all()
+
+
+@pytest.fixture(scope="session")
+def databases(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory) -> Databases:
+    """Fresh migrated databases of the backend under test (SPINAXIS_TEST_DATABASE=sqlite|postgres)."""
+    kind = backend()
+    if kind not in ("sqlite", "postgres"):
+        raise pytest.UsageError(f"SPINAXIS_TEST_DATABASE must be sqlite or postgres, not {kind!r}")
+    server = request.getfixturevalue("postgres_server") if kind == "postgres" else None
+    return Databases(kind, tmp_path_factory.mktemp("databases"), server)
+
+
 @pytest.fixture
-def db_url(tmp_path: Path) -> str:
-    url = f"sqlite:///{tmp_path / 'spinaxis.db'}"
-    upgrade(url)
-    return url
+def db_url(databases: Databases) -> str:
+    return databases.new()
+
+
+@pytest.fixture
+def sqlite_only(databases: Databases) -> None:
+    if databases.is_postgres:
+        pytest.skip("SQLite-specific behaviour (this session tests PostgreSQL)")
 
 
 def make_settings(db_url: str, **overrides: Any) -> Settings:

@@ -257,12 +257,12 @@ def test_health_and_readiness_without_workers(client: Any, settings: Any) -> Non
     assert body["checks"]["workers"] == {"ok": False, "alive": 0, "busy": 0}
 
 
-def test_readiness_fails_on_an_unmigrated_database(tmp_path: Any, settings: Any) -> None:
+def test_readiness_fails_on_an_unmigrated_database(databases: Any, settings: Any) -> None:
     from fastapi.testclient import TestClient
 
     from service.app import create_app
 
-    empty = settings.model_copy(update={"database_url": f"sqlite:///{tmp_path / 'empty.db'}"})
+    empty = settings.model_copy(update={"database_url": databases.new(migrated=False)})
     body = assert_problem(TestClient(create_app(empty, require_workers=False)).get("/readyz"), 503, "not-ready")
     assert body["checks"]["database"]["ok"] is False
 

@@ -11,7 +11,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from engine.presets import get_preset
-from service.db import Database, upgrade
+from service.db import Database
 from service.settings import Settings
 from tests.service.conftest import SHORT, assert_problem, make_settings
 
@@ -19,11 +19,9 @@ JSON = {"content-type": "application/json"}
 
 
 @pytest.fixture(scope="module")
-def module_settings(tmp_path_factory: pytest.TempPathFactory) -> Settings:
+def module_settings(databases: Any) -> Settings:
     """One migrated database for the whole module (bad requests leave it unchanged)."""
-    url = f"sqlite:///{tmp_path_factory.mktemp('bad') / 'spinaxis.db'}"
-    upgrade(url)
-    return make_settings(url)
+    return make_settings(databases.new())
 
 
 @pytest.fixture(scope="module")

@@ -7,6 +7,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
 import sqlalchemy as sa
 from alembic import command
 from alembic.autogenerate import compare_metadata
@@ -14,15 +15,16 @@ from alembic.migration import MigrationContext
 
 from service.db import Database, alembic_config, current_revision, head_revision, upgrade
 from service.models import Base
+from tests.service._backends import Databases
 
 TABLES = {
     "runs", "run_attempts", "telemetry_chunks", "run_metrics", "run_events", "idempotency_keys", "workers",
-    "service_meta", "alembic_version",
+    "service_meta", "sweeps", "alembic_version",
 }  # fmt: skip
 
 
-def test_upgrade_creates_every_table_at_head(tmp_path: Path) -> None:
-    url = f"sqlite:///{tmp_path / 'a.db'}"
+def test_upgrade_creates_every_table_at_head(databases: Databases) -> None:
+    url = databases.new(migrated=False)
     upgrade(url)
     engine = sa.create_engine(url)
     assert set(sa.inspect(engine).get_table_names()) == TABLES
@@ -52,6 +54,7 @@ def test_downgrade_then_upgrade_again(db_url: str) -> None:
     engine.dispose()
 
 
+@pytest.mark.usefixtures("sqlite_only")
 def test_sqlite_connections_use_wal_and_a_busy_timeout(db_url: str) -> None:
     db = Database(db_url, busy_timeout_ms=4321)
     with db.read() as conn:
@@ -61,6 +64,7 @@ def test_sqlite_connections_use_wal_and_a_busy_timeout(db_url: str) -> None:
     db.dispose()
 
 
+@pytest.mark.usefixtures("sqlite_only")
 def test_writes_take_the_write_lock_up_front(db_url: str) -> None:
     """A write transaction is BEGIN IMMEDIATE: a second writer waits (busy timeout), it cannot sneak in."""
     fast = Database(db_url, busy_timeout_ms=50)

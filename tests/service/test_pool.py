@@ -13,7 +13,7 @@ from typing import Any
 import pytest
 import sqlalchemy as sa
 
-from service.db import Database, upgrade
+from service.db import Database
 from service.models import run_attempts, run_metrics, telemetry_chunks, workers
 from service.pool import WorkerPool, worker_process_main
 from service.settings import Settings
@@ -29,9 +29,8 @@ def _client(settings: Settings, pool: WorkerPool | None) -> Any:
 
 
 @pytest.fixture(scope="module")
-def pool_env(tmp_path_factory: pytest.TempPathFactory) -> Iterator[tuple[Settings, WorkerPool, Any]]:
-    url = f"sqlite:///{tmp_path_factory.mktemp('pool') / 'spinaxis.db'}"
-    upgrade(url)
+def pool_env(databases: Any) -> Iterator[tuple[Settings, WorkerPool, Any]]:
+    url = databases.new()
     settings = make_settings(url, workers=2)
     pool = WorkerPool(settings)
     pool.start(wait=True)
@@ -140,10 +139,9 @@ def holder_worker(settings: Settings, run_id: str) -> str:
     return str(worker_id)
 
 
-def test_a_dead_workers_run_is_requeued_when_its_lease_expires(tmp_path: Path) -> None:
+def test_a_dead_workers_run_is_requeued_when_its_lease_expires(databases: Any) -> None:
     """No supervisor: only the lease tells that the worker died; another worker then recovers the run."""
-    url = f"sqlite:///{tmp_path / 'lease.db'}"
-    upgrade(url)
+    url = databases.new()
     settings = make_settings(url, lease_s=1.5, worker_warmup=False)
     ctx = mp.get_context("spawn")
     stop = ctx.Event()
@@ -179,10 +177,9 @@ def _service_main(settings: Settings) -> None:
         time.sleep(1)
 
 
-def test_workers_stop_when_the_service_process_is_killed(tmp_path: Path) -> None:
+def test_workers_stop_when_the_service_process_is_killed(databases: Any) -> None:
     """SIGKILL of the parent: its worker interrupts the run, re-queues it and exits (no orphan)."""
-    url = f"sqlite:///{tmp_path / 'orphan.db'}"
-    upgrade(url)
+    url = databases.new()
     settings = make_settings(url, worker_warmup=False)
     client = _client(settings, None)
     run_id = client.post("/v1/runs", json=long_run(4e6)).json()["id"]

@@ -1,0 +1,106 @@
+"""Python client of the spinaxis simulation service.
+
+::
+
+    from spinaxis_client import Client
+
+    client = Client()  # $SPINAXIS_URL, else http://127.0.0.1:8000
+    run = client.runs.create(preset="celestial-scan")
+    run.wait(progress=True)
+    df = run.telemetry(["delta_x", "delta_y"], as_="dataframe")
+"""
+
+from spinaxis_client._base import NOT_GIVEN, NotGiven
+from spinaxis_client._client import AsyncClient, Client
+from spinaxis_client._constants import DEFAULT_MAX_RETRIES, DEFAULT_TIMEOUT
+from spinaxis_client._exceptions import (
+    APIConnectionError,
+    APIError,
+    APIResponseValidationError,
+    APIStatusError,
+    APITimeoutError,
+    AuthenticationError,
+    BadRequestError,
+    ConflictError,
+    IdempotencyConflictError,
+    InternalServerError,
+    NotFoundError,
+    PermissionDeniedError,
+    RateLimitError,
+    RequestTooLargeError,
+    RunCancelledError,
+    RunError,
+    RunFailedError,
+    RunNotFinishedError,
+    ServiceUnavailableError,
+    SpinaxisError,
+    UnsupportedMediaTypeError,
+    ValidationError,
+    WaitTimeoutError,
+)
+from spinaxis_client._models import (
+    AsyncRun,
+    Health,
+    Preset,
+    PresetSummary,
+    Problem,
+    Run,
+    RunEvent,
+    RunFields,
+    RunMetrics,
+    ScenarioValidation,
+    TelemetryChannel,
+    TelemetrySeries,
+    ValidationIssue,
+)
+from spinaxis_client._version import __version__
+from spinaxis_client.pagination import AsyncPage, AsyncPaginator, SyncPage
+
+__all__ = [
+    "DEFAULT_MAX_RETRIES",
+    "DEFAULT_TIMEOUT",
+    "NOT_GIVEN",
+    "APIConnectionError",
+    "APIError",
+    "APIResponseValidationError",
+    "APIStatusError",
+    "APITimeoutError",
+    "AsyncClient",
+    "AsyncPage",
+    "AsyncPaginator",
+    "AsyncRun",
+    "AuthenticationError",
+    "BadRequestError",
+    "Client",
+    "ConflictError",
+    "Health",
+    "IdempotencyConflictError",
+    "InternalServerError",
+    "NotFoundError",
+    "NotGiven",
+    "PermissionDeniedError",
+    "Preset",
+    "PresetSummary",
+    "Problem",
+    "RateLimitError",
+    "RequestTooLargeError",
+    "Run",
+    "RunCancelledError",
+    "RunError",
+    "RunEvent",
+    "RunFailedError",
+    "RunFields",
+    "RunMetrics",
+    "RunNotFinishedError",
+    "ScenarioValidation",
+    "ServiceUnavailableError",
+    "SpinaxisError",
+    "SyncPage",
+    "TelemetryChannel",
+    "TelemetrySeries",
+    "UnsupportedMediaTypeError",
+    "ValidationError",
+    "ValidationIssue",
+    "WaitTimeoutError",
+    "__version__",
+]

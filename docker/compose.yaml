@@ -1,0 +1,49 @@
+# api + workers + Redis + PostgreSQL. Run from the repository root:
+#   docker compose -f docker/compose.yaml up --build --scale worker=2
+x-env: &env
+  SPINAXIS_DATABASE_URL: postgresql+psycopg://spinaxis:spinaxis@postgres:5432/spinaxis
+  SPINAXIS_QUEUE: dramatiq
+  SPINAXIS_REDIS_URL: redis://redis:6379/0
+
+services:
+  postgres:
+    image: postgres:15
+    environment:
+      POSTGRES_USER: spinaxis
+      POSTGRES_PASSWORD: spinaxis
+      POSTGRES_DB: spinaxis
+    volumes: [pgdata:/var/lib/postgresql/data]
+    healthcheck:
+      test: ["CMD", "pg_isready", "-U", "spinaxis"]
+      interval: 2s
+      retries: 30
+
+  redis:
+    image: redis:7
+    healthcheck:
+      test: ["CMD", "redis-cli", "ping"]
+      interval: 2s
+      retries: 30
+
+  api:
+    build: {context: .., dockerfile: docker/Dockerfile}
+    environment: *env
+    command: ["spinaxis", "serve", "--host", "0.0.0.0", "--port", "8000", "--workers", "0"]
+    ports: ["8000:8000"]
+    depends_on:
+      postgres: {condition: service_healthy}
+      redis: {condition: service_healthy}
+
+  worker:
+    build: {context: .., dockerfile: docker/Dockerfile}
+    environment: *env
+    # One process per CPU of the container, one thread each (CPU-bound runs).
+    command: ["spinaxis", "worker", "--processes", "2", "--threads", "1"]
+    depends_on:
+      postgres: {condition: service_healthy}
+      redis: {condition: service_healthy}
+      api: {condition: service_started}
+    stop_grace_period: 30s
+
+volumes:
+  pgdata:

@@ -1,0 +1,72 @@
+"""``spinaxis sweep FILE --server URL``: submit a JSON sweep (schemas.sweeps.SweepCreate) to a server.
+
+It prints the sweep document; with ``--wait`` it polls until every member finished and prints the
+final document (aggregates included); ``--csv PATH`` then saves the members' CSV.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+from service.cli.errors import CLIError
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    sweep = subparsers.add_parser(
+        "sweep",
+        help="submit a sweep (grid or Monte Carlo) to a spinaxis server",
+        description="POST the JSON sweep file to SERVER/v1/sweeps and print the sweep. "
+        "The file is a SweepCreate document: a preset or scenario, overrides, and a grid or monte_carlo.",
+    )
+    sweep.add_argument("file", help="JSON sweep file ('-' reads stdin)")
+    sweep.add_argument("--server", default="http://127.0.0.1:8000", help="server base URL (default %(default)s)")
+    sweep.add_argument("--wait", action="store_true", help="poll until every member finished")
+    sweep.add_argument("--poll-s", type=float, default=2.0, help="poll interval with --wait [s]")
+    sweep.add_argument("--csv", default=None, help="with --wait: save the members' CSV here")
+    sweep.set_defaults(func=run_sweep)
+
+
+def _load(path: str) -> Any:
+    try:
+        text = sys.stdin.read() if path == "-" else Path(path).read_text(encoding="utf-8")
+    except OSError as exc:
+        raise CLIError(f"cannot read {path}: {exc.strerror}") from None
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise CLIError(f"{path}: not JSON: {exc}") from None
+
+
+def run_sweep(args: argparse.Namespace) -> int:
+    import httpx
+
+    from schemas.sweeps import SweepCreate
+
+    body = _load(args.file)
+    try:
+        SweepCreate.model_validate(body)
+    except Exception as exc:
+        raise CLIError(f"{args.file}: not a valid sweep: {str(exc).splitlines()[0]}") from None
+    try:
+        with httpx.Client(base_url=args.server.rstrip("/"), timeout=120) as client:
+            response = client.post("/v1/sweeps", json=body)
+            if response.status_code != 202:
+                raise CLIError(f"the server refused the sweep ({response.status_code}): {response.text[:2000]}")
+            doc = response.json()
+            location = response.headers.get("Location", f"/v1/sweeps/{doc['id']}")
+            while args.wait and doc["state"] in ("queued", "running"):
+                print(f"{doc['id']}: {doc['state']} {doc['completed']}+{doc['failed']}/{doc['count']}",
+                      file=sys.stderr, flush=True)  # fmt: skip
+                time.sleep(args.poll_s)
+                doc = client.get(location).json()
+            if args.wait and args.csv:
+                Path(args.csv).write_text(client.get(f"{location}/runs.csv").text, encoding="utf-8")
+    except httpx.HTTPError as exc:
+        raise CLIError(f"cannot reach {args.server}: {exc}") from None
+    print(json.dumps(doc, indent=2))
+    return 0

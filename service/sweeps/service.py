@@ -1,0 +1,266 @@
+"""Sweep operations: create (every member a queued run row, in one transaction, then enqueued), read, cancel.
+
+Each member is a ``runs`` row with ``sweep_id``, ``member_index``, ``member_params`` and its own fully
+resolved scenario (seed included), so it re-runs bit for bit on its own. Aggregates are computed
+from the stored metrics of the members that succeeded (engine.sweeps.aggregate, plus p90).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+from collections.abc import Iterator
+from typing import Any
+
+import numpy as np
+import sqlalchemy as sa
+from pydantic import ValidationError
+from sqlalchemy.engine import RowMapping
+
+from engine.sweeps import aggregate, base_scenario, check_paths, expand, member_count, scalar_metrics
+from schemas.overrides import OverrideError
+from schemas.scenario import Scenario
+from schemas.sweeps import SweepCreate
+from service.db import utcnow
+from service.deps import AppState
+from service.ids import is_run_id, new_run_id
+from service.models import run_metrics, runs, sweeps
+from service.problems import ProblemError, run_error, validation_problem
+from service.queue import Job
+from service.runs.views import iso
+from service.scenarios.resolve import preset_scenario, telemetry_samples
+from service.validation import issues_from_pydantic
+from service.version import service_version
+
+_INSERT_BATCH = 500
+
+
+def _swept_loc(request: SweepCreate, path: str) -> list[Any]:
+    if request.grid is not None:
+        i = next(k for k, a in enumerate(request.grid) if a.path == path)
+        return ["body", "grid", i, "path"]
+    assert request.monte_carlo is not None
+    i = next(k for k, d in enumerate(request.monte_carlo.dispersions) if d.path == path)
+    return ["body", "monte_carlo", "dispersions", i, "path"]
+
+
+def resolve_base(request: SweepCreate) -> dict[str, Any]:
+    """The complete base scenario, or a 422 naming the bad field (preset, scenario, override, path)."""
+    if request.preset is not None:
+        preset_scenario(request.preset)  # 422 at body.preset when unknown
+    try:
+        base = base_scenario(request)
+    except OverrideError as exc:
+        loc = ["body", "overrides", exc.path]
+        raise validation_problem([{"loc": loc, "msg": str(exc), "type": "override"}]) from None
+    except ValidationError as exc:
+        source = ("body", "scenario") if request.scenario is not None else ("body", "overrides")
+        raise validation_problem(issues_from_pydantic(exc, Scenario, prefix=source)) from None
+    try:
+        check_paths(request, base)
+    except OverrideError as exc:
+        raise validation_problem(
+            [
+                {
+                    "loc": _swept_loc(request, exc.path),
+                    "msg": f"{exc.path}: no such field in the scenario",
+                    "type": "unknown_path",
+                }
+            ]  # fmt: skip
+        ) from None
+    return base
+
+
+def _limits(state: AppState, request: SweepCreate) -> int:
+    count = member_count(request)
+    limit = state.settings.max_sweep_members
+    if count > limit:
+        msg = f"the sweep has {count} members; this service allows at most {limit}"
+        where = ["body", "monte_carlo", "count"] if request.monte_carlo is not None else ["body", "grid"]
+        raise ProblemError("limit-exceeded", msg, errors=[{"loc": where, "msg": msg, "type": "limit_exceeded"}])
+    return count
+
+
+def _member_limits(state: AppState, index: int, scenario: Scenario) -> None:
+    settings = state.settings
+    msg = None
+    if scenario.duration_s > settings.max_duration_s:
+        msg = f"member {index}: duration_s {scenario.duration_s:g} s exceeds the limit of {settings.max_duration_s:g} s"
+    elif telemetry_samples(scenario) > settings.max_telemetry_samples:
+        msg = f"member {index}: more than {settings.max_telemetry_samples} telemetry samples"
+    if msg is not None:
+        raise ProblemError("limit-exceeded", msg, errors=[{"loc": ["body"], "msg": msg, "type": "limit_exceeded"}])
+
+
+def create_sweep(state: AppState, request: SweepCreate) -> dict[str, Any]:
+    """Store the sweep and all its members (one transaction), then enqueue the queued members."""
+    base = resolve_base(request)
+    count = _limits(state, request)
+    now = utcnow()
+    version = service_version()[:40]
+    sweep_id = new_run_id()
+    rows: list[dict[str, Any]] = []
+    for member in expand(request, base):
+        row: dict[str, Any] = {
+            "id": new_run_id(), "created_at": now, "updated_at": now, "preset": request.preset,
+            "overrides": None, "attempt": 0, "lost_attempts": 0, "progress": 0.0, "cancel_requested": False,
+            "results_stored": False, "service_version": version, "sweep_id": sweep_id,
+            "member_index": member.index, "member_params": json.loads(json.dumps(member.params)),
+        }  # fmt: skip
+        if member.scenario is not None:
+            _member_limits(state, member.index, member.scenario)
+            scenario = member.scenario.model_dump(mode="json")
+            row.update(state="queued", scenario=scenario, error=None, finished_at=None)
+        else:  # a member whose values make no valid scenario: failed at once, never queued
+            scenario = base
+            error = run_error("scenario-invalid", member.error or "invalid member")
+            row.update(state="failed", scenario=scenario, error=error, finished_at=now)
+        row.update(scenario_name=str(scenario.get("name", "scenario"))[:200], duration_s=float(scenario["duration_s"]))
+        rows.append(row)
+    mc = request.monte_carlo
+    with state.db.write() as conn:
+        conn.execute(
+            sweeps.insert().values(
+                id=sweep_id, name=request.name, created_at=now, updated_at=now,
+                request=request.model_dump(mode="json"), base_scenario=base,
+                kind="monte_carlo" if mc is not None else "grid", seed=mc.seed if mc is not None else None,
+                count=count, cancel_requested=False, service_version=version,
+            )
+        )  # fmt: skip
+        for start in range(0, len(rows), _INSERT_BATCH):
+            conn.execute(runs.insert(), rows[start : start + _INSERT_BATCH])
+    for row in rows:  # after the commit: a job never names a row that is not there
+        if row["state"] == "queued":
+            state.queue.enqueue(Job(row["id"], 1))
+    return sweep_document(state, sweep_id)
+
+
+def _sweep_row(state: AppState, sweep_id: str) -> RowMapping:
+    if not is_run_id(sweep_id):
+        raise ProblemError("not-found", f"no sweep with id {sweep_id!r}")
+    with state.db.read() as conn:
+        row = conn.execute(sa.select(sweeps).where(sweeps.c.id == sweep_id)).mappings().first()
+    if row is None:
+        raise ProblemError("not-found", f"no sweep with id {sweep_id!r}")
+    return row
+
+
+def sweep_state(count: int, counts: dict[str, int], cancel_requested: bool) -> str:
+    """queued | running while members are not finished; then cancelled, failed (any member) or succeeded."""
+    active = counts.get("queued", 0) + counts.get("running", 0)
+    if active:
+        return "running" if active < count or counts.get("running", 0) else "queued"
+    if cancel_requested and counts.get("cancelled", 0):
+        return "cancelled"
+    if counts.get("failed", 0) or counts.get("cancelled", 0):
+        return "failed"
+    return "succeeded"
+
+
+def with_p90(stats: dict[str, dict[str, float]], rows: list[dict[str, float]]) -> dict[str, dict[str, float]]:
+    for name, s in stats.items():
+        values = np.array([r[name] for r in rows if name in r], dtype=float)
+        s["p90"] = float(np.percentile(values, 90))
+    return stats
+
+
+def _metric_rows(conn: Any, sweep_id: str) -> list[tuple[int, dict[str, float]]]:
+    result = conn.execute(
+        sa.select(runs.c.member_index, run_metrics.c.metrics)
+        .join(run_metrics, run_metrics.c.run_id == runs.c.id)
+        .where(runs.c.sweep_id == sweep_id, runs.c.state == "succeeded")
+    ).all()
+    return [(int(i), scalar_metrics(dict(m or {}))) for i, m in result]
+
+
+def sweep_document(state: AppState, sweep_id: str, *, with_aggregates: bool = True) -> dict[str, Any]:
+    row = _sweep_row(state, sweep_id)
+    with state.db.read() as conn:
+        counts = {
+            str(s): int(n)
+            for s, n in conn.execute(
+                sa.select(runs.c.state, sa.func.count()).where(runs.c.sweep_id == sweep_id).group_by(runs.c.state)
+            ).all()
+        }
+        metrics = _metric_rows(conn, sweep_id) if with_aggregates else []
+    count = int(row["count"])
+    finished = sum(counts.get(s, 0) for s in ("succeeded", "failed", "cancelled"))
+    doc: dict[str, Any] = {
+        "id": row["id"],
+        "name": row["name"],
+        "kind": row["kind"],
+        "seed": row["seed"],
+        "state": sweep_state(count, counts, bool(row["cancel_requested"])),
+        "count": count,
+        "completed": counts.get("succeeded", 0),
+        "failed": counts.get("failed", 0),
+        "cancelled": counts.get("cancelled", 0),
+        "queued": counts.get("queued", 0),
+        "running": counts.get("running", 0),
+        "progress": finished / count if count else 1.0,
+        "created_at": iso(row["created_at"]),
+        "cancel_requested": bool(row["cancel_requested"]),
+        "links": {
+            "self": f"/v1/sweeps/{sweep_id}",
+            "runs_csv": f"/v1/sweeps/{sweep_id}/runs.csv",
+            "cancel": f"/v1/sweeps/{sweep_id}/cancel",
+        },  # fmt: skip
+    }
+    if with_aggregates:
+        values = [m for _, m in metrics]
+        doc["aggregates"] = with_p90(aggregate(values), values)
+    return doc
+
+
+def list_sweeps(state: AppState, limit: int) -> dict[str, Any]:
+    with state.db.read() as conn:
+        ids = conn.execute(sa.select(sweeps.c.id).order_by(sweeps.c.seq.desc()).limit(limit)).scalars().all()
+    return {"sweeps": [sweep_document(state, str(i), with_aggregates=False) for i in ids]}
+
+
+def cancel_sweep(state: AppState, sweep_id: str) -> dict[str, Any]:
+    """Cancel every queued member (running members finish); later GETs report ``cancelled``."""
+    _sweep_row(state, sweep_id)
+    now = utcnow()
+    with state.db.write() as conn:
+        conn.execute(sweeps.update().where(sweeps.c.id == sweep_id).values(cancel_requested=True, updated_at=now))
+        conn.execute(
+            runs.update()
+            .where(runs.c.sweep_id == sweep_id, runs.c.state == "queued")
+            .values(state="cancelled", cancel_requested=True, finished_at=now, updated_at=now)
+        )
+    return sweep_document(state, sweep_id)
+
+
+def _cell(value: Any) -> Any:
+    if isinstance(value, list | dict):
+        return json.dumps(value)
+    return "" if value is None else value
+
+
+def runs_csv(state: AppState, sweep_id: str) -> Iterator[str]:
+    """One row per member: index, run_id, state, its parameters, its scalar metrics (empty if none)."""
+    _sweep_row(state, sweep_id)
+    with state.db.read() as conn:
+        members = conn.execute(
+            sa.select(runs.c.member_index, runs.c.id, runs.c.state, runs.c.member_params)
+            .where(runs.c.sweep_id == sweep_id)
+            .order_by(runs.c.member_index)
+        ).all()
+        metrics = dict(_metric_rows(conn, sweep_id))
+    params = sorted({k for m in members for k in (m.member_params or {})})
+    names = sorted({k for m in metrics.values() for k in m})
+    buf = io.StringIO()
+    writer = csv.writer(buf, lineterminator="\n")
+    writer.writerow(["index", "run_id", "state", *params, *names])
+    for m in members:
+        p = m.member_params or {}
+        values = metrics.get(int(m.member_index), {})
+        writer.writerow([m.member_index, m.id, m.state, *(_cell(p.get(k)) for k in params),
+                         *(repr(values[k]) if k in values else "" for k in names)])  # fmt: skip
+        if buf.tell() > 65536:
+            yield buf.getvalue()
+            buf.seek(0)
+            buf.truncate()
+    yield buf.getvalue()

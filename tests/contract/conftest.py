@@ -1,0 +1,104 @@
+"""Fixtures of the contract tests: live ``spinaxis serve`` processes, SDK clients, the in-process app.
+
+The SDK under test is always this checkout's ``client/``: it goes first on ``sys.path``, so a stale
+installed ``spinaxis-client`` cannot shadow it, and nothing has to be installed for the suite to run
+(an editable install, ``pip install -e ./client``, is the same code). The installed form is
+checked separately, in a fresh virtual environment (test_sdk_install.py).
+
+``SPINAXIS_CONTRACT_FULL=1`` makes the bounded parts (the schemathesis run) long and thorough.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import warnings
+from collections.abc import Iterator
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+CLIENT_DIR = ROOT / "client"
+if str(CLIENT_DIR) not in sys.path:
+    sys.path.insert(0, str(CLIENT_DIR))
+
+import spinaxis_client  # noqa: E402
+
+from tests.contract.live import LiveServer, start_server  # noqa: E402
+
+if not Path(spinaxis_client.__file__).resolve().is_relative_to(CLIENT_DIR):
+    raise RuntimeError(
+        f"spinaxis_client was imported from {spinaxis_client.__file__}, not from {CLIENT_DIR}; "
+        "uninstall that copy or install this one with `pip install -e ./client`"
+    )
+
+FULL = os.environ.get("SPINAXIS_CONTRACT_FULL", "").strip() not in ("", "0", "false", "no")
+
+SHORT_RUN: dict[str, Any] = {"preset": "gg-free-spin", "overrides": {"duration_s": 600}}
+
+
+def long_run(duration_s: float = 5.0e6) -> dict[str, Any]:
+    """A run that keeps a worker busy for 10+ s (celestial-scan, sparse telemetry): time to cancel it."""
+    return {"preset": "celestial-scan", "overrides": {"duration_s": duration_s, "telemetry.sample_interval_s": 1000.0}}
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    # starlette.testclient still works on httpx; its deprecation notice is not ours to fix.
+    warnings.filterwarnings("ignore", message=".*httpx2.*")
+    config.addinivalue_line("filterwarnings", "ignore:.*httpx2.*")
+
+
+@pytest.fixture(scope="session")
+def sdk_server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[LiveServer]:
+    """One live server for the SDK tests: 2 local workers, long runs allowed (for cancellation)."""
+    server = start_server(tmp_path_factory.mktemp("sdk-server"), workers=2, env={"SPINAXIS_MAX_DURATION_S": "5e6"})
+    try:
+        yield server
+    finally:
+        server.stop()
+
+
+@pytest.fixture(scope="session")
+def sdk_client(sdk_server: LiveServer) -> Iterator[spinaxis_client.Client]:
+    with spinaxis_client.Client(base_url=sdk_server.url, timeout=30.0) as client:
+        yield client
+
+
+@dataclass
+class InProcess:
+    """The real app over a migrated SQLite file, without workers (runs stay queued)."""
+
+    settings: Any
+    app: Any
+    http: Any  # fastapi.testclient.TestClient, an httpx.Client
+
+    def runs(self) -> list[dict[str, Any]]:
+        """Every stored run, newest first (all pages)."""
+        out: list[dict[str, Any]] = []
+        params: dict[str, Any] = {"page_size": 500}
+        while True:
+            page = self.http.get("/v1/runs", params=params).json()
+            out.extend(page["runs"])
+            if not page["next_page_token"]:
+                return out
+            params["page_token"] = page["next_page_token"]
+
+
+@pytest.fixture
+def inproc(tmp_path: Path) -> Iterator[InProcess]:
+    from fastapi.testclient import TestClient
+
+    from service.app import create_app
+    from service.db import upgrade
+    from service.settings import Settings
+
+    url = f"sqlite:///{tmp_path / 'spinaxis.db'}"
+    upgrade(url)
+    settings = Settings(database_url=url, workers=0)
+    app = create_app(settings, require_workers=False)
+    with TestClient(app, raise_server_exceptions=False) as http:
+        yield InProcess(settings=settings, app=app, http=http)
+    app.state.spinaxis.db.dispose()

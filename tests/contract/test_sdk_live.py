@@ -1,0 +1,228 @@
+"""The SDK against a live ``spinaxis serve`` (real HTTP, SQLite, two local workers): whole lives of runs.
+
+Short runs are ``gg-free-spin`` for 600 s (601 samples, well under a second of work); the long run
+for cancellation is ``celestial-scan`` for 5e6 s with sparse telemetry (10+ s of work, cancelled
+within a second).
+"""
+
+from __future__ import annotations
+
+import asyncio
+import csv
+import io
+import time
+import uuid
+from pathlib import Path
+from typing import Any
+
+import pytest
+from spinaxis_client import (
+    AsyncClient,
+    Client,
+    ConflictError,
+    NotFoundError,
+    Run,
+    RunCancelledError,
+    RunFailedError,
+    RunNotFinishedError,
+    TelemetrySeries,
+    ValidationError,
+)
+
+from tests.contract.conftest import CLIENT_DIR, SHORT_RUN, long_run
+from tests.contract.live import LiveServer
+
+WAIT: dict[str, Any] = {"timeout": 120.0, "poll_interval": 0.1}
+
+
+def _wait_until_running(run: Run, timeout_s: float = 60.0) -> None:
+    deadline = time.monotonic() + timeout_s
+    while run.refresh().state == "queued":
+        assert time.monotonic() < deadline, "the long run never started"
+        time.sleep(0.05)
+    assert run.state == "running", run
+
+
+def test_a_run_from_create_to_delete(sdk_client: Client, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    key = str(uuid.uuid4())
+    run = sdk_client.runs.create(**SHORT_RUN, idempotency_key=key)
+    assert run.state in ("queued", "running") and run.duration_s == 600.0
+    assert sdk_client.runs.create(**SHORT_RUN, idempotency_key=key).id == run.id  # a replay, not a new run
+
+    assert run.wait(**WAIT, progress=True) is run
+    err = capsys.readouterr().err
+    assert run.id in err and "100%" in err
+    assert run.state == "succeeded" and run.progress == 1.0 and run.finished_at is not None
+    assert run.telemetry_info is not None and run.telemetry_info.samples == 601
+    assert run.scenario is not None and run.scenario["duration_s"] == 600.0
+
+    metrics = run.metrics()
+    assert metrics.run_id == run.id and metrics["duration_s"] == 600.0 and metrics["samples"] == 601
+
+    series = run.telemetry(["delta_x", "delta_y"])
+    assert isinstance(series, TelemetrySeries)
+    assert (series.points, series.decimated, len(series.t)) == (601, False, 601)
+    assert series.t[0] == 0.0 and series.t[-1] == 600.0
+    assert [c.name for c in series.channels] == ["delta_x", "delta_y"] and series.units["delta_x"] == "deg"
+
+    records = run.telemetry("delta_x", start_s=100.0, end_s=200.0, as_="records")
+    assert len(records) == 101 and records[0]["t"] == 100.0 and records[-1]["t"] == 200.0
+    assert [r["delta_x"] for r in records] == series.data["delta_x"][100:201]
+
+    text = run.telemetry(["delta_x", "delta_y"], as_="csv")
+    rows = list(csv.reader(io.StringIO(text)))
+    assert rows[0] == ["t_s", "delta_x_deg", "delta_y_deg"] and len(rows) == 602
+    assert [float(r[1]) for r in rows[1:]] == pytest.approx(series.data["delta_x"], rel=0, abs=0)
+    saved = run.download_telemetry(tmp_path / "run.csv", ["delta_x", "delta_y"])
+    assert saved.read_text() == text
+
+    decimated = run.telemetry("delta_x", max_points=50)
+    assert decimated.decimated and 2 <= decimated.points <= 50 and decimated.source_points == 601
+    assert max(v for v in decimated.data["delta_x"] if v is not None) == max(
+        v for v in series.data["delta_x"] if v is not None
+    )  # min/max decimation keeps the peak
+
+    pd = pytest.importorskip("pandas", reason="the pandas extra is not installed")
+    frame = run.telemetry(["delta_x", "delta_y"], as_="dataframe")
+    assert isinstance(frame, pd.DataFrame) and frame.shape == (601, 2) and frame.index.name == "t"
+    assert frame["delta_y"].tolist() == series.data["delta_y"]
+
+    assert run.id in [r.id for r in sdk_client.runs.list(state="succeeded")]
+    run.delete()
+    with pytest.raises(NotFoundError):
+        sdk_client.runs.get(run.id)
+    with pytest.raises(NotFoundError):
+        run.metrics()
+
+
+def test_events_and_runs_paginate(sdk_client: Client) -> None:
+    scan = sdk_client.runs.create_and_wait(preset="celestial-scan", overrides={"duration_s": 3000}, **WAIT)
+    everything = list(scan.events())
+    paged = list(scan.events(page_size=5))
+    assert len(everything) > 10 and paged == everything
+    assert [e.t_s for e in everything] == sorted(e.t_s for e in everything)
+    pulses = list(scan.events(type="thruster_pulse"))
+    assert pulses and all(e.type == "thruster_pulse" for e in pulses)
+    first = scan.events(page_size=5)
+    assert len(first.items) == 5 and first.has_next_page()
+
+    created = [sdk_client.runs.create(**SHORT_RUN) for _ in range(3)]
+    listed = [r.id for r in sdk_client.runs.list(page_size=1)]
+    assert len(listed) == len(set(listed))
+    newest_first = [r.id for r in reversed(created)]
+    assert [i for i in listed if i in newest_first] == newest_first
+    for run in created:
+        run.wait(**WAIT)
+
+
+def test_cancelling_a_running_run(sdk_client: Client) -> None:
+    run = sdk_client.runs.create(**long_run())
+    _wait_until_running(run)
+    with pytest.raises(RunNotFinishedError):
+        run.telemetry()  # a 409 with Retry-After; not retried (the run has to finish first)
+    run.cancel()
+    assert run.cancel_requested and run.state in ("running", "cancelled")
+    with pytest.raises(RunCancelledError) as info:
+        run.wait(**WAIT)
+    assert info.value.run.state == "cancelled" and run.state == "cancelled"
+    with pytest.raises(ConflictError) as results:
+        run.metrics()
+    assert results.value.type == "/problems/results-unavailable"
+    run.delete()
+    with pytest.raises(NotFoundError):
+        run.refresh()
+
+
+def test_a_finished_run_cannot_be_cancelled(sdk_client: Client) -> None:
+    run = sdk_client.runs.create_and_wait(**SHORT_RUN, **WAIT)
+    started = time.monotonic()
+    with pytest.raises(ConflictError) as info:
+        run.cancel()
+    assert info.value.type == "/problems/run-finished"
+    assert time.monotonic() - started < 5.0  # refused at once, not retried
+
+
+def test_a_diverging_run_raises_run_failed(sdk_client: Client) -> None:
+    run = sdk_client.runs.create(preset="sun-acquisition", overrides={"max_rate_deg_s": 0.5})
+    with pytest.raises(RunFailedError) as info:
+        run.wait(**WAIT)
+    assert info.value.problem is not None and info.value.problem.type == "/problems/numerical-divergence"
+    assert "max_rate_deg_s" in str(info.value)
+    assert run.state == "failed" and run.error is not None
+
+
+def test_presets_scenarios_and_channels(sdk_client: Client) -> None:
+    presets = {p.name: p for p in sdk_client.presets.list()}
+    assert {"gg-free-spin", "celestial-scan"} <= set(presets)
+    assert presets["celestial-scan"].duration_s == 12000.0
+    scan = sdk_client.presets.get("celestial-scan")
+    assert scan.scenario["duration_s"] == 12000.0
+    with pytest.raises(NotFoundError):
+        sdk_client.presets.get("no-such-preset")
+    checked = sdk_client.scenarios.validate(scan.scenario, overrides={"duration_s": 100})
+    assert checked.valid and checked.telemetry_samples == 101
+    with pytest.raises(ValidationError) as info:
+        sdk_client.scenarios.validate(preset="gg-free-spin", overrides={"duration_s": -1})
+    assert info.value.fields == ["overrides.duration_s"]
+    channels = {c.name: c for c in sdk_client.channels.list()}
+    assert channels["delta_x"].unit == "deg" and channels["delta_x"].column == "delta_x_deg"
+    assert sdk_client.health().ok and sdk_client.readiness().ok
+
+
+def test_an_async_run_from_create_to_delete(sdk_server: LiveServer, tmp_path: Path) -> None:
+    async def go() -> None:
+        async with AsyncClient(base_url=sdk_server.url, timeout=30.0) as client:
+            run = await client.runs.create(**SHORT_RUN)
+            seen: list[float] = []
+            await run.wait(**WAIT, progress=lambda r: seen.append(r.progress))
+            assert run.state == "succeeded" and seen[-1] == 1.0
+            assert (await run.metrics())["samples"] == 601
+            series = await run.telemetry(["delta_x"])
+            records = await run.telemetry(["delta_x"], as_="records")
+            text = await run.telemetry(["delta_x"], as_="csv")
+            assert len(series.t) == len(records) == 601 == len(text.splitlines()) - 1
+            path = await run.download_telemetry(tmp_path / "async.csv", ["delta_x"])
+            assert path.read_text() == text
+            assert [e.type async for e in run.events()] == ["mode_change"]
+            assert run.id in [r.id async for r in client.runs.list(state="succeeded", page_size=2)]
+            first_page = await client.runs.list(page_size=1)
+            assert len(first_page.items) == 1
+            presets = await client.presets.list()
+            assert any(p.name == "celestial-scan" for p in presets)
+            await run.delete()
+            with pytest.raises(NotFoundError):
+                await client.runs.get(run.id)
+
+            long = await client.runs.create(**long_run())
+            while (await long.refresh()).state == "queued":
+                await asyncio.sleep(0.05)
+            await long.cancel()
+            with pytest.raises(RunCancelledError):
+                await long.wait(**WAIT)
+            await long.delete()
+
+            failing = await client.runs.create(preset="sun-acquisition", overrides={"max_rate_deg_s": 0.5})
+            with pytest.raises(RunFailedError):
+                await failing.wait(**WAIT)
+
+    asyncio.run(go())
+
+
+def test_the_readme_quickstart_runs(sdk_server: LiveServer, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """client/README.md's quickstart, as written, against the live server (plotting to a PNG)."""
+    pytest.importorskip("pandas", reason="the pandas extra is not installed")
+    pytest.importorskip("matplotlib", reason="matplotlib is not installed")
+    readme = (CLIENT_DIR / "README.md").read_text()
+    quickstart = readme.split("## Quickstart", 1)[1].split("```python\n", 1)[1].split("```", 1)[0]
+    assert 5 <= len(quickstart.strip().splitlines()) <= 10
+    monkeypatch.setenv("SPINAXIS_URL", sdk_server.url)
+    monkeypatch.setenv("MPLBACKEND", "Agg")
+    monkeypatch.chdir(tmp_path)
+    namespace: dict[str, object] = {}
+    exec(compile(quickstart, "client/README.md (quickstart)", "exec"), namespace)
+    run = namespace["run"]
+    assert isinstance(run, Run) and run.succeeded
+    frame: Any = namespace["df"]
+    assert list(frame.columns) == ["delta_x", "delta_y"] and len(frame) == 12001
+    png = tmp_path / "delta.png"
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 10_000

@@ -1,0 +1,26 @@
+"""benchmarks/scale_montecarlo.py works: a small sweep through ``spinaxis serve`` reports every figure."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def test_the_benchmark_runs_a_small_sweep_and_reports_its_figures() -> None:
+    done = subprocess.run(
+        [sys.executable, str(ROOT / "benchmarks" / "scale_montecarlo.py"), "--members", "6", "--workers", "1",
+         "--sample-interval-s", "10"],
+        capture_output=True, text=True, timeout=240, cwd=ROOT,
+    )  # fmt: skip
+    assert done.returncode == 0, done.stderr[-3000:]
+    report = json.loads(done.stdout.strip().splitlines()[-1])
+    assert report["state"] == "succeeded" and report["completed"] == 6
+    assert report["steps_per_member"] == 24000.0
+    assert report["telemetry_samples_per_member"] == 1201
+    for key in ("wall_s", "ns_per_member_step", "member_runs_per_s_per_core", "peak_rss_mib_per_worker",
+                "database_mib"):  # fmt: skip
+        assert report[key] > 0, key

@@ -1,0 +1,52 @@
+"""The image's entry commands start from a plain environment: ``spinaxis serve|worker|sweep --help``."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+
+@pytest.mark.parametrize("command", ["serve", "worker", "sweep", "db"])
+def test_entry_commands_answer_help(command: str) -> None:
+    done = subprocess.run([sys.executable, "-m", "service.cli.main", command, "--help"],
+                          capture_output=True, text=True, timeout=60)  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert command in done.stdout
+
+
+def test_worker_help_names_processes_and_threads() -> None:
+    out = subprocess.run([sys.executable, "-m", "service.cli.main", "worker", "--help"],
+                         capture_output=True, text=True, timeout=60).stdout  # fmt: skip
+    assert "--processes" in out and "--threads" in out
+
+
+def test_sweep_refuses_an_invalid_file_in_one_line(tmp_path: Path) -> None:
+    path = tmp_path / "bad.json"
+    path.write_text(json.dumps({"preset": "gg-free-spin"}))
+    done = subprocess.run([sys.executable, "-m", "service.cli.main", "sweep", str(path)],
+                          capture_output=True, text=True, timeout=60)  # fmt: skip
+    assert done.returncode == 2
+    assert done.stderr.startswith("spinaxis: error:") and len(done.stderr.strip().splitlines()) == 1
+
+
+def test_sweep_submits_to_a_server_and_waits(tmp_path: Path, databases: object) -> None:
+    from tests.service.test_serve import serve
+
+    url = databases.new()  # type: ignore[attr-defined]
+    path = tmp_path / "sweep.json"
+    path.write_text(json.dumps({"preset": "gg-free-spin", "overrides": {"duration_s": 200.0},
+                                "grid": [{"path": "orbit.altitude_m", "values": [3.6e5, 3.8e5]}]}))  # fmt: skip
+    with serve(url, 1, tmp_path) as (client, _process):
+        done = subprocess.run(
+            [sys.executable, "-m", "service.cli.main", "sweep", str(path), "--server", str(client.base_url),
+             "--wait", "--poll-s", "0.2", "--csv", str(tmp_path / "runs.csv")],
+            capture_output=True, text=True, timeout=120,
+        )  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    doc = json.loads(done.stdout)
+    assert doc["state"] == "succeeded" and doc["completed"] == 2 and doc["aggregates"]
+    assert len((tmp_path / "runs.csv").read_text().splitlines()) == 3

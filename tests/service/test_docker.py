@@ -1,0 +1,67 @@
+"""docker/: the image's entry commands run from a plain virtual environment with the package installed.
+
+No Docker engine is needed: the Dockerfile's CMD and the compose commands are parsed and run with
+``--help`` through the installed console script from an empty environment and directory, and from a
+fresh venv, so a renamed command or option breaks this test, not the deployment.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+DOCKER = ROOT / "docker"
+
+
+def _commands() -> list[list[str]]:
+    dockerfile = (DOCKER / "Dockerfile").read_text()
+    found = re.search(r"^CMD (\[.*\])$", dockerfile, re.M)
+    assert found, "the Dockerfile has no exec-form CMD"
+    commands = [json.loads(found.group(1))]
+    yaml = pytest.importorskip("yaml", reason="PyYAML parses the compose file")
+    compose = yaml.safe_load((DOCKER / "compose.yaml").read_text())
+    assert {"api", "worker", "redis", "postgres"} <= set(compose["services"])
+    for name in ("api", "worker"):
+        env = compose["services"][name]["environment"]
+        assert env["SPINAXIS_QUEUE"] == "dramatiq" and env["SPINAXIS_DATABASE_URL"].startswith("postgresql+psycopg://")
+        commands.append(list(compose["services"][name]["command"]))
+    return commands
+
+
+@pytest.fixture(scope="module")
+def spinaxis_exe() -> str:
+    """The installed ``spinaxis`` console script (what the image's CMD calls)."""
+    exe = shutil.which("spinaxis") or str(Path(sys.executable).parent / "spinaxis")
+    if not Path(exe).exists():
+        pytest.skip("the spinaxis console script is not installed (pip install -e .)")
+    return exe
+
+
+def test_the_image_commands_answer_help_from_a_plain_environment(spinaxis_exe: str, tmp_path: Path) -> None:
+    commands = _commands()
+    assert [c[:2] for c in commands] == [["spinaxis", "serve"], ["spinaxis", "serve"], ["spinaxis", "worker"]]
+    env = {"PATH": os.environ.get("PATH", ""), "HOME": str(tmp_path)}  # no SPINAXIS_* and no source tree
+    for command in commands:
+        done = subprocess.run([spinaxis_exe, *command[1:], "--help"], capture_output=True, text=True, timeout=60,
+                              cwd=tmp_path, env=env)  # fmt: skip
+        assert done.returncode == 0, (command, done.stderr)
+        assert "usage: spinaxis" in done.stdout
+
+
+def test_a_fresh_venv_runs_the_entry_commands(tmp_path: Path) -> None:
+    """A venv (system site-packages for the dependencies) starts the service's commands."""
+    where = tmp_path / "env"
+    subprocess.run([sys.executable, "-m", "venv", "--system-site-packages", "--without-pip", str(where)],
+                   check=True, timeout=120)  # fmt: skip
+    for command in (["serve", "--help"], ["worker", "--help"]):
+        done = subprocess.run([str(where / "bin" / "python"), "-m", "service.cli.main", *command],
+                              capture_output=True, text=True, timeout=60, cwd=tmp_path)  # fmt: skip
+        assert done.returncode == 0, done.stderr

@@ -1,0 +1,186 @@
+"""Dramatiq over Redis for real: an API process, two ``spinaxis worker`` processes, Redis and PostgreSQL.
+
+A worker is SIGKILLed in the middle of a long run: its lease expires, the other worker's reconciler
+re-queues the run, and it finishes exactly once (one stored result, no duplicate rows). Skipped
+where Redis or PostgreSQL is absent. Each test session uses its own Redis namespace.
+"""
+
+from __future__ import annotations
+
+import os
+import secrets
+import signal
+import subprocess
+import sys
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import pytest
+import sqlalchemy as sa
+
+from service.db import Database
+from service.models import run_attempts, run_events, run_metrics, telemetry_chunks, workers
+from service.settings import Settings
+from tests.service._backends import REDIS_URL, PostgresServer, redis_missing
+from tests.service.conftest import SHORT, long_run, make_settings, wait_for
+from tests.service.test_serve import serve
+
+
+@pytest.fixture(scope="module")
+def redis_namespace() -> Iterator[str]:
+    missing = redis_missing()
+    if missing is not None:
+        pytest.skip(f"Redis needed: {missing}")
+    import redis
+
+    namespace = f"spinaxis-test-{secrets.token_hex(4)}"
+    yield namespace
+    client = redis.Redis.from_url(REDIS_URL)
+    keys = list(client.scan_iter(match=f"{namespace}*"))
+    if keys:
+        client.delete(*keys)
+    client.close()
+
+
+def test_time_limit_follows_the_duration_with_a_cap() -> None:
+    from service.queue_dramatiq import time_limit_s
+
+    settings = Settings(run_time_limit_base_s=60, run_time_limit_per_sim_s=0.001, run_time_limit_cap_s=600)
+    assert time_limit_s(settings, 12000.0) == pytest.approx(72.0)
+    assert time_limit_s(settings, 1e9) == 600.0
+
+
+def test_broker_retries_only_infrastructure_errors() -> None:
+    import sqlalchemy.exc
+
+    from service.queue_dramatiq import infra_only
+
+    retry = infra_only(2)
+    assert retry(0, OSError("connection reset"))
+    assert retry(1, sqlalchemy.exc.OperationalError("SELECT 1", {}, Exception("server closed")))
+    assert not retry(2, OSError("again"))  # bounded
+    assert not retry(0, ValueError("diverged"))
+    assert not retry(0, ZeroDivisionError())
+
+
+def test_messages_carry_only_ids_and_the_attempt(redis_namespace: str, databases: Any) -> None:
+    import json
+
+    import redis
+
+    from service.queue import Job
+    from service.queue_dramatiq import DramatiqQueue
+
+    url = databases.new()
+    settings = make_settings(url, redis_url=REDIS_URL, redis_namespace=f"{redis_namespace}-unit")
+    from fastapi.testclient import TestClient
+
+    from service.app import create_app
+
+    db = Database(url)
+    queue = DramatiqQueue(settings, db)
+    client = TestClient(create_app(settings, queue=queue, require_workers=False))
+    run_id = client.post("/v1/runs", json=SHORT).json()["id"]  # the API enqueues after the commit
+    queue.enqueue(Job(run_id, 1))
+    r = redis.Redis.from_url(REDIS_URL)
+    key = f"{settings.redis_namespace}:{settings.dramatiq_queue_name}.msgs"
+    messages = [json.loads(m) for m in r.hvals(key)]
+    r.delete(*r.keys(f"{settings.redis_namespace}*"))
+    r.close()
+    queue.close()
+    db.dispose()
+    assert len(messages) == 2
+    for m in messages:
+        assert m["actor_name"] == "process_run"
+        assert m["args"] == [run_id, 1] and m["kwargs"] == {}
+        assert m["options"]["time_limit"] == int((60.0 + 0.001 * 600.0) * 1000)
+
+
+def _worker(env: dict[str, str], log: Path) -> subprocess.Popen[bytes]:
+    out = log.open("wb")
+    return subprocess.Popen(
+        [sys.executable, "-m", "service.cli.main", "worker", "--processes", "1", "--threads", "1"],
+        env=env, stdout=out, stderr=subprocess.STDOUT, start_new_session=True,
+    )  # fmt: skip
+
+
+def _stop(process: subprocess.Popen[bytes]) -> None:
+    if process.poll() is None:
+        process.send_signal(signal.SIGTERM)
+        try:
+            process.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            os.killpg(process.pid, signal.SIGKILL)  # its own session: only the processes it started
+            process.wait(timeout=10)
+
+
+def test_api_and_two_workers_a_sigkilled_worker_run_finishes_once(
+    tmp_path: Path, postgres_server: PostgresServer, redis_namespace: str
+) -> None:
+    url = postgres_server.create()
+    env = {
+        **{k: v for k, v in os.environ.items() if not k.startswith("SPINAXIS_")},
+        "SPINAXIS_DATABASE_URL": url,
+        "SPINAXIS_QUEUE": "dramatiq",
+        "SPINAXIS_REDIS_URL": REDIS_URL,
+        "SPINAXIS_REDIS_NAMESPACE": redis_namespace,
+        "SPINAXIS_LEASE_S": "3",
+        "SPINAXIS_HEARTBEAT_S": "0.2",
+        "SPINAXIS_RECONCILE_S": "0.5",
+        "SPINAXIS_MAX_DURATION_S": "5e6",
+    }
+    api_env = {k: v for k, v in env.items() if k.startswith("SPINAXIS_") and k != "SPINAXIS_DATABASE_URL"}
+    procs = [_worker(env, tmp_path / f"worker{i}.log") for i in (1, 2)]
+    db = Database(url)
+    try:
+        with serve(url, 0, tmp_path, **api_env) as (client, _api):
+
+            def alive() -> int:
+                with db.read() as conn:
+                    return len(conn.execute(sa.select(workers.c.id).where(workers.c.state == "idle")).all())
+
+            wait_for(lambda: alive() >= 2, timeout_s=120, interval_s=0.2)
+            short = [client.post("/v1/runs", json=SHORT).json()["id"] for _ in range(4)]
+            long_id = client.post("/v1/runs", json=long_run(2.0e6)).json()["id"]
+            wait_for(lambda: all(client.get(f"/v1/runs/{i}").json()["state"] == "succeeded" for i in short),
+                     timeout_s=120, interval_s=0.1)  # fmt: skip
+            wait_for(lambda: client.get(f"/v1/runs/{long_id}").json()["progress"] > 0.05, timeout_s=60)
+            with db.read() as conn:
+                holder = conn.execute(sa.text("SELECT worker_id FROM runs WHERE id = :i"), {"i": long_id}).scalar_one()
+                pid = conn.execute(sa.select(workers.c.pid).where(workers.c.id == holder)).scalar_one()
+            os.kill(int(pid), signal.SIGKILL)
+            doc = wait_for(
+                lambda: (d := client.get(f"/v1/runs/{long_id}").json())["state"] in ("succeeded", "failed") and d,
+                timeout_s=120, interval_s=0.1,
+            )  # fmt: skip
+            assert doc["state"] == "succeeded", doc
+            assert doc["attempt"] == 2 and doc["telemetry"]["samples"] == 20001
+            with db.read() as conn:
+                attempts = conn.execute(
+                    sa.select(run_attempts.c.attempt, run_attempts.c.outcome, run_attempts.c.worker_id)
+                    .where(run_attempts.c.run_id == long_id).order_by(run_attempts.c.attempt)
+                ).all()  # fmt: skip
+                metrics_rows = conn.execute(
+                    sa.select(sa.func.count()).select_from(run_metrics).where(run_metrics.c.run_id == long_id)
+                ).scalar_one()
+                chunks = conn.execute(
+                    sa.select(telemetry_chunks.c.channel, sa.func.count(), sa.func.sum(telemetry_chunks.c.n))
+                    .where(telemetry_chunks.c.run_id == long_id).group_by(telemetry_chunks.c.channel)
+                ).all()  # fmt: skip
+                events = conn.execute(
+                    sa.select(sa.func.count(), sa.func.count(sa.distinct(run_events.c.seq)))
+                    .where(run_events.c.run_id == long_id)
+                ).one()  # fmt: skip
+            assert [(a, o) for a, o, _ in attempts] == [(1, "lost"), (2, "succeeded")]
+            assert attempts[0][2] != attempts[1][2]  # the other worker finished it
+            assert metrics_rows == 1
+            assert chunks and all(total == 20001 for _, _, total in chunks)
+            assert events[0] == events[1]
+            # Redelivery of the dead worker's message later is harmless: its attempt can no longer claim.
+            doc_again = client.get(f"/v1/runs/{long_id}").json()
+            assert doc_again["attempt"] == 2 and doc_again["state"] == "succeeded"
+    finally:
+        for p in procs:
+            _stop(p)
+        db.dispose()

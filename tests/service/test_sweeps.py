@@ -1,0 +1,143 @@
+"""/v1/sweeps: members are runs with their own resolved scenario; aggregates, CSV, cancel, refusals."""
+
+from __future__ import annotations
+
+import csv
+import io
+from collections.abc import Callable
+from typing import Any
+
+from tests.service.conftest import assert_problem
+
+GRID: dict[str, Any] = {
+    "name": "altitudes",
+    "preset": "gg-free-spin",
+    "overrides": {"duration_s": 300.0},
+    "grid": [
+        {"path": "orbit.altitude_m", "values": [3.5e5, 4.0e5]},
+        {"path": "initial.spin_rate_rpm", "values": [0.1, 0.12]},
+    ],
+}
+
+MC: dict[str, Any] = {
+    "preset": "gg-free-spin",
+    "overrides": {"duration_s": 300.0, "sensors.gyros.noise_deg_s": 0.001},
+    "monte_carlo": {
+        "count": 3,
+        "seed": 42,
+        "dispersions": [
+            {"path": "spacecraft.inertia_kg_m2", "kind": "normal", "sigma": 0.002, "relative": True, "per_axis": True}
+        ],  # fmt: skip
+    },
+}
+
+
+def _drain(run_inline: Callable[..., str | None], n: int) -> list[str | None]:
+    return [run_inline() for _ in range(n)]
+
+
+def test_a_grid_sweep_runs_every_member_and_aggregates(client: Any, run_inline: Any) -> None:
+    response = client.post("/v1/sweeps", json=GRID)
+    assert response.status_code == 202, response.text
+    sweep = response.json()
+    assert response.headers["Location"] == f"/v1/sweeps/{sweep['id']}"
+    assert sweep["state"] == "queued" and sweep["count"] == 4 and sweep["completed"] == 0
+    assert _drain(run_inline, 4) == ["succeeded"] * 4
+    doc = client.get(f"/v1/sweeps/{sweep['id']}").json()
+    assert doc["state"] == "succeeded" and doc["completed"] == 4 and doc["failed"] == 0 and doc["progress"] == 1.0
+    assert doc["aggregates"], doc
+    for stats in doc["aggregates"].values():
+        assert {"count", "min", "p5", "p50", "p90", "p95", "max", "mean"} <= set(stats)
+        assert stats["min"] <= stats["p50"] <= stats["p90"] <= stats["max"]
+    text = client.get(f"/v1/sweeps/{sweep['id']}/runs.csv").text
+    rows = list(csv.DictReader(io.StringIO(text)))
+    assert [r["index"] for r in rows] == ["0", "1", "2", "3"]
+    assert {(r["orbit.altitude_m"], r["initial.spin_rate_rpm"]) for r in rows} == {
+        ("350000.0", "0.1"),
+        ("350000.0", "0.12"),
+        ("400000.0", "0.1"),
+        ("400000.0", "0.12"),
+    }
+    assert all(r["state"] == "succeeded" for r in rows)
+    metric = next(iter(doc["aggregates"]))
+    assert all(r[metric] != "" for r in rows)
+    member = client.get(f"/v1/runs/{rows[3]['run_id']}").json()
+    assert member["scenario"]["orbit"]["altitude_m"] == float(rows[3]["orbit.altitude_m"])
+    listed = client.get("/v1/sweeps").json()["sweeps"]
+    assert [s["id"] for s in listed] == [sweep["id"]]
+    assert client.get("/dashboard/api/capabilities").json()["sweeps"] is True
+
+
+def test_a_monte_carlo_member_reruns_bit_for_bit_as_a_plain_run(client: Any, run_inline: Any) -> None:
+    sweep = client.post("/v1/sweeps", json=MC).json()
+    assert sweep["queued"] == 3
+    assert _drain(run_inline, 3) == ["succeeded"] * 3
+    rows = list(csv.DictReader(io.StringIO(client.get(f"/v1/sweeps/{sweep['id']}/runs.csv").text)))
+    seeds = {r["seed"] for r in rows}
+    assert len(seeds) == 3  # each member its own noise seed, from (sweep seed, index)
+    member = client.get(f"/v1/runs/{rows[1]['run_id']}").json()
+    again = client.post("/v1/runs", json={"scenario": member["scenario"]}).json()
+    assert run_inline() == "succeeded"
+    a = client.get(f"/v1/runs/{member['id']}/telemetry").json()
+    b = client.get(f"/v1/runs/{again['id']}/telemetry").json()
+    assert {k: v for k, v in a.items() if k != "run_id"} == {k: v for k, v in b.items() if k != "run_id"}
+
+    def simulated(run_id: str) -> dict[str, Any]:  # every metric but the wall-clock timings
+        metrics = client.get(f"/v1/runs/{run_id}/metrics").json()["metrics"]
+        return {k: v for k, v in metrics.items() if not k.endswith("_wall_s")}
+
+    assert simulated(member["id"]) == simulated(again["id"])
+
+
+def test_a_member_whose_draw_is_no_valid_scenario_fails_at_once(client: Any, run_inline: Any) -> None:
+    wild = {
+        **MC,
+        "monte_carlo": {
+            **MC["monte_carlo"],
+            "dispersions": [
+                {
+                    "path": "spacecraft.inertia_kg_m2",
+                    "kind": "normal",
+                    "sigma": 0.02,
+                    "relative": True,
+                    "per_axis": True,
+                }
+            ],
+        },
+    }
+    sweep = client.post("/v1/sweeps", json=wild).json()
+    assert sweep["failed"] == 1 and sweep["queued"] == 2  # member 2 breaks the triangle inequality
+    assert _drain(run_inline, 2) == ["succeeded"] * 2
+    doc = client.get(f"/v1/sweeps/{sweep['id']}").json()
+    assert doc["state"] == "failed" and doc["completed"] == 2 and doc["failed"] == 1
+    rows = list(csv.DictReader(io.StringIO(client.get(f"/v1/sweeps/{sweep['id']}/runs.csv").text)))
+    assert [r["state"] for r in rows] == ["succeeded", "succeeded", "failed"]
+    error = client.get(f"/v1/runs/{rows[2]['run_id']}").json()["error"]
+    assert error["type"] == "/problems/scenario-invalid" and "triangle" in error["detail"]
+
+
+def test_cancel_cancels_the_queued_members(client: Any) -> None:
+    sweep = client.post("/v1/sweeps", json=GRID).json()
+    doc = client.post(f"/v1/sweeps/{sweep['id']}/cancel").json()
+    assert doc["state"] == "cancelled" and doc["cancelled"] == 4 and doc["queued"] == 0
+
+
+def test_bad_sweeps_are_refused_naming_the_field(client: Any) -> None:
+    bad_path = {**GRID, "grid": [{"path": "orbit.no_such_thing", "values": [1]}]}
+    body = assert_problem(client.post("/v1/sweeps", json=bad_path), 422, "validation-error")
+    assert body["errors"][0]["loc"] == ["body", "grid", 0, "path"]
+    bad_preset = {**GRID, "preset": "nope"}
+    body = assert_problem(client.post("/v1/sweeps", json=bad_preset), 422, "validation-error")
+    assert body["errors"][0]["loc"] == ["body", "preset"]
+    bad_base = {**GRID, "overrides": {"duration_s": -5.0}}
+    body = assert_problem(client.post("/v1/sweeps", json=bad_base), 422, "validation-error")
+    assert "duration_s" in body["errors"][0]["loc"]
+    neither = {"preset": "gg-free-spin"}
+    assert_problem(client.post("/v1/sweeps", json=neither), 422, "validation-error")
+    too_many = {**MC, "monte_carlo": {**MC["monte_carlo"], "count": 20_000}}
+    body = assert_problem(client.post("/v1/sweeps", json=too_many), 422, "limit-exceeded")
+    assert body["errors"][0]["loc"] == ["body", "monte_carlo", "count"]
+    too_long = {**GRID, "overrides": {"duration_s": 9e6}}  # the schema allows it, this service not
+    assert_problem(client.post("/v1/sweeps", json=too_long), 422, "limit-exceeded")
+    assert_problem(client.get("/v1/sweeps/nope"), 404, "not-found")
+    assert client.get("/v1/sweeps").json() == {"sweeps": []}
