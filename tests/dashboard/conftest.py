@@ -44,6 +44,14 @@ MISSION = {"preset": "mission"}  # acquisition, hand-over to the scan, then the 
 # Seconds of work for the one worker, with sparse telemetry: long enough to watch it run.
 LIVE = {"preset": "celestial-scan", "overrides": {"duration_s": 2.0e6, "telemetry.sample_interval_s": 100.0}}
 CANCEL = {"preset": "celestial-scan", "overrides": {"duration_s": 5.0e6, "telemetry.sample_interval_s": 100.0}}
+# Three free spins at different rates, and a fourth member whose rate is out of range (failed at once).
+SWEEP_RATES = [0.1, 0.12, 0.14, 100.0]
+SWEEP = {
+    "name": "free-spin rates",
+    "preset": "gg-free-spin",
+    "overrides": {"duration_s": 600},
+    "grid": [{"path": "initial.spin_rate_rpm", "values": SWEEP_RATES}],
+}
 
 
 def wait_for(predicate: Callable[[], Any], timeout_s: float = 60.0, interval_s: float = 0.05) -> Any:
@@ -78,6 +86,21 @@ class LiveServer:
         doc: dict[str, Any] = self.client.get(f"/v1/runs/{run_id}").json()
         return doc
 
+    def submit_sweep(self, body: dict[str, Any]) -> str:
+        response = self.client.post("/v1/sweeps", json=body)
+        assert response.status_code == 202, response.text
+        return str(response.json()["id"])
+
+    def sweep(self, sweep_id: str) -> dict[str, Any]:
+        doc: dict[str, Any] = self.client.get(f"/v1/sweeps/{sweep_id}").json()
+        return doc
+
+    def wait_sweep_finished(self, sweep_id: str, timeout_s: float = 120.0) -> dict[str, Any]:
+        doc: dict[str, Any] = wait_for(
+            lambda: (d := self.sweep(sweep_id))["state"] not in ("queued", "running") and d, timeout_s, 0.1
+        )
+        return doc
+
     def wait_finished(self, run_id: str, timeout_s: float = 120.0) -> dict[str, Any]:
         doc: dict[str, Any] = wait_for(
             lambda: (d := self.run(run_id))["state"] not in ("queued", "running") and d, timeout_s, 0.1
@@ -85,10 +108,30 @@ class LiveServer:
         return doc
 
 
-def start_live_server(directory: Path, workers: int = 1) -> LiveServer:
-    """Migrate a database in ``directory``, start the workers and serve the app on a free port."""
+def serve(app: Any) -> tuple[str, Callable[[], None]]:
+    """Serve ``app`` with uvicorn in a thread on a free 127.0.0.1 port: its base URL and a stop function."""
     import uvicorn
 
+    sock = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+    sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+    sock.bind(("127.0.0.1", 0))
+    sock.listen(128)
+    port = sock.getsockname()[1]
+    server = uvicorn.Server(uvicorn.Config(app, log_level="warning", access_log=False, lifespan="off"))
+    thread = threading.Thread(target=server.run, kwargs={"sockets": [sock]}, name="dashboard-uvicorn", daemon=True)
+    thread.start()
+    wait_for(lambda: server.started, 30.0)
+
+    def stop() -> None:
+        server.should_exit = True
+        thread.join(timeout=15.0)
+        sock.close()
+
+    return f"http://127.0.0.1:{port}", stop
+
+
+def start_live_server(directory: Path, workers: int = 1) -> LiveServer:
+    """Migrate a database in ``directory``, start the workers and serve the app on a free port."""
     from service.app import create_app
     from service.dashboard import mount_dashboard
     from service.pool import WorkerPool
@@ -108,24 +151,18 @@ def start_live_server(directory: Path, workers: int = 1) -> LiveServer:
     pool = WorkerPool(settings)
     app = create_app(settings, queue=pool.queue)
     mount_dashboard(app)
-    sock = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
-    sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
-    sock.bind(("127.0.0.1", 0))
-    sock.listen(128)
-    port = sock.getsockname()[1]
-    server = uvicorn.Server(uvicorn.Config(app, log_level="warning", access_log=False, lifespan="off"))
-    thread = threading.Thread(target=server.run, kwargs={"sockets": [sock]}, name="dashboard-uvicorn", daemon=True)
     pool.start()
-    thread.start()
-    wait_for(lambda: server.started, 30.0)
+    try:
+        base_url, stop_server = serve(app)
+    except BaseException:
+        pool.stop()
+        raise
 
     def stop() -> None:
-        server.should_exit = True
-        thread.join(timeout=15.0)
+        stop_server()
         pool.stop()
-        sock.close()
 
-    live = LiveServer(base_url=f"http://127.0.0.1:{port}", settings=settings, stop=stop)
+    live = LiveServer(base_url=base_url, settings=settings, stop=stop)
     if not pool.wait_ready(timeout_s=240.0):  # the first worker compiles the engine (or loads its cache)
         stop()
         raise RuntimeError("the worker did not become ready")
@@ -164,6 +201,31 @@ def runs(live_server: LiveServer) -> Runs:
         doc = live_server.wait_finished(run_id)
         assert doc["state"] == "succeeded", doc
     return ids
+
+
+@pytest.fixture(scope="session")
+def sweep(live_server: LiveServer, runs: Runs) -> str:  # noqa: ARG001 (after the runs: one worker)
+    """A finished real grid sweep (SWEEP): three free spins succeeded, the out-of-range member failed."""
+    sweep_id = live_server.submit_sweep(SWEEP)
+    doc = live_server.wait_sweep_finished(sweep_id)
+    assert doc["state"] == "failed" and doc["completed"] == 3 and doc["failed"] == 1, doc
+    return sweep_id
+
+
+@pytest.fixture(scope="session")
+def bare_server() -> Iterator[str]:
+    """The dashboard alone on a bare FastAPI app (no /v1 routes at all, so no sweeps API): its base URL."""
+    from fastapi import FastAPI
+
+    from service.dashboard import mount_dashboard
+
+    app = FastAPI()
+    mount_dashboard(app)
+    base_url, stop = serve(app)
+    try:
+        yield base_url
+    finally:
+        stop()
 
 
 # --- the browser ---------------------------------------------------------------------------------

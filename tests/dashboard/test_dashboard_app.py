@@ -162,13 +162,24 @@ def test_secular_bad_query_is_a_422_problem(client: TestClient, query: dict[str,
     assert [e["loc"] for e in body["errors"]] == [["query", field]]
 
 
-def test_capabilities_follow_the_routes_the_app_has(app: FastAPI, client: TestClient) -> None:
-    assert client.get("/dashboard/api/capabilities").json() == {"sweeps": False}
-    # A server that has the sweeps API (added later) reports it; here, a route at its path is enough.
+def test_capabilities_follow_the_routes_the_app_has(client: TestClient) -> None:
+    # The service has the sweeps API (service.sweeps.endpoints): the dashboard reports it.
+    assert client.get("/v1/sweeps").status_code == 200
+    assert client.get("/dashboard/api/capabilities").json() == {"sweeps": True}
+
+
+def test_capabilities_of_an_app_without_sweeps_routes() -> None:
+    # The dashboard mounted on an app that has no /v1/sweeps routes: the pages are told not to ask.
+    bare = FastAPI()
+    mount_dashboard(bare)
+    with TestClient(bare) as bare_client:
+        assert bare_client.get("/v1/sweeps").status_code == 404
+        assert bare_client.get("/dashboard/api/capabilities").json() == {"sweeps": False}
     router = APIRouter()
     router.add_api_route("/v1/sweeps/{sweep_id}", lambda sweep_id: {"id": sweep_id}, methods=["GET"])
-    app.include_router(router)
-    assert client.get("/dashboard/api/capabilities").json() == {"sweeps": True}
+    bare.include_router(router)
+    with TestClient(bare) as bare_client:
+        assert bare_client.get("/dashboard/api/capabilities").json() == {"sweeps": True}
 
 
 def test_dashboard_routes_stay_out_of_the_api_document(client: TestClient) -> None:

@@ -13,7 +13,16 @@ from typing import Any
 
 import pytest
 
-from tests.dashboard.conftest import CANCEL, LIVE, LiveServer, PageLog, Runs, browser_missing, wait_for
+from tests.dashboard.conftest import (
+    CANCEL,
+    LIVE,
+    SWEEP_RATES,
+    LiveServer,
+    PageLog,
+    Runs,
+    browser_missing,
+    wait_for,
+)
 
 pytestmark = pytest.mark.skipif(browser_missing() is not None, reason=browser_missing() or "")
 
@@ -59,7 +68,7 @@ def _shot(pg: Any, artifacts: Path, name: str) -> None:
 
 
 def test_home_lists_runs_and_launches_a_preset(
-    page: tuple[Any, PageLog], live_server: LiveServer, runs: Runs, artifacts: Path
+    page: tuple[Any, PageLog], live_server: LiveServer, runs: Runs, sweep: str, artifacts: Path
 ) -> None:
     pg, log = page
     _open(pg, live_server, "/")
@@ -72,8 +81,12 @@ def test_home_lists_runs_and_launches_a_preset(
     pg.wait_for_selector(f'{cells}:nth-child(8):text-is("4")')
     metrics = live_server.client.get(f"/v1/runs/{runs.scan}/metrics").json()["metrics"]
     assert pg.inner_text(f"{cells}:nth-child(6)") == f"{metrics['final_pointing_error_deg']:.4g}°"
-    assert pg.locator("#sweeps-section").is_hidden()  # this server has no /v1/sweeps
-    assert not [u for u in log.requests if "/v1/sweeps" in u]
+    # The sweeps (GET /v1/sweeps): the finished sweep, its members and its failure, linked to its page.
+    assert pg.locator("#sweeps-section").is_visible()
+    sweep_row = pg.locator(f'#sweeps-table tr[data-sweep-id="{sweep}"]')
+    assert sweep_row.count() == 1
+    assert "4 (1 failed)" in sweep_row.inner_text() and "4 / 4" in sweep_row.inner_text()
+    assert sweep_row.locator("a").get_attribute("href") == f"/sweeps/{sweep}"
     presets = pg.locator("#preset option").all_inner_texts()
     assert {"gg-free-spin", "celestial-scan", "sun-acquisition"} <= {p.split(" ")[0] for p in presets}
     _shot(pg, artifacts, "home.png")
@@ -292,18 +305,59 @@ def test_secular_page_reports_a_bad_inclination(page: tuple[Any, PageLog], live_
     _clean(log, live_server, expected=("status of 422",))
 
 
-def test_sweep_page_degrades_without_a_sweeps_api(
-    page: tuple[Any, PageLog], live_server: LiveServer, artifacts: Path
+def test_sweep_page_draws_the_members_of_a_real_sweep(
+    page: tuple[Any, PageLog], live_server: LiveServer, sweep: str, artifacts: Path
 ) -> None:
     pg, log = page
-    assert live_server.client.get("/v1/sweeps").status_code == 404
-    _open(pg, live_server, "/sweeps/sweep_01", loaded="unavailable")
+    doc = live_server.sweep(sweep)
+    _open(pg, live_server, f"/sweeps/{sweep}")
+    assert pg.locator("#sweep-unavailable").is_hidden() and pg.locator("#results").is_visible()
+    facts = pg.inner_text("#sweep-facts")
+    assert "free-spin rates" in facts and "Members\n4" in facts and "Failed\n1" in facts, facts
+    # One aggregates row per metric of GET /v1/sweeps/{id}, counted over the three members that succeeded.
+    assert doc["aggregates"] and all(a["count"] == 3 for a in doc["aggregates"].values())
+    assert pg.locator("#aggregates-table tbody tr").count() == len(doc["aggregates"])
+    # The histogram and the scatter are drawn from runs.csv: four members, three of them with metrics.
+    metrics = pg.locator("#hist-metric option").all_inner_texts()
+    assert metrics and set(metrics) <= set(doc["aggregates"])
+    _assert_chart(pg, "chart-histogram", min_points=1, min_ink=100)
+    first = pg.input_value("#hist-metric")  # the first metric that differs between the members
+    assert doc["aggregates"][first]["max"] > doc["aggregates"][first]["min"], first
+    assert pg.input_value("#scatter-x") == "initial.spin_rate_rpm" and pg.input_value("#scatter-y") == first
+    rendered, points, finite = pg.evaluate(CHART, "chart-scatter")
+    assert (rendered, points, finite) == ("true", len(SWEEP_RATES) - 1, len(SWEEP_RATES) - 1)  # no failed member
+    assert pg.evaluate(INK, "chart-scatter") >= 50
+    # The member with the out-of-range rate is listed with its error, linked to its run.
+    failures = pg.locator("#failures-table tbody tr")
+    assert failures.count() == 1 and pg.locator("#failures-empty").is_hidden()
+    row = failures.first
+    assert row.get_attribute("data-member") == str(len(SWEEP_RATES) - 1)
+    assert "failed" in row.inner_text() and "spin_rate_rpm" in row.inner_text()
+    run_id = row.locator("a").inner_text()
+    assert live_server.run(run_id)["state"] == "failed"
+    assert live_server.client.get(str(pg.get_attribute("#dl-csv", "href"))).status_code == 200
+    _shot(pg, artifacts, "sweep.png")
+    _clean(log, live_server)
+
+
+def test_unknown_sweep_says_so(page: tuple[Any, PageLog], live_server: LiveServer) -> None:
+    pg, log = page
+    _open(pg, live_server, "/sweeps/run_00000000000000000000000000", loaded="unavailable")
+    assert "No sweep with id run_00000000000000000000000000" in pg.inner_text("#sweep-unavailable")
+    _clean(log, live_server, expected=("status of 404",))
+
+
+def test_sweep_page_degrades_without_a_sweeps_api(page: tuple[Any, PageLog], bare_server: str) -> None:
+    # The dashboard alone on an app without the /v1 routes: the page asks the capabilities, not /v1/sweeps.
+    pg, log = page
+    pg.goto(bare_server + "/sweeps/run_00000000000000000000000000")
+    pg.wait_for_selector("body[data-loaded]", state="attached", timeout=30_000)
+    assert pg.get_attribute("body", "data-loaded") == "unavailable"
     notice = pg.locator("#sweep-unavailable")
     assert notice.is_visible() and "Sweeps are not available on this server" in notice.inner_text()
     assert pg.locator("#results").is_hidden()
-    assert not [u for u in log.requests if "/v1/sweeps" in u]  # asked /dashboard/api/capabilities instead
-    _shot(pg, artifacts, "sweep-unavailable.png")
-    _clean(log, live_server)
+    assert not [u for u in log.requests if "/v1/sweeps" in u]
+    assert log.errors == [], log.errors
 
 
 @pytest.mark.parametrize("which", ["home", "run", "secular"])

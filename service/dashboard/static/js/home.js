@@ -106,7 +106,7 @@ async function loadSweeps() {
   const sweeps = Array.isArray(doc) ? doc : doc.sweeps || [];
   const body = clear($("#sweeps-table tbody"));
   for (const s of sweeps) {
-    const done = (s.completed || 0) + (s.failed || 0);
+    const done = (s.completed || 0) + (s.failed || 0) + (s.cancelled || 0);
     body.append(
       h(
         "tr",
@@ -114,7 +114,7 @@ async function loadSweeps() {
         h("td", {}, h("a", { href: `/sweeps/${encodeURIComponent(s.id)}`, class: "mono", text: s.id })),
         h("td", {}, stateBadge(s.state || "unknown")),
         h("td", { class: "num", text: `${s.count ?? "—"} (${s.failed || 0} failed)` }),
-        h("td", {}, progressBar(s.count ? done / s.count : 0, s.state || "running", `${done} / ${s.count ?? "?"}`)),
+        h("td", {}, progressBar(Number.isFinite(s.progress) ? s.progress : s.count ? done / s.count : 0, s.state || "running", `${done} / ${s.count ?? "?"}`)),
       ),
     );
   }

@@ -23,14 +23,18 @@ function renderSummary(sweep) {
   $("#sweep-title").textContent = "Sweep ";
   $("#sweep-title").append(h("span", { class: "mono sub", text: sweep.id }));
   clear($("#sweep-state")).append(stateBadge(sweep.state));
-  const done = (sweep.completed || 0) + (sweep.failed || 0);
+  const done = (sweep.completed || 0) + (sweep.failed || 0) + (sweep.cancelled || 0);
+  const fraction = Number.isFinite(sweep.progress) ? sweep.progress : sweep.count ? done / sweep.count : 0;
   facts($("#sweep-facts"), [
+    ...(sweep.name ? [["Name", sweep.name]] : []),
+    ...(sweep.kind ? [["Kind", sweep.kind === "monte_carlo" ? `Monte Carlo (seed ${sweep.seed})` : sweep.kind]] : []),
     ["Members", String(sweep.count ?? "—")],
     ["Completed", String(sweep.completed ?? "—")],
     ["Failed", String(sweep.failed ?? "—")],
+    ...(sweep.cancelled ? [["Cancelled", String(sweep.cancelled)]] : []),
   ]);
   const progress = clear($("#sweep-progress"));
-  if (sweep.count) progress.append(progressBar(done / sweep.count, sweep.state, `${done} / ${sweep.count}`));
+  if (sweep.count) progress.append(progressBar(fraction, sweep.state, `${done} / ${sweep.count}`));
   $("#dl-csv").href = `${sweepURL}/runs.csv`;
   $("#dl-json").href = sweepURL;
   show($("#downloads"), true);
@@ -39,7 +43,7 @@ function renderSummary(sweep) {
 function renderAggregates(aggregates) {
   const body = clear($("#aggregates-table tbody"));
   for (const [metric, a] of Object.entries(aggregates || {})) {
-    body.append(h("tr", {}, h("th", { text: metric }), ...["min", "p50", "p90", "max"].map((k) => h("td", { class: "num", text: num(a && a[k], 4) }))));
+    body.append(h("tr", {}, h("th", { text: metric }), ...["count", "min", "p5", "p50", "p90", "p95", "max", "mean"].map((k) => h("td", { class: "num", text: num(a && a[k], 4) }))));
   }
 }
 
@@ -72,22 +76,40 @@ function isFailure(row) {
   return error >= 0 && Boolean(row[error]);
 }
 
-function renderFailures() {
+const FAILURE_DETAILS = 50; // the error of the first failed members is asked of GET /v1/runs/{id}
+
+async function failureDetail(runId) {
+  if (!runId || !runId.startsWith("run_")) return "";
+  try {
+    const run = await getJSON(`/v1/runs/${encodeURIComponent(runId)}`);
+    const e = run.error || {};
+    return [e.title, e.detail].filter(Boolean).join(": ");
+  } catch (err) {
+    return "";
+  }
+}
+
+async function renderFailures() {
   const failed = table.rows.filter(isFailure);
   const t = $("#failures-table");
   clear(t.tHead);
   clear(t.tBodies[0]);
   show($("#failures-empty"), failed.length === 0);
+  t.dataset.rows = String(failed.length);
   if (!failed.length) return;
   const cols = table.header.filter((c) => !table.metrics.includes(c));
-  t.tHead.append(h("tr", {}, ...cols.map((c) => h("th", { text: c }))));
-  for (const row of failed) {
-    t.tBodies[0].append(h("tr", {}, ...cols.map((c) => {
+  const runCol = table.header.indexOf("run_id");
+  const details = await Promise.all(failed.map((row, i) => (i < FAILURE_DETAILS && runCol >= 0 ? failureDetail(row[runCol]) : "")));
+  t.tHead.append(h("tr", {}, ...cols.map((c) => h("th", { text: c })), h("th", { text: "error" })));
+  failed.forEach((row, i) => {
+    const cells = cols.map((c) => {
       const v = row[table.header.indexOf(c)] ?? "";
       if ((c === "run_id" || c === "id") && v.startsWith("run_")) return h("td", {}, h("a", { class: "mono", href: `/runs/${encodeURIComponent(v)}`, text: v }));
       return h("td", { text: v });
-    })));
-  }
+    });
+    const index = table.header.indexOf("index");
+    t.tBodies[0].append(h("tr", { dataset: { member: index >= 0 ? row[index] : String(i) } }, ...cells, h("td", { class: "error", text: details[i] })));
+  });
 }
 
 async function loadMembers(sweep) {
@@ -96,16 +118,19 @@ async function loadMembers(sweep) {
   const numeric = numericColumns(header, rows);
   const aggregated = Object.keys(sweep.aggregates || {});
   const metrics = numeric.filter((c) => aggregated.includes(c));
-  const params = numeric.filter((c) => !metrics.includes(c));
+  // The swept parameters first, the member index last (the default x of the scatter is a parameter).
+  const params = numeric.filter((c) => !metrics.includes(c)).sort((a, b) => (a === "index") - (b === "index"));
   table = { header, rows, metrics: metrics.length ? metrics : numeric, params };
-  const hist = $("#hist-metric").value;
-  fillSelect($("#hist-metric"), table.metrics, hist);
+  // By default, the first metric that differs between the members (a constant one draws a single bar).
+  const varies = (m) => { const a = (sweep.aggregates || {})[m]; return a ? a.max > a.min : new Set(column(m).filter(Number.isFinite)).size > 1; };
+  const first = table.metrics.find(varies) || table.metrics[0];
+  fillSelect($("#hist-metric"), table.metrics, $("#hist-metric").value || first);
   fillSelect($("#scatter-x"), [...params, ...table.metrics], $("#scatter-x").value || params[0]);
-  fillSelect($("#scatter-y"), table.metrics, $("#scatter-y").value);
+  fillSelect($("#scatter-y"), table.metrics, $("#scatter-y").value || first);
   show($("#results"), true);
   drawHistogram();
   drawScatter();
-  renderFailures();
+  await renderFailures();
 }
 
 async function load() {
