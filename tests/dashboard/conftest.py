@@ -252,7 +252,9 @@ class PageLog:
         self.requests.clear()
 
 
-@pytest.fixture(scope="session")
+# Module scope: Playwright's sync API keeps an event loop running in this thread while it is open,
+# which would break asyncio.run() in every later test of the session.
+@pytest.fixture(scope="module")
 def browser_context(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Any]:
     reason = browser_missing()
     if reason:
