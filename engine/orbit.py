@@ -129,26 +129,6 @@ def sun_orbit_plane_sine(theta_s: float, beta: float, xi: float, gamma: float = 
     )
 
 
-@kernel
-def in_shadow(rhat: np.ndarray, radius_m: float, sun_hat: np.ndarray, r_body_m: float) -> bool:
-    """Cylindrical Earth shadow: behind the Earth and within one Earth radius of the anti-Sun axis."""
-    d = rhat[0] * sun_hat[0] + rhat[1] * sun_hat[1] + rhat[2] * sun_hat[2]
-    if d >= 0.0:
-        return False
-    return radius_m * radius_m * (1.0 - d * d) < r_body_m * r_body_m
-
-
-@kernel
-def shadow_function(rhat: np.ndarray, radius_m: float, sun_hat: np.ndarray, r_body_m: float) -> float:
-    """Signed distance [m] to the shadow cylinder wall: < 0 in shadow, > 0 in sunlight (continuous)."""
-    d = rhat[0] * sun_hat[0] + rhat[1] * sun_hat[1] + rhat[2] * sun_hat[2]
-    perp = radius_m * math.sqrt(max(0.0, 1.0 - d * d))
-    if d >= 0.0:
-        # Sunward half: never shadowed; continuous with the other branch at d = 0.
-        return radius_m - r_body_m + radius_m * d
-    return perp - r_body_m
-
-
 @dataclass(frozen=True)
 class CircularOrbit:
     """A circular orbit with the Sun's apparent motion, as simulated in the paper (SI, rad)."""

@@ -67,7 +67,7 @@ def sun_I_batch(t: np.ndarray, orb: np.ndarray) -> np.ndarray:
 
 
 def eclipse_batch(t: np.ndarray, orb: np.ndarray) -> np.ndarray:
-    """``[n]`` bool, cylindrical shadow (engine.orbit.in_shadow)."""
+    """``[n]`` bool, cylindrical shadow (as engine.orbit.CircularOrbit.shadow_batch < 0)."""
     r = nadir_I_batch(t, orb)
     s = sun_I_batch(t, orb)
     d = np.einsum("ni,ni->n", r, s)

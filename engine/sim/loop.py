@@ -123,7 +123,7 @@ from engine.sim.state import (
 
 @kernel
 def shadow(r0: float, r1: float, r2: float, s0: float, s1: float, s2: float, orb: np.ndarray) -> float:
-    """Signed distance to the shadow cylinder [m] (< 0 in shadow), as engine.orbit.shadow_function."""
+    """Signed distance to the shadow cylinder [m] (< 0 in shadow), as engine.orbit.CircularOrbit.shadow_batch."""
     d = r0 * s0 + r1 * s1 + r2 * s2
     R = orb[ORB_RADIUS]
     if d >= 0.0:
