@@ -65,7 +65,13 @@ _TYPES = (
                 "The Idempotency-Key header must be 1-255 printable ASCII characters."),
     ProblemType("invalid-page-token", "Invalid page token", 400,
                 "The page_token was not issued by this service for this query."),
+    ProblemType("unauthenticated", "Missing or invalid API key", 401,
+                "Send `Authorization: Bearer KEY` with a key made by `spinaxis keys create`."),
+    ProblemType("too-many-queued-runs", "Too many queued runs", 429,
+                "This owner has as many queued runs as the service allows; retry after `Retry-After` seconds."),
     ProblemType("not-ready", "Service not ready", 503, "The database or the workers are not available."),
+    ProblemType("database-unavailable", "Database unavailable", 503,
+                "The database is locked or unreachable for the moment; retry after `Retry-After` seconds."),
     ProblemType("internal-error", "Internal server error", 500, "An unexpected error; it has been logged."),
     # The `error` of a failed run (not HTTP responses, so no status).
     ProblemType("numerical-divergence", "Numerical divergence", None,
@@ -77,6 +83,8 @@ _TYPES = (
                 "The engine raised an unexpected exception for this scenario; not retried."),
     ProblemType("scenario-invalid", "Stored scenario no longer valid", None,
                 "The run's stored scenario does not validate against this version of the schema."),
+    ProblemType("time-limit-exceeded", "Run time limit exceeded", None,
+                "The run took longer in wall time than its limit (SPINAXIS_RUN_TIME_LIMIT_*); not retried."),
     ProblemType("worker-lost", "Worker lost", None,
                 "The workers running this run stopped heartbeating SPINAXIS_MAX_ATTEMPTS times."),
 )  # fmt: skip

@@ -51,6 +51,10 @@ class Settings(BaseSettings):
     worker_alive_s: float = Field(default=10.0, gt=0, description="a worker silent longer than this is not alive [s]")
     shutdown_grace_s: float = Field(default=15.0, ge=0, description="time workers get to stop on shutdown [s]")
 
+    sweep_batch_members: int = Field(
+        default=64, ge=1, le=10_000, description="queued members of one sweep a worker runs together in one task"
+    )
+
     # Queue backend.
     queue: Literal["local", "dramatiq"] = Field(
         default="local",
