@@ -77,12 +77,14 @@ def worker_process_main(settings: Settings, worker_id: str, doorbell: Any, stop_
 def warm_up() -> None:
     """Compile (or load from the numba cache) the engine with a short run."""
     from engine.presets import get_preset
+    from engine.sim.batch import simulate_many
     from engine.sim.run import simulate
     from schemas.scenario import Scenario
 
     t0 = time.perf_counter()
     scenario = Scenario.model_validate({**get_preset("celestial-scan"), "duration_s": 20.0})
     simulate(scenario)
+    simulate_many([scenario, scenario])  # sweep members run together
     log.info("engine ready in %.1f s", time.perf_counter() - t0)
 
 

@@ -30,6 +30,7 @@ from service.settings import Settings
 log = logging.getLogger(__name__)
 
 ACTOR_NAME = "process_run"
+BACKSTOP_S = 60.0
 
 
 def make_broker(settings: Settings) -> Any:
@@ -39,7 +40,7 @@ def make_broker(settings: Settings) -> Any:
 
     middleware: list[Any] = [
         AgeLimit(),
-        TimeLimit(time_limit=int(settings.run_time_limit_cap_s * 1000)),
+        TimeLimit(time_limit=int((settings.run_time_limit_cap_s + BACKSTOP_S) * 1000)),
         ShutdownNotifications(),
         Callbacks(),
         Pipelines(),
@@ -65,12 +66,6 @@ def infra_only(max_retries: int) -> Any:
     return retry_when
 
 
-def time_limit_s(settings: Settings, duration_s: float) -> float:
-    """The time limit of a run of ``duration_s`` simulated seconds [s]."""
-    limit = settings.run_time_limit_base_s + settings.run_time_limit_per_sim_s * max(duration_s, 0.0)
-    return min(limit, settings.run_time_limit_cap_s)
-
-
 class DramatiqQueue:
     """Sends one message per job (ids and attempt only) to the workers' Redis queue."""
 
@@ -86,7 +81,9 @@ class DramatiqQueue:
             duration = conn.execute(sa.select(runs.c.duration_s).where(runs.c.id == job.run_id)).scalar_one_or_none()
         if duration is None:
             return  # deleted meanwhile
-        limit_ms = int(time_limit_s(self.settings, float(duration)) * 1000)
+        # The worker fails a run cleanly at its own limit (service.worker.time_limit_s, which also
+        # covers sweep members run together); the broker's limit is only a backstop past the cap.
+        limit_ms = int((self.settings.run_time_limit_cap_s + BACKSTOP_S) * 1000)
         message: Any = Message(
             queue_name=self.settings.dramatiq_queue_name,
             actor_name=ACTOR_NAME,

@@ -49,18 +49,33 @@ class WorkerContext:
 
 
 class LeaseKeeper:
-    """Renews the lease of one attempt in a thread; answers the engine's ``should_cancel``."""
+    """Renews the leases of the attempts a worker holds, in a thread; answers the engine's ``should_cancel``.
 
-    def __init__(self, ctx: WorkerContext, run_id: str, attempt: int) -> None:
+    One run, or the members of a sweep run together: all are renewed in one transaction. The
+    engine stops when every run has a cancel request, the leases are lost, the process is shutting
+    down, or the wall-time ``deadline`` (``time.monotonic()`` seconds) has passed.
+    """
+
+    def __init__(
+        self, ctx: WorkerContext, held: list[tuple[str, int]] | str, attempt: int = 0, *, deadline: float | None = None
+    ) -> None:
         self.ctx = ctx
-        self.run_id = run_id
-        self.attempt = attempt
+        self.held = [(held, attempt)] if isinstance(held, str) else list(held)
+        self.run_id = self.held[0][0]
+        self.attempt = self.held[0][1]
+        self.deadline = deadline
         self.progress = 0.0
-        self.cancel_requested = False
+        self.cancelled: set[str] = set()
         self.lost = False
+        self.timed_out = False
         self._last_renewal = time.monotonic()
         self._done = threading.Event()
-        self._thread = threading.Thread(target=self._loop, name=f"lease-{run_id}", daemon=True)
+        self._thread = threading.Thread(target=self._loop, name=f"lease-{self.run_id}", daemon=True)
+
+    @property
+    def cancel_requested(self) -> bool:
+        """Every held run has a cancel request."""
+        return len(self.cancelled) == len(self.held)
 
     def __enter__(self) -> LeaseKeeper:
         self._thread.start()
@@ -76,26 +91,30 @@ class LeaseKeeper:
             self.progress = min(max(float(fraction), 0.0), 1.0)
 
     def should_cancel(self) -> bool:
-        """The engine's ``should_cancel`` callback: user cancel, lost lease, or shutdown."""
-        return self.cancel_requested or self.lost or self.ctx.stopping()
+        """The engine's ``should_cancel`` callback: user cancel, lost lease, shutdown or time limit."""
+        if self.deadline is not None and time.monotonic() > self.deadline:
+            self.timed_out = True
+        return self.cancel_requested or self.lost or self.timed_out or self.ctx.stopping()
 
     def renew(self) -> None:
         now = utcnow()
         try:
             with self.ctx.db.write() as conn:
-                renewal = repository.renew(
-                    conn, self.run_id, self.attempt, self.progress, now, self.ctx.settings.lease_s
-                )
+                renewals = [
+                    (run_id, repository.renew(conn, run_id, attempt, self.progress, now, self.ctx.settings.lease_s))
+                    for run_id, attempt in self.held
+                ]
         except sqlalchemy.exc.OperationalError as exc:
             log.warning("lease renewal of %s failed: %s", self.run_id, exc)
             if time.monotonic() - self._last_renewal > self.ctx.settings.lease_s:
                 self.lost = True
             return
         self._last_renewal = time.monotonic()
-        if not renewal.held:
+        if not all(r.held for _, r in renewals):
+            # One worker holds all of them: one lost lease means this worker was given up on.
             log.warning("run %s attempt %d: lease lost, abandoning", self.run_id, self.attempt)
             self.lost = True
-        self.cancel_requested = renewal.cancel_requested
+        self.cancelled = {run_id for run_id, r in renewals if r.cancel_requested}
 
     def _loop(self) -> None:
         while not self._done.wait(self.ctx.settings.heartbeat_s):
@@ -206,41 +225,107 @@ def _lost(ctx: WorkerContext, claim: repository.Claim, reason: str) -> None:
         ctx.queue.enqueue(Job(claim.run_id, requeued.attempt))
 
 
+def time_limit_s(settings: Settings, duration_s: float) -> float:
+    """The wall-time limit of a run of ``duration_s`` simulated seconds [s]."""
+    limit = settings.run_time_limit_base_s + settings.run_time_limit_per_sim_s * max(duration_s, 0.0)
+    return min(limit, settings.run_time_limit_cap_s)
+
+
+# Telemetry and event buffers of the members run together in one task, at most [bytes].
+BATCH_BYTES = 256 * 2**20
+
+
+def _claim_siblings(ctx: WorkerContext, claim: repository.Claim, scenario: Scenario) -> list[repository.Claim]:
+    from engine.sim.setup import buffer_bytes
+    from service.sweeps.batch import claim_siblings
+
+    # The batch holds every member's buffers twice (its own and the stacked copy).
+    by_memory = BATCH_BYTES // max(1, 2 * buffer_bytes(scenario))
+    limit = min(ctx.settings.sweep_batch_members, by_memory) - 1
+    if limit <= 0:
+        return []
+    with ctx.db.write() as conn:
+        return claim_siblings(conn, claim.run_id, ctx.worker_id, utcnow(), ctx.settings.lease_s, limit=limit)
+
+
+def _validated(ctx: WorkerContext, claims: list[repository.Claim]) -> list[tuple[repository.Claim, Scenario]]:
+    """The claims whose stored scenario validates; the others are failed at once."""
+    out = []
+    for claim in claims:
+        try:
+            out.append((claim, Scenario.model_validate(claim.scenario)))
+        except ValidationError as exc:
+            error = run_error("scenario-invalid", str(exc).splitlines()[0] + f" ({exc.error_count()} error(s))")
+            _finish(ctx, claim, "failed", error=error)
+    return out
+
+
 def process_run(ctx: WorkerContext, job: Job) -> str | None:
     """Run attempt ``job.attempt`` of ``job.run_id``; returns how it ended, or None if not claimed.
 
-    Outcomes: succeeded, failed, cancelled, interrupted (re-queued on shutdown), lost (re-queued
-    after an infrastructure error), abandoned (the lease was lost to another attempt).
+    A sweep member is run together with up to ``sweep_batch_members - 1`` queued siblings it claims
+    (engine.sim.batch.simulate_many, identical results); each is stored on its own. Outcomes (of
+    ``job.run_id``): succeeded, failed, cancelled, interrupted (re-queued on shutdown), lost
+    (re-queued after an infrastructure error), abandoned (the lease was lost to another attempt).
     """
     claim = claim_job(ctx, job)
     if claim is None:
         return None
     log.info("run %s attempt %d claimed by %s", claim.run_id, claim.attempt, ctx.worker_id)
-    try:
-        scenario = Scenario.model_validate(claim.scenario)
-    except ValidationError as exc:
-        error = run_error("scenario-invalid", str(exc).splitlines()[0] + f" ({exc.error_count()} error(s))")
-        _finish(ctx, claim, "failed", error=error)
+    valid = _validated(ctx, [claim])
+    if not valid:
         return "failed"
+    siblings = _claim_siblings(ctx, claim, valid[0][1])
+    if siblings:
+        log.info("run %s: %d sweep members claimed with it", claim.run_id, len(siblings))
+        valid += _validated(ctx, siblings)
+    outcomes = _run_claims(ctx, valid)
+    return outcomes[0]
 
+
+def _run_claims(ctx: WorkerContext, work: list[tuple[repository.Claim, Scenario]]) -> list[str]:
+    """Simulate the claimed runs (one, or many side by side) and store each outcome, in order."""
+    from engine.sim.batch import simulate_many
     from engine.sim.run import simulate
 
-    with LeaseKeeper(ctx, claim.run_id, claim.attempt) as keeper:
+    claims = [c for c, _ in work]
+    scenarios = [s for _, s in work]
+    limit = max(time_limit_s(ctx.settings, s.duration_s) for s in scenarios)
+    deadline = time.monotonic() + limit
+    with LeaseKeeper(ctx, [(c.run_id, c.attempt) for c in claims], deadline=deadline) as keeper:
         try:
-            result = simulate(scenario, progress=keeper.set_progress, should_cancel=keeper.should_cancel)
+            if len(work) == 1:
+                opts = {"progress": keeper.set_progress, "should_cancel": keeper.should_cancel}
+                results = [simulate(scenarios[0], **opts)]  # type: ignore[arg-type]
+            else:
+                results = simulate_many(scenarios, progress=keeper.set_progress, should_cancel=keeper.should_cancel)
         except INFRA_ERRORS as exc:
-            log.exception("run %s attempt %d: infrastructure error", claim.run_id, claim.attempt)
-            _lost(ctx, claim, f"{type(exc).__name__}: {exc}")
-            return "lost"
+            log.exception("run %s attempt %d: infrastructure error", keeper.run_id, keeper.attempt)
+            for claim in claims:
+                _lost(ctx, claim, f"{type(exc).__name__}: {exc}")
+            return ["lost"] * len(claims)
         except Exception as exc:
-            log.exception("run %s attempt %d: engine error", claim.run_id, claim.attempt)
+            log.exception("run %s attempt %d: engine error", keeper.run_id, keeper.attempt)
             detail = f"{type(exc).__name__}: {exc}"[:2000]
-            return "failed" if _finish(ctx, claim, "failed", error=run_error("engine-error", detail)) else "abandoned"
-
+            return [
+                "failed" if _finish(ctx, c, "failed", error=run_error("engine-error", detail)) else "abandoned"
+                for c in claims
+            ]
     if keeper.lost:
-        return "abandoned"
+        return ["abandoned"] * len(claims)
+    return [_conclude(ctx, keeper, claim, result, limit) for claim, result in zip(claims, results, strict=True)]
+
+
+def _conclude(ctx: WorkerContext, keeper: LeaseKeeper, claim: repository.Claim, result: Any, limit_s: float) -> str:
+    """Store one run's outcome; see :func:`process_run` for the outcomes."""
+    if claim.run_id in keeper.cancelled:
+        return "cancelled" if _finish(ctx, claim, "cancelled") else "abandoned"
     if result.status == "cancelled":
-        if keeper.cancel_requested or not ctx.stopping():
+        if keeper.timed_out:
+            detail = f"the run took longer than its wall-time limit of {limit_s:g} s (SPINAXIS_RUN_TIME_LIMIT_*)"
+            error = run_error("time-limit-exceeded", detail, limit_s=limit_s)
+            return "failed" if _finish(ctx, claim, "failed", error=error) else "abandoned"
+        if not ctx.stopping():
             return "cancelled" if _finish(ctx, claim, "cancelled") else "abandoned"
         with ctx.db.write() as conn:
             requeued = repository.requeue_interrupted(conn, claim.run_id, claim.attempt, utcnow())

@@ -137,6 +137,18 @@ def _law_row(law: AxisLaw) -> list[float]:
     return [law.deadzone_deg * DEG, law.position_gain, law.rate_gain_s, law.hysteresis_pct / 100.0, limit]
 
 
+def buffer_rows(k_total: int, sample_ticks: int) -> tuple[int, int]:
+    """Rows of the telemetry and event buffers of a run of ``k_total`` ticks."""
+    return k_total // sample_ticks + 1, min(2_000_000, k_total // 2 + 10_000)
+
+
+def buffer_bytes(scenario: Scenario) -> int:
+    """Memory of a run's telemetry and event buffers [bytes]."""
+    tick_s = scenario.control.control_period_s
+    n_rec, n_ev = buffer_rows(ticks(scenario.duration_s, tick_s), ticks(scenario.telemetry.sample_interval_s, tick_s))
+    return 8 * (n_rec * L.REC_WIDTH + n_ev * L.EV_WIDTH)
+
+
 def build(scenario: Scenario) -> RunArrays:
     """All arrays of a run, ready for engine.sim.loop.run_chunk."""
     tick_s = scenario.control.control_period_s
@@ -225,9 +237,9 @@ def build(scenario: Scenario) -> RunArrays:
     S[S_SUN_K] = -1.0
     A = np.zeros(A_SIZE)
     C = np.zeros(C_SIZE, dtype=np.int64)
-    n_rec = k_total // sample + 1
+    n_rec, n_ev = buffer_rows(k_total, sample)
     REC = np.zeros((n_rec, L.REC_WIDTH))
-    EV = np.zeros((min(2_000_000, k_total // 2 + 10_000), L.EV_WIDTH))
+    EV = np.zeros((n_ev, L.EV_WIDTH))
     IV = np.full((int(scenario.duration_s / (0.5 * orbit.period_s)) * 2 + 16, L.IV_WIDTH), np.nan)
 
     F = np.zeros(F_SIZE)

@@ -44,7 +44,7 @@ def redis_namespace() -> Iterator[str]:
 
 
 def test_time_limit_follows_the_duration_with_a_cap() -> None:
-    from service.queue_dramatiq import time_limit_s
+    from service.worker import time_limit_s
 
     settings = Settings(run_time_limit_base_s=60, run_time_limit_per_sim_s=0.001, run_time_limit_cap_s=600)
     assert time_limit_s(settings, 12000.0) == pytest.approx(72.0)
@@ -94,7 +94,8 @@ def test_messages_carry_only_ids_and_the_attempt(redis_namespace: str, databases
     for m in messages:
         assert m["actor_name"] == "process_run"
         assert m["args"] == [run_id, 1] and m["kwargs"] == {}
-        assert m["options"]["time_limit"] == int((60.0 + 0.001 * 600.0) * 1000)
+        # The worker enforces the run's own limit; the broker's is a backstop past the cap.
+        assert m["options"]["time_limit"] == int((settings.run_time_limit_cap_s + 60.0) * 1000)
 
 
 def _worker(env: dict[str, str], log: Path) -> subprocess.Popen[bytes]:

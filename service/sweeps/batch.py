@@ -1,0 +1,46 @@
+"""Members of one sweep taken together: a worker that claims one member claims queued siblings too.
+
+Each sibling is claimed with the same conditional UPDATE as a single run (``repository.claim``), so
+a member is still held by exactly one attempt of one worker, its lease is renewed, and its results
+are stored by its own fenced transaction. The broker's messages for the siblings then find them
+running and are dropped; a member whose worker dies is re-queued alone when its lease expires.
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+
+import sqlalchemy as sa
+from sqlalchemy.engine import Connection
+
+from service.models import runs
+from service.runs import repository
+
+
+def claim_siblings(
+    conn: Connection,
+    run_id: str,
+    worker_id: str,
+    now: dt.datetime,
+    lease_s: float,
+    *,
+    limit: int,
+) -> list[repository.Claim]:
+    """Claim up to ``limit`` queued members of the sweep of ``run_id`` (none if it is not a member)."""
+    if limit <= 0:
+        return []
+    sweep_id = conn.execute(sa.select(runs.c.sweep_id).where(runs.c.id == run_id)).scalar_one_or_none()
+    if sweep_id is None:
+        return []
+    rows = conn.execute(
+        sa.select(runs.c.id, runs.c.attempt)
+        .where(runs.c.sweep_id == sweep_id, runs.c.state == "queued")
+        .order_by(runs.c.member_index)
+        .limit(limit)
+    ).all()
+    claims = []
+    for row in rows:
+        claim = repository.claim(conn, str(row.id), int(row.attempt) + 1, worker_id, now, lease_s)
+        if claim is not None:
+            claims.append(claim)
+    return claims

@@ -1,0 +1,141 @@
+"""Sweep members run together in one task: each stored as if run alone; wall-time limits of runs."""
+
+from __future__ import annotations
+
+import json
+from typing import Any
+
+import pytest
+import sqlalchemy as sa
+
+from engine.sim.run import simulate
+from schemas.scenario import Scenario
+from service.db import Database
+from service.models import run_attempts, runs, telemetry_chunks
+from service.queue import Job, LocalQueue
+from service.storage.results import json_safe
+from service.storage.telemetry import chunk_rows
+from service.worker import WorkerContext, process_run
+from tests.service.conftest import SHORT, make_settings
+
+SWEEP = {
+    "name": "batch",
+    "preset": "celestial-scan",
+    "overrides": {"duration_s": 400.0},
+    "monte_carlo": {
+        "count": 5,
+        "seed": 7,
+        "dispersions": [
+            {"path": "spacecraft.inertia_kg_m2", "kind": "normal", "sigma": 0.01, "relative": True, "per_axis": True},
+            {"path": "initial.transverse_rates_deg_s", "kind": "uniform", "low": -0.01, "high": 0.01, "per_axis": True},
+        ],  # fmt: skip
+    },
+}
+
+
+def _app(db_url: str, **overrides: Any) -> tuple[Any, Database, Any]:
+    from fastapi.testclient import TestClient
+
+    from service.app import create_app
+
+    settings = make_settings(db_url, **overrides)
+    return TestClient(create_app(settings, require_workers=False)), Database(db_url), settings
+
+
+def _members(db: Database, sweep_id: str) -> list[dict[str, Any]]:
+    with db.read() as conn:
+        rows = conn.execute(sa.select(runs).where(runs.c.sweep_id == sweep_id).order_by(runs.c.member_index))
+        return [dict(r) for r in rows.mappings()]
+
+
+def _next(db: Database, settings: Any) -> tuple[str | None, Job]:
+    queue = LocalQueue(db)
+    job = queue.reserve(0.01)
+    assert job is not None, "no queued run"
+    return process_run(WorkerContext(db=db, settings=settings, worker_id="w-batch", queue=queue), job), job
+
+
+def test_one_task_runs_the_queued_members_and_each_is_stored_as_if_alone(db_url: str) -> None:
+    client, db, settings = _app(db_url)
+    with client:
+        sweep_id = client.post("/v1/sweeps", json=SWEEP).json()["id"]
+        outcome, first = _next(db, settings)
+        assert outcome == "succeeded"
+        members = _members(db, sweep_id)
+        assert [m["state"] for m in members] == ["succeeded"] * 5  # one task ran all five
+        assert len({m["worker_id"] for m in members}) == 1
+        with db.read() as conn:
+            attempts = conn.execute(sa.select(run_attempts.c.run_id, run_attempts.c.outcome)).all()
+            assert sorted(attempts) == sorted((m["id"], "succeeded") for m in members)  # one attempt each
+            for m in members:
+                # Bit for bit what a plain single run of the member's stored scenario records.
+                alone = simulate(Scenario.model_validate(m["scenario"]))
+                assert alone.status == "succeeded"
+                want = {
+                    (r["channel"], r["chunk"]): r["data"]
+                    for r in chunk_rows(m["id"], alone.telemetry, settings.telemetry_chunk_samples)
+                }
+                got = conn.execute(
+                    sa.select(telemetry_chunks.c.channel, telemetry_chunks.c.chunk, telemetry_chunks.c.data).where(
+                        telemetry_chunks.c.run_id == m["id"]
+                    )
+                ).all()
+                assert {(c, k): bytes(d) for c, k, d in got} == want
+                metrics = client.get(f"/v1/runs/{m['id']}/metrics").json()["metrics"]
+                expected = json.loads(json.dumps(json_safe(alone.metrics)))
+                for d in (metrics, expected):
+                    d.pop("loop_wall_s")  # wall time, the one field that differs between runs
+                assert metrics == expected
+        # The messages of the siblings still arrive (a broker delivers each); they find nothing to do.
+        for m in members:
+            if m["id"] != first.run_id:
+                assert process_run(WorkerContext(db=db, settings=settings, worker_id="w2", queue=LocalQueue(db)),
+                                   Job(m["id"], 1)) is None  # fmt: skip
+        doc = client.get(f"/v1/sweeps/{sweep_id}").json()
+        assert doc["state"] == "succeeded" and doc["completed"] == 5
+    db.dispose()
+
+
+def test_the_batch_size_setting_bounds_the_members_of_one_task(db_url: str) -> None:
+    client, db, settings = _app(db_url, sweep_batch_members=2)
+    with client:
+        sweep_id = client.post("/v1/sweeps", json=SWEEP).json()["id"]
+        done = []
+        for _ in range(3):
+            assert _next(db, settings)[0] == "succeeded"
+            done.append(sum(m["state"] == "succeeded" for m in _members(db, sweep_id)))
+        assert done == [2, 4, 5]
+    db.dispose()
+
+
+def test_a_plain_run_is_never_batched_with_a_sweep(db_url: str) -> None:
+    client, db, settings = _app(db_url)
+    with client:
+        run_id = client.post("/v1/runs", json=SHORT).json()["id"]
+        sweep_id = client.post("/v1/sweeps", json=SWEEP).json()["id"]
+        assert _next(db, settings)[0] == "succeeded"
+        assert client.get(f"/v1/runs/{run_id}").json()["state"] == "succeeded"
+        assert {m["state"] for m in _members(db, sweep_id)} == {"queued"}
+    db.dispose()
+
+
+@pytest.mark.parametrize("sweep", [False, True], ids=["run", "sweep"])
+def test_a_run_over_its_wall_time_limit_fails_with_a_clear_problem(db_url: str, sweep: bool) -> None:
+    client, db, settings = _app(db_url, run_time_limit_base_s=1e-6, run_time_limit_per_sim_s=0.0)
+    with client:
+        if sweep:
+            ids = [m["id"] for m in _members(db, client.post("/v1/sweeps", json=SWEEP).json()["id"])]
+        else:
+            ids = [client.post("/v1/runs", json={"preset": "celestial-scan"}).json()["id"]]
+        assert _next(db, settings)[0] == "failed"
+        for run_id in ids:
+            doc = client.get(f"/v1/runs/{run_id}").json()
+            assert doc["state"] == "failed"
+            assert doc["error"]["type"].endswith("/time-limit-exceeded")
+            assert "wall-time limit of 1e-06 s" in doc["error"]["detail"]
+            assert client.get(f"/v1/runs/{run_id}/metrics").status_code == 409  # nothing half-stored
+        # The worker function is not harmed: the next run (with a sane limit) succeeds.
+        settings_ok = make_settings(db_url)
+        client.post("/v1/runs", json=SHORT)
+        assert _next(db, settings_ok)[0] == "succeeded"
+    db.dispose()
