@@ -290,7 +290,8 @@ def _run_claims(ctx: WorkerContext, work: list[tuple[repository.Claim, Scenario]
 
     claims = [c for c, _ in work]
     scenarios = [s for _, s in work]
-    limit = max(time_limit_s(ctx.settings, s.duration_s) for s in scenarios)
+    # Members run together share one limit: the base once, plus their simulated time together.
+    limit = time_limit_s(ctx.settings, sum(s.duration_s for s in scenarios))
     deadline = time.monotonic() + limit
     with LeaseKeeper(ctx, [(c.run_id, c.attempt) for c in claims], deadline=deadline) as keeper:
         try:
