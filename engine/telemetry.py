@@ -66,9 +66,12 @@ def sun_I_batch(t: np.ndarray, orb: np.ndarray) -> np.ndarray:
     return dcm_iI_batch(orb[ORB_THETA0] + orb[ORB_THETA_RATE] * t, orb[ORB_GAMMA])[:, 2, :]
 
 
-def eclipse_batch(t: np.ndarray, orb: np.ndarray) -> np.ndarray:
-    """``[n]`` bool, cylindrical shadow (as engine.orbit.CircularOrbit.shadow_batch < 0)."""
-    r = nadir_I_batch(t, orb)
+def eclipse_batch(t: np.ndarray, orb: np.ndarray, r: np.ndarray | None = None) -> np.ndarray:
+    """``[n]`` bool, cylindrical shadow (as engine.orbit.CircularOrbit.shadow_batch < 0).
+
+    ``r``: the nadir_I_batch positions at ``t``, when the caller has them already.
+    """
+    r = nadir_I_batch(t, orb) if r is None else r
     s = sun_I_batch(t, orb)
     d = np.einsum("ni,ni->n", r, s)
     R = orb[ORB_RADIUS]
@@ -83,9 +86,15 @@ def truth_channels(t: np.ndarray, X: np.ndarray, orb: np.ndarray, I_B: np.ndarra
     C_BI = dcm_from_quat_batch(X[:, :4])
     theta_s = orb[ORB_THETA0] + orb[ORB_THETA_RATE] * t
     C_iI = dcm_iI_batch(theta_s, orb[ORB_GAMMA])
-    B = np.einsum("nij,nkj->nik", C_BI, C_iI)  # dcm_Bi = C_BI C_iI^T: the paper's [b_jk] (Eq. 1)
+
+    def b(i: int, k: int) -> np.ndarray:
+        # One element of dcm_Bi = C_BI C_iI^T, the paper's [b_jk] (Eq. 1); only seven are needed.
+        return C_BI[:, i, 0] * C_iI[:, k, 0] + C_BI[:, i, 1] * C_iI[:, k, 1] + C_BI[:, i, 2] * C_iI[:, k, 2]
+
+    b01, b02, b11, b12, b20, b21, b22 = b(0, 1), b(0, 2), b(1, 1), b(1, 2), b(2, 0), b(2, 1), b(2, 2)
     w = X[:, 4:7]
-    nadir_B = np.einsum("nij,nj->ni", C_BI, nadir_I_batch(t, orb))
+    nadir = nadir_I_batch(t, orb)
+    nadir_B = np.einsum("nij,nj->ni", C_BI, nadir)
     Is = nadir_B @ I_B.T
     torque_gg = orb[ORB_K] * np.cross(nadir_B, Is)  # Eq. A1
     H_I = np.einsum("nji,nj->ni", C_BI, w @ I_B.T)
@@ -94,12 +103,12 @@ def truth_channels(t: np.ndarray, X: np.ndarray, orb: np.ndarray, I_B: np.ndarra
         "q1": X[:, 1],
         "q2": X[:, 2],
         "q3": X[:, 3],
-        "theta": np.arctan2(B[:, 2, 0], B[:, 2, 2]),  # inverse of Eq. 2
-        "phi": np.arcsin(np.clip(-B[:, 2, 1], -1.0, 1.0)),
-        "psi": np.arctan2(B[:, 0, 1], B[:, 1, 1]),
-        "delta_x": np.arcsin(np.clip(B[:, 1, 2], -1.0, 1.0)),  # Eq. 15
-        "delta_y": -np.arcsin(np.clip(B[:, 0, 2], -1.0, 1.0)),
-        "error": np.arctan2(np.hypot(B[:, 2, 0], B[:, 2, 1]), B[:, 2, 2]),  # well conditioned near 0
+        "theta": np.arctan2(b20, b22),  # inverse of Eq. 2
+        "phi": np.arcsin(np.clip(-b21, -1.0, 1.0)),
+        "psi": np.arctan2(b01, b11),
+        "delta_x": np.arcsin(np.clip(b12, -1.0, 1.0)),  # Eq. 15
+        "delta_y": -np.arcsin(np.clip(b02, -1.0, 1.0)),
+        "error": np.arctan2(np.hypot(b20, b21), b22),  # well conditioned near 0
         "omega_x": w[:, 0],
         "omega_y": w[:, 1],
         "omega_z": w[:, 2],
@@ -110,6 +119,6 @@ def truth_channels(t: np.ndarray, X: np.ndarray, orb: np.ndarray, I_B: np.ndarra
         "h_x": H_I[:, 0],
         "h_y": H_I[:, 1],
         "h_z": H_I[:, 2],
-        "in_eclipse": eclipse_batch(t, orb).astype(float),
+        "in_eclipse": eclipse_batch(t, orb, nadir).astype(float),
     }
     return out
