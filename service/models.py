@@ -4,6 +4,10 @@
 heartbeat. Results live in ``telemetry_chunks`` (per run, channel and chunk: a float64 little-endian
 blob of consecutive samples with its time span), ``run_metrics`` and ``run_events``. ``run_attempts``
 is the history of claims.
+
+``owner`` (runs, sweeps, idempotency keys) is the id of the API key that made the row; NULL (or ''
+for idempotency keys, whose primary key it is part of) for rows made while the service ran open.
+``api_keys`` holds only the SHA-256 of each key.
 """
 
 from __future__ import annotations
@@ -59,6 +63,8 @@ class RunRow(Base):
         sa.CheckConstraint(f"state IN {RUN_STATES!r}", name="state"),
         sa.Index("ix_runs_state_seq", "state", "seq"),
         sa.Index("ix_runs_sweep_member", "sweep_id", "member_index", unique=True),
+        sa.Index("ix_runs_owner_seq", "owner", "seq"),  # an owner's runs, newest first
+        sa.Index("ix_runs_owner_state", "owner", "state"),  # an owner's queued runs (the queue limit)
         {"sqlite_autoincrement": True},
     )
 
@@ -89,13 +95,14 @@ class RunRow(Base):
     sweep_id: Mapped[str | None] = mapped_column(sa.String(40))  # a sweep member: its sweep ...
     member_index: Mapped[int | None] = mapped_column(sa.Integer)  # ... its index in the sweep ...
     member_params: Mapped[dict[str, Any] | None]  # ... and the values it was given
+    owner: Mapped[str | None] = mapped_column(sa.String(40))  # the API key id (NULL: made in open mode)
 
 
 class SweepRow(Base):
     """A sweep: its request, resolved base scenario and member count; members are ``runs`` rows."""
 
     __tablename__ = "sweeps"
-    __table_args__ = ({"sqlite_autoincrement": True},)
+    __table_args__ = (sa.Index("ix_sweeps_owner_seq", "owner", "seq"), {"sqlite_autoincrement": True})
 
     seq: Mapped[int] = mapped_column(sa.Integer, primary_key=True, autoincrement=True)
     id: Mapped[str] = mapped_column(sa.String(40), unique=True)
@@ -109,6 +116,7 @@ class SweepRow(Base):
     count: Mapped[int] = mapped_column(sa.Integer)
     cancel_requested: Mapped[bool] = mapped_column(sa.Boolean, default=False)
     service_version: Mapped[str] = mapped_column(sa.String(40))
+    owner: Mapped[str | None] = mapped_column(sa.String(40))
 
 
 class RunAttemptRow(Base):
@@ -166,6 +174,9 @@ class IdempotencyKeyRow(Base):
     key: Mapped[str] = mapped_column(sa.String(255), primary_key=True)
     method: Mapped[str] = mapped_column(sa.String(8), primary_key=True)
     path: Mapped[str] = mapped_column(sa.String(200), primary_key=True)
+    # Part of the key: the same Idempotency-Key from two owners names two requests. '' in open
+    # mode, not NULL: a primary key column cannot be NULL.
+    owner: Mapped[str] = mapped_column(sa.String(40), primary_key=True, server_default="")
     request_hash: Mapped[str] = mapped_column(sa.String(64))
     state: Mapped[str] = mapped_column(sa.String(12))  # in_flight | done
     status_code: Mapped[int | None] = mapped_column(sa.Integer)
@@ -173,6 +184,19 @@ class IdempotencyKeyRow(Base):
     response_headers: Mapped[dict[str, Any] | None]
     created_at: Mapped[dt.datetime] = mapped_column(index=True)
     completed_at: Mapped[dt.datetime | None]
+
+
+class ApiKeyRow(Base):
+    """An API key: its public id (the owner of what it creates), a name, and the SHA-256 of the secret."""
+
+    __tablename__ = "api_keys"
+
+    id: Mapped[str] = mapped_column(sa.String(40), primary_key=True)
+    name: Mapped[str] = mapped_column(sa.String(200))
+    key_hash: Mapped[str] = mapped_column(sa.String(64), unique=True)
+    admin: Mapped[bool] = mapped_column(sa.Boolean, default=False)
+    created_at: Mapped[dt.datetime]
+    revoked_at: Mapped[dt.datetime | None]
 
 
 class WorkerRow(Base):
@@ -214,3 +238,4 @@ idempotency_keys = _table(IdempotencyKeyRow)
 workers = _table(WorkerRow)
 service_meta = _table(ServiceMetaRow)
 sweeps = _table(SweepRow)
+api_keys = _table(ApiKeyRow)

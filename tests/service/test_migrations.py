@@ -19,7 +19,7 @@ from tests.service._backends import Databases
 
 TABLES = {
     "runs", "run_attempts", "telemetry_chunks", "run_metrics", "run_events", "idempotency_keys", "workers",
-    "service_meta", "sweeps", "alembic_version",
+    "service_meta", "sweeps", "api_keys", "alembic_version",
 }  # fmt: skip
 
 
@@ -51,6 +51,58 @@ def test_downgrade_then_upgrade_again(db_url: str) -> None:
     upgrade(db_url)
     engine = sa.create_engine(db_url)
     assert set(sa.inspect(engine).get_table_names()) == TABLES
+    engine.dispose()
+
+
+def test_0003_keeps_the_rows_of_open_mode_and_scopes_idempotency_keys_by_owner(databases: Databases) -> None:
+    """Rows made before keys existed get no owner; an Idempotency-Key may then repeat across owners."""
+    url = databases.new(migrated=False)
+    upgrade(url, "0002")
+    engine = sa.create_engine(url)
+    now = "2026-12-14 10:00:00"
+    with engine.begin() as conn:
+        conn.execute(
+            sa.text(
+                "INSERT INTO runs (id, state, created_at, updated_at, scenario, scenario_name, duration_s, attempt, "
+                "lost_attempts, progress, cancel_requested, results_stored, service_version) VALUES "
+                "('run_old', 'queued', :now, :now, '{}', 'old', 60.0, 0, 0, 0.0, false, false, 'x')"
+            ),
+            {"now": now},
+        )
+        conn.execute(
+            sa.text(
+                "INSERT INTO idempotency_keys (key, method, path, request_hash, state, created_at) "
+                "VALUES ('k1', 'POST', '/v1/runs', 'h', 'done', :now)"
+            ),
+            {"now": now},
+        )
+    upgrade(url)
+    with engine.begin() as conn:
+        assert conn.execute(sa.text("SELECT owner FROM runs WHERE id = 'run_old'")).scalar_one() is None
+        assert conn.execute(sa.text("SELECT owner FROM idempotency_keys WHERE key = 'k1'")).scalar_one() == ""
+        conn.execute(
+            sa.text(
+                "INSERT INTO idempotency_keys (key, method, path, owner, request_hash, state, created_at) "
+                "VALUES ('k1', 'POST', '/v1/runs', 'key_a', 'h2', 'in_flight', :now)"
+            ),
+            {"now": now},
+        )
+        with pytest.raises(sa.exc.IntegrityError):  # still one row per (key, method, path, owner)
+            with conn.begin_nested():
+                conn.execute(
+                    sa.text(
+                        "INSERT INTO idempotency_keys (key, method, path, owner, request_hash, state, created_at) "
+                        "VALUES ('k1', 'POST', '/v1/runs', 'key_a', 'h3', 'in_flight', :now)"
+                    ),
+                    {"now": now},
+                )
+    engine.dispose()
+    command.downgrade(alembic_config(url), "0002")  # the rows of other owners cannot keep the old key
+    engine = sa.create_engine(url)
+    with engine.connect() as conn:
+        rows = conn.execute(sa.text("SELECT key, request_hash FROM idempotency_keys")).all()
+        assert [tuple(r) for r in rows] == [("k1", "h")]
+        assert "api_keys" not in sa.inspect(conn).get_table_names()
     engine.dispose()
 
 
