@@ -32,8 +32,12 @@ MC: dict[str, Any] = {
 }
 
 
-def _drain(run_inline: Callable[..., str | None], n: int) -> list[str | None]:
-    return [run_inline() for _ in range(n)]
+def _drain(client: Any, run_inline: Callable[..., str | None], sweep_id: str) -> list[str]:
+    """Run the sweep's queued members (a worker runs queued siblings with the one it claims); their states."""
+    while client.get(f"/v1/sweeps/{sweep_id}").json()["queued"]:
+        run_inline()
+    rows = csv.DictReader(io.StringIO(client.get(f"/v1/sweeps/{sweep_id}/runs.csv").text))
+    return [r["state"] for r in rows]
 
 
 def test_a_grid_sweep_runs_every_member_and_aggregates(client: Any, run_inline: Any) -> None:
@@ -42,7 +46,7 @@ def test_a_grid_sweep_runs_every_member_and_aggregates(client: Any, run_inline: 
     sweep = response.json()
     assert response.headers["Location"] == f"/v1/sweeps/{sweep['id']}"
     assert sweep["state"] == "queued" and sweep["count"] == 4 and sweep["completed"] == 0
-    assert _drain(run_inline, 4) == ["succeeded"] * 4
+    assert _drain(client, run_inline, sweep["id"]) == ["succeeded"] * 4
     doc = client.get(f"/v1/sweeps/{sweep['id']}").json()
     assert doc["state"] == "succeeded" and doc["completed"] == 4 and doc["failed"] == 0 and doc["progress"] == 1.0
     assert doc["aggregates"], doc
@@ -71,7 +75,7 @@ def test_a_grid_sweep_runs_every_member_and_aggregates(client: Any, run_inline: 
 def test_a_monte_carlo_member_reruns_bit_for_bit_as_a_plain_run(client: Any, run_inline: Any) -> None:
     sweep = client.post("/v1/sweeps", json=MC).json()
     assert sweep["queued"] == 3
-    assert _drain(run_inline, 3) == ["succeeded"] * 3
+    assert _drain(client, run_inline, sweep["id"]) == ["succeeded"] * 3
     rows = list(csv.DictReader(io.StringIO(client.get(f"/v1/sweeps/{sweep['id']}/runs.csv").text)))
     seeds = {r["seed"] for r in rows}
     assert len(seeds) == 3  # each member its own noise seed, from (sweep seed, index)
@@ -107,7 +111,7 @@ def test_a_member_whose_draw_is_no_valid_scenario_fails_at_once(client: Any, run
     }
     sweep = client.post("/v1/sweeps", json=wild).json()
     assert sweep["failed"] == 1 and sweep["queued"] == 2  # member 2 breaks the triangle inequality
-    assert _drain(run_inline, 2) == ["succeeded"] * 2
+    assert _drain(client, run_inline, sweep["id"]) == ["succeeded", "succeeded", "failed"]
     doc = client.get(f"/v1/sweeps/{sweep['id']}").json()
     assert doc["state"] == "failed" and doc["completed"] == 2 and doc["failed"] == 1
     rows = list(csv.DictReader(io.StringIO(client.get(f"/v1/sweeps/{sweep['id']}/runs.csv").text)))
