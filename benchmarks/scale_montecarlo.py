@@ -8,6 +8,7 @@ polled until every member finished. Reported: wall time, ns per member-step (wal
     python benchmarks/scale_montecarlo.py --members 1000 --workers 1,2
     python benchmarks/scale_montecarlo.py --members 1000 --workers 2 --database postgres
     python benchmarks/scale_montecarlo.py --members 200 --sample-interval-s 10   # lighter telemetry
+    python benchmarks/scale_montecarlo.py --members 200 --channels ''            # all 39 channels
 """
 
 from __future__ import annotations
@@ -30,10 +31,16 @@ REPO = Path(__file__).resolve().parent.parent
 PG_ADMIN = os.environ.get("SPINAXIS_TEST_PG_ADMIN", "postgresql://postgres@127.0.0.1:5432/postgres")
 
 
-def sweep_body(members: int, sample_interval_s: float | None) -> dict[str, Any]:
+# What a Monte Carlo of the control system is judged on (Figs. 5-8): 7 channels of 39.
+MC_CHANNELS = "t,ref_error,delta_x,delta_y,spin_rate_error,thr_x,thr_y"
+
+
+def sweep_body(members: int, sample_interval_s: float | None, channels: str | None = None) -> dict[str, Any]:
     overrides: dict[str, Any] = {}
     if sample_interval_s is not None:
         overrides["telemetry.sample_interval_s"] = sample_interval_s
+    if channels:
+        overrides["telemetry.channels"] = channels.split(",")
     return {
         "name": "scale-montecarlo",
         "preset": "celestial-scan",
@@ -65,6 +72,15 @@ def _children(pid: int) -> list[int]:
             if int(stat.rsplit(")", 1)[1].split()[1]) == pid:
                 out.append(int(entry.name))
     return out
+
+
+def _cpu_s(pid: int) -> float:
+    """User + system CPU time of a live process so far [s]."""
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    except OSError:
+        return 0.0
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
 def _hwm_kib(pid: int) -> int:
@@ -105,7 +121,9 @@ def _database(kind: str, tmp: Path) -> tuple[str, Any]:
     return url, (pg_size, drop)
 
 
-def run_once(workers: int, members: int, kind: str, sample_interval_s: float | None) -> dict[str, Any]:
+def run_once(
+    workers: int, members: int, kind: str, sample_interval_s: float | None, channels: str | None
+) -> dict[str, Any]:
     with tempfile.TemporaryDirectory(prefix="spinaxis-scale-") as tmpdir:
         tmp = Path(tmpdir)
         url, (size, drop) = _database(kind, tmp)
@@ -129,15 +147,20 @@ def run_once(workers: int, members: int, kind: str, sample_interval_s: float | N
             while client.get("/readyz").status_code != 200:  # workers warmed up and alive
                 time.sleep(0.2)
             t0 = time.perf_counter()
-            response = client.post("/v1/sweeps", json=sweep_body(members, sample_interval_s))
+            response = client.post("/v1/sweeps", json=sweep_body(members, sample_interval_s, channels))
             assert response.status_code == 202, response.text
             submit_s = time.perf_counter() - t0
             location = response.headers["Location"]
             hwm: dict[int, int] = {}
+            cpu: dict[int, float] = {}
+            api_cpu0 = _cpu_s(proc.pid)
+            worker_cpu0 = {child: _cpu_s(child) for child in _children(proc.pid)}
             while True:
                 doc = client.get(location, params={}).json()
                 for child in _children(proc.pid):
                     hwm[child] = max(hwm.get(child, 0), _hwm_kib(child))
+                    cpu[child] = _cpu_s(child) - worker_cpu0.get(child, 0.0)
+                api_cpu = _cpu_s(proc.pid) - api_cpu0
                 if doc["state"] not in ("queued", "running"):
                     break
                 time.sleep(0.5)
@@ -167,6 +190,8 @@ def run_once(workers: int, members: int, kind: str, sample_interval_s: float | N
         "peak_rss_mib_per_worker": round(max(hwm.values(), default=0) / 1024, 1),
         "peak_rss_mib_all_workers": round(sum(hwm.values()) / 1024, 1),
         "database_mib": round(db_bytes / 2**20, 1),
+        "cpu_s_workers": round(sum(cpu.values()), 2),
+        "cpu_s_api": round(api_cpu, 2),
         "telemetry_samples_per_member": member.json()["telemetry"]["samples"],
     }
 
@@ -177,9 +202,12 @@ def main() -> None:
     parser.add_argument("--workers", default="1,2", help="comma-separated worker counts")
     parser.add_argument("--database", choices=("sqlite", "postgres"), default="sqlite")
     parser.add_argument("--sample-interval-s", type=float, default=None, help="override the preset's 1 s")
+    parser.add_argument("--channels", default=MC_CHANNELS, help="recorded channels, comma-separated ('' = all 39)")
     args = parser.parse_args()
     for n in [int(w) for w in args.workers.split(",")]:
-        print(json.dumps(run_once(n, args.members, args.database, args.sample_interval_s)), flush=True)
+        result = run_once(n, args.members, args.database, args.sample_interval_s, args.channels or None)
+        result["channels"] = len(args.channels.split(",")) if args.channels else 39
+        print(json.dumps(result), flush=True)
 
 
 if __name__ == "__main__":

@@ -17,8 +17,8 @@ from engine.jit import parallel_kernel, prange
 from engine.sim import layout as L
 from engine.sim.loop import run_chunk
 from engine.sim.run import SimResult, collect
-from engine.sim.setup import RunArrays, build, noise_block
-from engine.sim.state import C_K
+from engine.sim.setup import RunArrays, build, noise_block, ticks
+from engine.sim.state import C_K, C_N_EV, C_N_REC
 from schemas.scenario import Scenario
 
 # Upper bound on the noise buffer of one batch chunk [bytes].
@@ -45,12 +45,22 @@ def _run_members(
         )  # fmt: skip
 
 
-def _stack(runs: Sequence[RunArrays], name: str) -> np.ndarray:
+def _stack(runs: Sequence[RunArrays], name: str, *, used: int | None = None) -> np.ndarray:
+    """The members' arrays ``name`` as one zero-padded ``[member, ...]`` array.
+
+    ``used``: the counter (C index) of the rows written so far in an output buffer; only those
+    are copied, so the rest is first touched by the loop that fills it, not by a copy of zeros
+    (gigabytes for a large batch).
+    """
     arrays = [getattr(r, name) for r in runs]
     shape = tuple(max(a.shape[d] for a in arrays) for d in range(arrays[0].ndim))
     out = np.zeros((len(arrays), *shape), dtype=arrays[0].dtype)
-    for i, a in enumerate(arrays):
-        out[i][tuple(slice(0, n) for n in a.shape)] = a
+    for i, (r, a) in enumerate(zip(runs, arrays, strict=True)):
+        if used is None:
+            out[i][tuple(slice(0, n) for n in a.shape)] = a
+        else:
+            rows = int(r.C[used])
+            out[i, :rows] = a[:rows]
     return out
 
 
@@ -60,15 +70,52 @@ def simulate_many(
     progress: Callable[[float], None] | None = None,
     should_cancel: Callable[[], bool] | None = None,
     chunk_ticks: int = 50_000,
+    group: int = 64,
 ) -> list[SimResult]:
-    """Run every scenario; results in the same order, each identical to ``simulate`` alone."""
+    """Run every scenario; results in the same order, each identical to ``simulate`` alone.
+
+    Members run ``group`` at a time, which bounds the memory of the loop's buffers; ``progress``
+    is the fraction of all members' ticks done.
+    """
+    results: list[SimResult] = []
+    ticks_all = float(sum(max(1, build_ticks(s)) for s in scenarios))
+    ticks_done = 0.0
+    for start in range(0, len(scenarios), max(1, group)):
+        part = scenarios[start : start + max(1, group)]
+        part_ticks = float(sum(max(1, build_ticks(s)) for s in part))
+
+        def part_progress(fraction: float, done: float = ticks_done, size: float = part_ticks) -> None:
+            if progress is not None:
+                progress((done + fraction * size) / ticks_all)
+
+        out = _simulate_group(part, part_progress, should_cancel, chunk_ticks)
+        results += out
+        ticks_done += part_ticks
+        if any(r.status == "cancelled" for r in out):
+            results += [SimResult(status="cancelled", scenario=s) for s in scenarios[len(results) :]]
+            break
+    return results
+
+
+def build_ticks(scenario: Scenario) -> int:
+    """Ticks of the run of ``scenario`` (its share of the batch's progress)."""
+    return ticks(scenario.duration_s, scenario.control.control_period_s)
+
+
+def _simulate_group(
+    scenarios: Sequence[Scenario],
+    progress: Callable[[float], None] | None,
+    should_cancel: Callable[[], bool] | None,
+    chunk_ticks: int,
+) -> list[SimResult]:
     wall0 = time.perf_counter()
     runs = [build(s) for s in scenarios]
     n = len(runs)
     S, F, A, C = (_stack(runs, k) for k in ("S", "F", "A", "C"))
     P, PI, LAW, CMD = (_stack(runs, k) for k in ("P", "PI", "LAW", "CMD"))
     orb, eph = _stack(runs, "orb"), _stack(runs, "eph")
-    REC, EV, IV = (_stack(runs, k) for k in ("REC", "EV", "IV"))
+    REC, EV = _stack(runs, "REC", used=C_N_REC), _stack(runs, "EV", used=C_N_EV)
+    IV = _stack(runs, "IV")
     IV[:] = np.where(IV == 0.0, np.nan, IV) if IV.size else IV
     for i, r in enumerate(runs):
         IV[i, : r.IV.shape[0]] = r.IV

@@ -45,3 +45,18 @@ def test_batch_cancel_returns_cancelled(members):
     results = simulate_many(members, should_cancel=lambda: True)
     assert [r.status for r in results] == ["cancelled"] * len(members)
     assert all(not r.telemetry for r in results)
+
+
+def test_groups_change_nothing_and_progress_covers_all_members(members):
+    """Members run a group at a time give the same results; progress rises to 1 over all groups."""
+    whole = simulate_many(members)
+    seen: list[float] = []
+    grouped = simulate_many(members, group=2, chunk_ticks=20_000, progress=seen.append)
+    for a, b in zip(whole, grouped, strict=True):
+        for name, values in a.telemetry.items():
+            np.testing.assert_array_equal(b.telemetry[name], values, err_msg=name)
+        assert a.events == b.events
+    assert seen == sorted(seen) and seen[-1] == pytest.approx(1.0) and len(seen) > 2
+    # the first group (two members) ends at its share of all members' ticks
+    ticks = [round(m.duration_s / m.control.control_period_s) for m in members]
+    assert min(abs(f - sum(ticks[:2]) / sum(ticks)) for f in seen) < 1e-12
