@@ -11,6 +11,7 @@ from fastapi.routing import APIRoute
 from schemas.api import Problem, RunCreate
 from schemas.sweeps import SweepCreate
 from service import health
+from service.auth import AuthMiddleware, is_open_path
 from service.db import Database
 from service.deps import AppState
 from service.problems import PROBLEM_TYPES, ProblemError, install_problem_handlers, problem_openapi
@@ -27,6 +28,11 @@ Simulation service for the periodic attitude control of a slowly spinning spacec
 Submit a run (`POST /v1/runs`, 202 + `Location`), poll it (`GET /v1/runs/{id}`) and fetch its
 telemetry, metrics and events. Every error is an RFC 9457 `application/problem+json` document with
 a stable `type` (see `GET /problems`).
+
+Once API keys exist (`spinaxis keys create`), every request except the health probes, the problem
+catalog and this document needs `Authorization: Bearer KEY` (else 401 `/problems/unauthenticated`);
+a key sees only the runs and sweeps it created (others are 404), an admin key sees all. With no key
+the service is open.
 """
 
 
@@ -51,6 +57,23 @@ def _problems_for_validation_errors(schema: dict[str, Any]) -> None:
     components = schema.get("components", {}).get("schemas", {})
     for name in ("HTTPValidationError", "ValidationError"):
         components.pop(name, None)
+
+
+def _document_keys(schema: dict[str, Any]) -> None:
+    """Every operation that needs a key (once keys exist) documents the 401 it may answer.
+
+    No ``security`` requirement is declared: with no keys the same operations take none.
+    """
+    unauthenticated = problem_openapi(401)[401]
+    unauthenticated = {
+        **unauthenticated,
+        "headers": {"WWW-Authenticate": {"schema": {"type": "string"}, "description": "`Bearer`"}},
+    }
+    for path, item in schema.get("paths", {}).items():
+        if is_open_path(path):
+            continue
+        for operation in item.values():
+            operation.setdefault("responses", {})["401"] = unauthenticated
 
 
 problems_router = APIRouter(tags=["problems"])
@@ -97,6 +120,7 @@ def create_app(
         settings=settings, db=database, queue=queue or NullQueue(), require_workers=require_workers
     )
     install_problem_handlers(app)
+    app.add_middleware(AuthMiddleware, authenticator=app.state.spinaxis.authenticator)
     app.include_router(runs_endpoints.router)
     app.include_router(scenario_endpoints.router)
     app.include_router(sweep_endpoints.router)
@@ -115,6 +139,7 @@ def create_app(
                     components.setdefault(name, sub)
                 components.setdefault(model.__name__, extra)
             _problems_for_validation_errors(schema)
+            _document_keys(schema)
             app.openapi_schema = schema
         return app.openapi_schema
 

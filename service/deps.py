@@ -9,6 +9,7 @@ from typing import Annotated
 import sqlalchemy as sa
 from fastapi import Depends, Request
 
+from service.auth import Authenticator
 from service.db import Database
 from service.idempotency import IdempotencyStore
 from service.models import service_meta
@@ -26,6 +27,7 @@ class AppState:
     require_workers: bool = True
     _tokens: PageTokens | None = field(default=None, repr=False)
     _reader: RunReader | None = field(default=None, repr=False)
+    _auth: Authenticator | None = field(default=None, repr=False)
     _lock: threading.Lock = field(default_factory=threading.Lock, repr=False)
 
     @property
@@ -39,6 +41,13 @@ class AppState:
         if self._reader is None:
             self._reader = RunReader(self.db.engine)
         return self._reader
+
+    @property
+    def authenticator(self) -> Authenticator:
+        with self._lock:
+            if self._auth is None:
+                self._auth = Authenticator(self.db.engine)
+            return self._auth
 
     @property
     def tokens(self) -> PageTokens:

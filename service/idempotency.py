@@ -8,7 +8,8 @@ response is stored in the same transaction as the resource it created. Then:
 - same key while the first request is still in flight: 409 ``/problems/idempotency-conflict``.
 
 Requests refused before execution (malformed or invalid bodies) do not consume the key. Keys are
-scoped by method and path and pruned after ``idempotency_ttl_s``; an in-flight key older than
+scoped by owner (the API key id; '' in open mode), method and path, so one owner's key never
+replays, blocks or reveals another's request, and pruned after ``idempotency_ttl_s``; an in-flight key older than
 ``idempotency_in_flight_s`` is taken over (its request died).
 """
 
@@ -62,9 +63,10 @@ class KeyScope:
     key: str
     method: str
     path: str
+    owner: str = ""  # the API key id of the caller ('' in open mode)
 
     def where(self) -> sa.ColumnElement[bool]:
-        return sa.and_(_c.key == self.key, _c.method == self.method, _c.path == self.path)
+        return sa.and_(_c.key == self.key, _c.method == self.method, _c.path == self.path, _c.owner == self.owner)
 
 
 class IdempotencyStore:
@@ -95,6 +97,7 @@ class IdempotencyStore:
                         key=scope.key,
                         method=scope.method,
                         path=scope.path,
+                        owner=scope.owner,
                         request_hash=digest,
                         state="in_flight",
                         created_at=now,

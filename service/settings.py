@@ -31,11 +31,22 @@ class Settings(BaseSettings):
 
     # Limits on what one request or run may ask for.
     max_duration_s: float = Field(default=864000.0, gt=0, description="longest simulated duration a run may ask [s]")
+    max_steps: int = Field(
+        default=200_000_000,
+        ge=1,
+        description="most control steps one run may ask (duration_s / control.control_period_s)",
+    )
     max_telemetry_samples: int = Field(
         default=1_000_000, ge=1, description="most telemetry samples (time points) one run may record"
     )
     max_sweep_members: int = Field(default=10_000, ge=1, le=100_000, description="most members one sweep may have")
     max_request_bytes: int = Field(default=1_048_576, ge=1024, description="largest accepted request body [bytes]")
+    max_queued_runs_per_owner: int = Field(
+        default=10_000, ge=1, description="queued runs one API key (or everyone, in open mode) may have at once"
+    )
+    queue_full_retry_after_s: int = Field(
+        default=30, ge=1, le=3600, description="Retry-After of a 429 too-many-queued-runs [s]"
+    )
 
     # Queue and workers.
     lease_s: float = Field(default=30.0, gt=0, description="a run whose heartbeat stops this long is re-queued [s]")

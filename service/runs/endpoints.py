@@ -20,6 +20,7 @@ from schemas.api import (
     TelemetryFormat,
     TelemetrySeries,
 )
+from service.auth import PrincipalDep
 from service.bodies import read_json, validate_body
 from service.deps import AppState, StateDep, get_state
 from service.ids import is_run_id
@@ -76,11 +77,12 @@ _RUN_CREATE_OPENAPI: dict[str, Any] = {
     openapi_extra=_RUN_CREATE_OPENAPI,
     responses={
         202: {"description": "queued; poll the Location", "headers": {"Location": {"schema": {"type": "string"}}}},
-        **problem_openapi(400, 409, 413, 415, 422),
+        **problem_openapi(400, 409, 413, 415, 422, 429),
     },
 )
 def create_run(
     state: StateDep,
+    principal: PrincipalDep,
     body: Annotated[RunCreateBody, Depends(run_create_body)],
     idempotency_key: Annotated[
         str | None,
@@ -90,8 +92,10 @@ def create_run(
     """Queue a run of a preset (with overrides) or of a full scenario; 202 with ``Location``.
 
     With ``Idempotency-Key`` a retry returns the first response (``Idempotent-Replayed: true``).
+    429 ``too-many-queued-runs`` (with ``Retry-After``) when the caller already has
+    SPINAXIS_MAX_QUEUED_RUNS_PER_OWNER runs queued.
     """
-    created = service.create_run(state, body.data, body.model, idempotency_key)
+    created = service.create_run(state, principal, body.data, body.model, idempotency_key)
     headers = dict(created.headers)
     if created.replayed:
         headers["Idempotent-Replayed"] = "true"
@@ -117,6 +121,7 @@ def _states(raw: list[str] | None) -> list[str]:
 @router.get("", response_model=RunList, summary="List runs", responses=problem_openapi(400, 422))
 def list_runs(
     state: StateDep,
+    principal: PrincipalDep,
     state_filter: Annotated[
         list[str] | None,
         Query(alias="state", description="only runs in these states (repeat or comma-separate)"),
@@ -124,16 +129,16 @@ def list_runs(
     page_size: Annotated[int, Query(ge=0, description="default 50, at most 500 (larger is coerced)")] = 0,
     page_token: Annotated[str | None, Query(max_length=2000, description="next_page_token of the last page")] = None,
 ) -> Response:
-    """Runs, newest first, with cursor pagination (``next_page_token`` is empty on the last page)."""
-    return _json(service.list_runs(state, _states(state_filter), page_size, page_token or None))
+    """The caller's runs, newest first, with cursor pagination (``next_page_token`` is empty on the last page)."""
+    return _json(service.list_runs(state, principal, _states(state_filter), page_size, page_token or None))
 
 
 @router.get("/{run_id}", response_model=Run, summary="Get a run", responses=problem_openapi(404))
-async def get_run(state: StateDep, run_id: str) -> Response:
+async def get_run(state: StateDep, principal: PrincipalDep, run_id: str) -> Response:
     """State, progress (simulated-time fraction), timestamps, error, and the resolved scenario."""
     # On the event loop on purpose: one primary-key SELECT (WAL readers never wait for writers)
     # costs less than the hop to the threadpool.
-    doc = state.run_reader.document(run_id) if is_run_id(run_id) else None
+    doc = state.run_reader.document(run_id, principal) if is_run_id(run_id) else None
     if doc is None:
         raise service.not_found(run_id)
     return Response(doc, media_type="application/json")
@@ -148,23 +153,23 @@ async def get_run(state: StateDep, run_id: str) -> Response:
         **problem_openapi(404, 409),
     },  # fmt: skip
 )
-def cancel_run(state: StateDep, run_id: str) -> Response:
+def cancel_run(state: StateDep, principal: PrincipalDep, run_id: str) -> Response:
     """A queued run is cancelled at once (200); a running one stops within a second (202)."""
-    status, doc = service.cancel_run(state, run_id)
+    status, doc = service.cancel_run(state, principal, run_id)
     return _json(doc, status_code=status)
 
 
 @router.delete("/{run_id}", status_code=204, summary="Delete a run and its data", responses=problem_openapi(404, 409))
-def delete_run(state: StateDep, run_id: str) -> Response:
+def delete_run(state: StateDep, principal: PrincipalDep, run_id: str) -> Response:
     """Remove a run that is not running, with its telemetry, metrics and events."""
-    service.delete_run(state, run_id)
+    service.delete_run(state, principal, run_id)
     return Response(status_code=204)
 
 
 @router.get("/{run_id}/metrics", response_model=RunMetrics, summary="Summary metrics",
             responses=problem_openapi(404, 409))  # fmt: skip
-def get_metrics(state: StateDep, run_id: str) -> Response:
-    service.results_row(state, run_id)
+def get_metrics(state: StateDep, principal: PrincipalDep, run_id: str) -> Response:
+    service.results_row(state, principal, run_id)
     with state.db.read() as conn:
         metrics = read_metrics(conn, run_id)
     if metrics is None:
@@ -176,6 +181,7 @@ def get_metrics(state: StateDep, run_id: str) -> Response:
             responses=problem_openapi(400, 404, 409, 422))  # fmt: skip
 def get_events(
     state: StateDep,
+    principal: PrincipalDep,
     run_id: str,
     type_filter: Annotated[list[str] | None, Query(alias="type", description="only these event types")] = None,
     start_s: Annotated[float | None, Query(ge=0, allow_inf_nan=False)] = None,
@@ -184,7 +190,7 @@ def get_events(
     page_token: Annotated[str | None, Query(max_length=2000)] = None,
 ) -> Response:
     """Events in time order, paginated like GET /v1/runs."""
-    service.results_row(state, run_id)
+    service.results_row(state, principal, run_id)
     types = sorted({t.strip() for item in type_filter or [] for t in item.split(",") if t.strip()})
     query = {"run": run_id, "type": types, "start_s": start_s, "end_s": end_s}
     after = -1
@@ -212,6 +218,7 @@ def get_events(
 )
 def get_telemetry(
     state: StateDep,
+    principal: PrincipalDep,
     run_id: str,
     format: Annotated[
         TelemetryFormat, Query(description="csv (streamed, header row of name_unit columns) or json")
@@ -228,4 +235,4 @@ def get_telemetry(
 ) -> Response:
     """A time window of some channels; ``t`` [s] always comes first."""
     query = TelemetryQuery(format, parse_channels(channels), start_s, end_s, max_points)
-    return telemetry_response(state, run_id, query)
+    return telemetry_response(state, principal, run_id, query)

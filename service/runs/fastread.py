@@ -16,13 +16,14 @@ from typing import Any
 import sqlalchemy as sa
 from sqlalchemy.engine import Engine
 
+from service.auth import OPEN, Principal
 from service.models import runs
 from service.runs.views import run_links
 
 _COLUMNS = (
     "id", "state", "created_at", "updated_at", "started_at", "finished_at", "progress", "duration_s",
     "scenario_name", "preset", "overrides", "attempt", "cancel_requested", "error", "results_stored",
-    "telemetry_samples", "telemetry_channels", "scenario",
+    "telemetry_samples", "telemetry_channels", "scenario", "sweep_id", "member_index", "owner",
 )  # fmt: skip
 
 
@@ -59,8 +60,11 @@ class RunReader:
         self._sql = str(compiled)
         self._positional = compiled.positiontup is not None
 
-    def document(self, run_id: str, *, with_scenario: bool = True) -> str | None:
-        """The ``Run`` document as JSON text, or None when there is no such run."""
+    def document(self, run_id: str, principal: Principal = OPEN, *, with_scenario: bool = True) -> str | None:
+        """The ``Run`` document as JSON text, or None when there is no such run that ``principal`` may see.
+
+        The default principal sees every run: endpoints always pass the caller.
+        """
         params: Any = (run_id,) if self._positional else {"run_id": run_id}
         raw = self.engine.raw_connection()
         try:
@@ -75,6 +79,8 @@ class RunReader:
         if row is None:
             return None
         r = dict(zip(_COLUMNS, row, strict=True))
+        if not principal.sees(r["owner"]):
+            return None
         progress = float(r["progress"])
         duration = float(r["duration_s"])
         head = {
@@ -99,6 +105,8 @@ class RunReader:
         parts = [
             json.dumps(head, allow_nan=False)[:-1],
             f', "overrides": {_raw_json(r["overrides"])}',
+            f', "sweep_id": {json.dumps(r["sweep_id"])}',
+            f', "member_index": {"null" if r["member_index"] is None else int(r["member_index"])}',
             f', "attempt": {int(r["attempt"])}',
             f', "cancel_requested": {"true" if r["cancel_requested"] else "false"}',
             f', "error": {_raw_json(r["error"])}',

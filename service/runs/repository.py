@@ -52,10 +52,12 @@ def insert_run(
     overrides: dict[str, Any] | None,
     version: str,
     now: dt.datetime,
+    owner: str | None = None,
 ) -> None:
     conn.execute(
         runs.insert().values(
             id=run_id,
+            owner=owner,
             state="queued",
             created_at=now,
             updated_at=now,
@@ -82,14 +84,29 @@ def get_run(conn: Connection, run_id: str, *, with_scenario: bool = True) -> Row
     return conn.execute(sa.select(*columns).where(_c.id == run_id)).mappings().first()
 
 
-def list_runs(conn: Connection, *, states: list[str] | None, before_seq: int | None, limit: int) -> list[RowMapping]:
-    """Newest first; ``before_seq`` continues after the last run of the previous page."""
+def list_runs(
+    conn: Connection,
+    *,
+    states: list[str] | None,
+    before_seq: int | None,
+    limit: int,
+    where: sa.ColumnElement[bool] | None = None,
+) -> list[RowMapping]:
+    """Newest first; ``before_seq`` continues after the last run of the previous page; ``where`` filters more."""
     query = sa.select(*_SUMMARY_COLUMNS)
+    if where is not None:
+        query = query.where(where)
     if states:
         query = query.where(_c.state.in_(states))
     if before_seq is not None:
         query = query.where(_c.seq < before_seq)
     return list(conn.execute(query.order_by(_c.seq.desc()).limit(limit)).mappings().all())
+
+
+def count_queued(conn: Connection, owner: str | None) -> int:
+    """Queued runs of ``owner`` (None: the runs made in open mode)."""
+    match = _c.owner.is_(None) if owner is None else _c.owner == owner
+    return int(conn.execute(sa.select(sa.func.count()).where(match, _c.state == "queued")).scalar_one())
 
 
 def request_cancel(conn: Connection, run_id: str, now: dt.datetime) -> str | None:

@@ -6,13 +6,16 @@ import json
 from dataclasses import dataclass
 from typing import Any
 
-from sqlalchemy.engine import RowMapping
+import sqlalchemy as sa
+from sqlalchemy.engine import Connection, RowMapping
 
 from schemas.api import PAGE_SIZE_DEFAULT, PAGE_SIZE_MAX, RunCreate
+from service.auth import Principal
 from service.db import utcnow
 from service.deps import AppState
 from service.idempotency import KeyScope, StoredResponse, check_key, request_hash
 from service.ids import is_run_id, new_run_id
+from service.models import runs
 from service.problems import ProblemError
 from service.queue import Job
 from service.runs import repository
@@ -25,15 +28,44 @@ def not_found(run_id: str) -> ProblemError:
     return ProblemError("not-found", f"no run with id {run_id!r}")
 
 
-def load_run(state: AppState, run_id: str, *, with_scenario: bool = True) -> RowMapping:
-    """The run row, or 404 (also for strings that cannot be run ids)."""
+def load_run(state: AppState, run_id: str, principal: Principal, *, with_scenario: bool = True) -> RowMapping:
+    """The run row, or 404 (also for strings that cannot be run ids, and for another owner's run)."""
     if not is_run_id(run_id):
         raise not_found(run_id)
     with state.db.read() as conn:
         row = repository.get_run(conn, run_id, with_scenario=with_scenario)
-    if row is None:
+    if row is None or not principal.sees(row["owner"]):
         raise not_found(run_id)
     return row
+
+
+# Namespace of the PostgreSQL advisory locks that serialize one owner's submissions.
+_QUEUE_LOCK_NAMESPACE = 0x5A1A
+
+
+def check_queue_room(state: AppState, conn: Connection, principal: Principal, adding: int) -> None:
+    """429 too-many-queued-runs unless ``adding`` more queued runs keep the owner within its limit.
+
+    Call inside the write transaction that inserts them. SQLite serializes writers (BEGIN
+    IMMEDIATE); on PostgreSQL a transaction-scoped advisory lock per owner does, so two concurrent
+    submissions cannot both squeeze under the limit.
+    """
+    if conn.dialect.name == "postgresql":
+        conn.execute(
+            sa.select(sa.func.pg_advisory_xact_lock(_QUEUE_LOCK_NAMESPACE, sa.func.hashtext(principal.owner or "")))
+        )
+    limit = state.settings.max_queued_runs_per_owner
+    queued = repository.count_queued(conn, principal.owner)
+    if queued + adding > limit:
+        after = state.settings.queue_full_retry_after_s
+        raise ProblemError(
+            "too-many-queued-runs",
+            f"{queued} run(s) of this owner are queued and this request adds {adding}; the limit is {limit} "
+            f"(retry after {after} s, or cancel queued runs)",
+            headers={"Retry-After": str(after)},
+            queued=queued,
+            limit=limit,
+        )
 
 
 @dataclass(frozen=True)
@@ -44,22 +76,26 @@ class Created:
     replayed: bool
 
 
-def create_run(state: AppState, body: Any, request: RunCreate, idempotency_key: str | None) -> Created:
+def create_run(
+    state: AppState, principal: Principal, body: Any, request: RunCreate, idempotency_key: str | None
+) -> Created:
     """Validate, store the run (and the idempotent response) in one transaction, then enqueue it."""
     resolved = resolve_run(request)
     check_limits(resolved, state.settings)
     scope = None
     if idempotency_key is not None:
-        scope = KeyScope(check_key(idempotency_key), "POST", "/v1/runs")
+        scope = KeyScope(check_key(idempotency_key), "POST", "/v1/runs", principal.idempotency_owner)
         stored = state.idempotency.begin(scope, request_hash(body))
         if stored is not None:
             return Created(stored.status_code, stored.body, stored.headers, replayed=True)
     run_id = new_run_id()
     try:
         with state.db.write() as conn:
+            check_queue_room(state, conn, principal, 1)
             repository.insert_run(
                 conn,
                 run_id=run_id,
+                owner=principal.owner,
                 scenario=resolved.scenario_json,
                 preset=resolved.preset,
                 overrides=resolved.overrides,
@@ -85,8 +121,11 @@ def page_size(requested: int, default: int = PAGE_SIZE_DEFAULT, maximum: int = P
     return default if requested == 0 else min(requested, maximum)
 
 
-def list_runs(state: AppState, states: list[str], size: int, token: str | None) -> dict[str, Any]:
-    query = {"state": sorted(states)}
+def list_runs(state: AppState, principal: Principal, states: list[str], size: int, token: str | None) -> dict[str, Any]:
+    """A page of the runs ``principal`` may see, newest first."""
+    query: dict[str, Any] = {"state": sorted(states)}
+    if not principal.sees_all:
+        query["owner"] = principal.owner  # a token of one owner is no good to another
     before = None
     if token:
         position = state.tokens.decode(token, "runs", query)
@@ -95,17 +134,22 @@ def list_runs(state: AppState, states: list[str], size: int, token: str | None) 
             raise ProblemError("invalid-page-token", "the page_token is not one this service issued")
     limit = page_size(size)
     with state.db.read() as conn:
-        rows = repository.list_runs(conn, states=states or None, before_seq=before, limit=limit + 1)
+        rows = repository.list_runs(
+            conn,
+            states=states or None,
+            before_seq=before,
+            limit=limit + 1,
+            where=principal.only_own(runs.c.owner),
+        )
     more = len(rows) > limit
     rows = rows[:limit]
     next_token = state.tokens.encode("runs", query, {"seq": int(rows[-1]["seq"])}) if more and rows else ""
     return {"runs": [run_document(r, with_scenario=False) for r in rows], "next_page_token": next_token}
 
 
-def cancel_run(state: AppState, run_id: str) -> tuple[int, dict[str, Any]]:
+def cancel_run(state: AppState, principal: Principal, run_id: str) -> tuple[int, dict[str, Any]]:
     """200 with the cancelled run, 202 while a running run is being cancelled."""
-    if not is_run_id(run_id):
-        raise not_found(run_id)
+    load_run(state, run_id, principal, with_scenario=False)  # 404 unless it is the caller's (owners never change)
     with state.db.write() as conn:
         outcome = repository.request_cancel(conn, run_id, utcnow())
         row = repository.get_run(conn, run_id, with_scenario=False)
@@ -117,9 +161,8 @@ def cancel_run(state: AppState, run_id: str) -> tuple[int, dict[str, Any]]:
     return status, run_document(row, with_scenario=False)
 
 
-def delete_run(state: AppState, run_id: str) -> None:
-    if not is_run_id(run_id):
-        raise not_found(run_id)
+def delete_run(state: AppState, principal: Principal, run_id: str) -> None:
+    load_run(state, run_id, principal, with_scenario=False)
     with state.db.write() as conn:
         outcome = repository.delete_run(conn, run_id)
     if outcome is None:
@@ -128,9 +171,9 @@ def delete_run(state: AppState, run_id: str) -> None:
         raise ProblemError("run-active", f"run {run_id} is running; cancel it, then delete it")
 
 
-def results_row(state: AppState, run_id: str) -> RowMapping:
-    """A run that has stored results, or the 404/409 problem explaining why not."""
-    row = load_run(state, run_id, with_scenario=False)
+def results_row(state: AppState, principal: Principal, run_id: str) -> RowMapping:
+    """A run of ``principal`` that has stored results, or the 404/409 problem explaining why not."""
+    row = load_run(state, run_id, principal, with_scenario=False)
     if row["state"] in ("queued", "running"):
         raise ProblemError(
             "run-not-finished",

@@ -18,6 +18,7 @@ from sqlalchemy.engine import Connection
 from starlette.background import BackgroundTask
 
 from schemas.telemetry import CHANNELS_BY_NAME
+from service.auth import Principal
 from service.deps import AppState
 from service.models import telemetry_chunks
 from service.problems import ProblemError, validation_problem
@@ -113,8 +114,8 @@ def _catalog(names: Sequence[str]) -> list[dict[str, str]]:
     return out
 
 
-def telemetry_response(state: AppState, run_id: str, q: TelemetryQuery) -> Response:
-    row = results_row(state, run_id)
+def telemetry_response(state: AppState, principal: Principal, run_id: str, q: TelemetryQuery) -> Response:
+    row = results_row(state, principal, run_id)
     stored = list(row["telemetry_channels"] or [])
     channels = _channels(q.channels, stored)
     conn = state.db.engine.connect()

@@ -39,6 +39,8 @@ def run_document(row: Mapping[Any, Any], *, with_scenario: bool) -> dict[str, An
         "scenario_name": row["scenario_name"],
         "preset": row["preset"],
         "overrides": row["overrides"],
+        "sweep_id": row["sweep_id"],
+        "member_index": None if row["member_index"] is None else int(row["member_index"]),
         "attempt": int(row["attempt"]),
         "cancel_requested": bool(row["cancel_requested"]),
         "error": row["error"],

@@ -125,23 +125,43 @@ def telemetry_samples(scenario: Scenario) -> int:
     return duration_ns // interval_ns + 1
 
 
+def control_steps(scenario: Scenario) -> int:
+    """Control periods the run simulates: duration_s / control.control_period_s (both whole ns)."""
+    return round(scenario.duration_s * _NS) // round(scenario.control.control_period_s * _NS)
+
+
+def _limit_loc(resolved: ResolvedRun, *paths: str) -> list[str | int]:
+    """The request field to change: the first of ``paths`` overridden, else its place in the scenario or preset."""
+    overrides = resolved.overrides or {}
+    for path in paths:
+        if path in overrides:
+            return ["body", "overrides", path]
+    if resolved.preset is None:
+        return ["body", "scenario", *_override_loc(paths[0])]
+    return ["body", "preset"]
+
+
+def _exceeded(msg: str, loc: list[str | int]) -> ProblemError:
+    return ProblemError("limit-exceeded", msg, errors=[{"loc": loc, "msg": msg, "type": "limit_exceeded"}])
+
+
 def check_limits(resolved: ResolvedRun, settings: Settings) -> None:
-    """Refuse runs longer, or with more telemetry, than this service allows."""
+    """Refuse runs longer, with more control steps, or with more telemetry than this service allows."""
     scenario = resolved.scenario
-    where = (
-        ["body", "overrides", "duration_s"]
-        if resolved.overrides and "duration_s" in resolved.overrides
-        else ["body", "scenario", "duration_s"]
-        if resolved.preset is None
-        else ["body", "preset"]
-    )
     if scenario.duration_s > settings.max_duration_s:
         msg = f"duration_s {scenario.duration_s:g} s exceeds this service's limit of {settings.max_duration_s:g} s"
-        raise ProblemError("limit-exceeded", msg, errors=[{"loc": where, "msg": msg, "type": "limit_exceeded"}])
+        raise _exceeded(msg, _limit_loc(resolved, "duration_s"))
+    steps = control_steps(scenario)
+    if steps > settings.max_steps:
+        msg = (
+            f"the run would take {steps} control steps (duration_s / control.control_period_s); the limit is "
+            f"{settings.max_steps} (shorten duration_s or lengthen control.control_period_s)"
+        )
+        raise _exceeded(msg, _limit_loc(resolved, "duration_s", "control.control_period_s"))
     samples = telemetry_samples(scenario)
     if samples > settings.max_telemetry_samples:
         msg = (
             f"the run would record {samples} telemetry samples; the limit is {settings.max_telemetry_samples} "
             "(raise telemetry.sample_interval_s or shorten duration_s)"
         )
-        raise ProblemError("limit-exceeded", msg, errors=[{"loc": where, "msg": msg, "type": "limit_exceeded"}])
+        raise _exceeded(msg, _limit_loc(resolved, "duration_s", "telemetry.sample_interval_s"))

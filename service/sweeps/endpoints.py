@@ -9,6 +9,7 @@ from fastapi import APIRouter, Query, Request
 from fastapi.responses import Response, StreamingResponse
 
 from schemas.sweeps import SweepCreate
+from service.auth import PrincipalDep
 from service.bodies import read_json, validate_body
 from service.deps import StateDep
 from service.problems import problem_openapi
@@ -37,30 +38,37 @@ def _json(doc: Any, status_code: int = 200, headers: dict[str, str] | None = Non
             "description": "members queued; poll the Location",
             "headers": {"Location": {"schema": {"type": "string"}}},
         },  # fmt: skip
-        **problem_openapi(400, 413, 415, 422),
+        **problem_openapi(400, 413, 415, 422, 429),
     },
 )
-async def create_sweep(request: Request, state: StateDep) -> Response:
-    """Queue every member of a grid or Monte Carlo sweep (each a run with its own resolved scenario)."""
+async def create_sweep(request: Request, state: StateDep, principal: PrincipalDep) -> Response:
+    """Queue every member of a grid or Monte Carlo sweep (each a run with its own resolved scenario).
+
+    429 ``too-many-queued-runs`` (with ``Retry-After``) when the members would take the caller over
+    SPINAXIS_MAX_QUEUED_RUNS_PER_OWNER queued runs.
+    """
     from starlette.concurrency import run_in_threadpool
 
     data = await read_json(request, state.settings.max_request_bytes)
     body = validate_body(SweepCreate, data)
-    doc = await run_in_threadpool(service.create_sweep, state, body)
+    doc = await run_in_threadpool(service.create_sweep, state, principal, body)
     return _json(doc, 202, {"Location": f"/v1/sweeps/{doc['id']}"})
 
 
 @router.get("", summary="List sweeps")
 def list_sweeps(
-    state: StateDep, page_size: Annotated[int, Query(ge=0, le=500, description="newest first; default 50")] = 0
+    state: StateDep,
+    principal: PrincipalDep,
+    page_size: Annotated[int, Query(ge=0, le=500, description="newest first; default 50")] = 0,
 ) -> Response:
-    return _json(service.list_sweeps(state, page_size or 50))
+    """The caller's sweeps, newest first."""
+    return _json(service.list_sweeps(state, principal, page_size or 50))
 
 
 @router.get("/{sweep_id}", summary="Get a sweep", responses=problem_openapi(404))
-def get_sweep(state: StateDep, sweep_id: str) -> Response:
+def get_sweep(state: StateDep, principal: PrincipalDep, sweep_id: str) -> Response:
     """State, member counts, progress, and count/min/p5/p50/p90/p95/max/mean of every member metric."""
-    return _json(service.sweep_document(state, sweep_id))
+    return _json(service.sweep_document(state, principal, sweep_id))
 
 
 @router.get(
@@ -68,13 +76,13 @@ def get_sweep(state: StateDep, sweep_id: str) -> Response:
     summary="Members as CSV",
     responses={200: {"content": {"text/csv": {"schema": {"type": "string"}}}}, **problem_openapi(404)},
 )
-def get_runs_csv(state: StateDep, sweep_id: str) -> Response:
+def get_runs_csv(state: StateDep, principal: PrincipalDep, sweep_id: str) -> Response:
     """One row per member: index, run_id, state, its parameters, its scalar metrics."""
-    chunks = list(service.runs_csv(state, sweep_id))
+    chunks = list(service.runs_csv(state, principal, sweep_id))
     return StreamingResponse(iter(chunks), media_type="text/csv")
 
 
 @router.post("/{sweep_id}/cancel", summary="Cancel a sweep", responses=problem_openapi(404))
-def cancel_sweep(state: StateDep, sweep_id: str) -> Response:
+def cancel_sweep(state: StateDep, principal: PrincipalDep, sweep_id: str) -> Response:
     """Cancel the queued members at once (running members finish)."""
-    return _json(service.cancel_sweep(state, sweep_id))
+    return _json(service.cancel_sweep(state, principal, sweep_id))

@@ -22,14 +22,16 @@ from engine.sweeps import aggregate, base_scenario, check_paths, expand, member_
 from schemas.overrides import OverrideError
 from schemas.scenario import Scenario
 from schemas.sweeps import SweepCreate
+from service.auth import Principal
 from service.db import utcnow
 from service.deps import AppState
-from service.ids import is_run_id, new_run_id
+from service.ids import is_sweep_id, new_run_id, new_sweep_id
 from service.models import run_metrics, runs, sweeps
 from service.problems import ProblemError, run_error, validation_problem
 from service.queue import Job
+from service.runs.service import check_queue_room
 from service.runs.views import iso
-from service.scenarios.resolve import preset_scenario, telemetry_samples
+from service.scenarios.resolve import control_steps, preset_scenario, telemetry_samples
 from service.validation import issues_from_pydantic
 from service.version import service_version
 
@@ -74,10 +76,16 @@ def resolve_base(request: SweepCreate) -> dict[str, Any]:
 
 def _limits(state: AppState, request: SweepCreate) -> int:
     count = member_count(request)
-    limit = state.settings.max_sweep_members
-    if count > limit:
-        msg = f"the sweep has {count} members; this service allows at most {limit}"
-        where = ["body", "monte_carlo", "count"] if request.monte_carlo is not None else ["body", "grid"]
+    where = ["body", "monte_carlo", "count"] if request.monte_carlo is not None else ["body", "grid"]
+    msg = None
+    if count > state.settings.max_sweep_members:
+        msg = f"the sweep has {count} members; this service allows at most {state.settings.max_sweep_members}"
+    elif count > state.settings.max_queued_runs_per_owner:  # no wait would ever make room: not a 429
+        msg = (
+            f"the sweep has {count} members; one owner may have at most "
+            f"{state.settings.max_queued_runs_per_owner} queued runs"
+        )
+    if msg is not None:
         raise ProblemError("limit-exceeded", msg, errors=[{"loc": where, "msg": msg, "type": "limit_exceeded"}])
     return count
 
@@ -87,26 +95,29 @@ def _member_limits(state: AppState, index: int, scenario: Scenario) -> None:
     msg = None
     if scenario.duration_s > settings.max_duration_s:
         msg = f"member {index}: duration_s {scenario.duration_s:g} s exceeds the limit of {settings.max_duration_s:g} s"
+    elif control_steps(scenario) > settings.max_steps:
+        msg = f"member {index}: more than {settings.max_steps} control steps (duration_s / control.control_period_s)"
     elif telemetry_samples(scenario) > settings.max_telemetry_samples:
         msg = f"member {index}: more than {settings.max_telemetry_samples} telemetry samples"
     if msg is not None:
         raise ProblemError("limit-exceeded", msg, errors=[{"loc": ["body"], "msg": msg, "type": "limit_exceeded"}])
 
 
-def create_sweep(state: AppState, request: SweepCreate) -> dict[str, Any]:
+def create_sweep(state: AppState, principal: Principal, request: SweepCreate) -> dict[str, Any]:
     """Store the sweep and all its members (one transaction), then enqueue the queued members."""
     base = resolve_base(request)
     count = _limits(state, request)
     now = utcnow()
     version = service_version()[:40]
-    sweep_id = new_run_id()
+    sweep_id = new_sweep_id()
+    owner = principal.owner
     rows: list[dict[str, Any]] = []
     for member in expand(request, base):
         row: dict[str, Any] = {
             "id": new_run_id(), "created_at": now, "updated_at": now, "preset": request.preset,
             "overrides": None, "attempt": 0, "lost_attempts": 0, "progress": 0.0, "cancel_requested": False,
             "results_stored": False, "service_version": version, "sweep_id": sweep_id,
-            "member_index": member.index, "member_params": json.loads(json.dumps(member.params)),
+            "member_index": member.index, "member_params": json.loads(json.dumps(member.params)), "owner": owner,
         }  # fmt: skip
         if member.scenario is not None:
             _member_limits(state, member.index, member.scenario)
@@ -120,12 +131,13 @@ def create_sweep(state: AppState, request: SweepCreate) -> dict[str, Any]:
         rows.append(row)
     mc = request.monte_carlo
     with state.db.write() as conn:
+        check_queue_room(state, conn, principal, sum(1 for r in rows if r["state"] == "queued"))
         conn.execute(
             sweeps.insert().values(
                 id=sweep_id, name=request.name, created_at=now, updated_at=now,
                 request=request.model_dump(mode="json"), base_scenario=base,
                 kind="monte_carlo" if mc is not None else "grid", seed=mc.seed if mc is not None else None,
-                count=count, cancel_requested=False, service_version=version,
+                count=count, cancel_requested=False, service_version=version, owner=owner,
             )
         )  # fmt: skip
         for start in range(0, len(rows), _INSERT_BATCH):
@@ -133,15 +145,16 @@ def create_sweep(state: AppState, request: SweepCreate) -> dict[str, Any]:
     for row in rows:  # after the commit: a job never names a row that is not there
         if row["state"] == "queued":
             state.queue.enqueue(Job(row["id"], 1))
-    return sweep_document(state, sweep_id)
+    return sweep_document(state, principal, sweep_id)
 
 
-def _sweep_row(state: AppState, sweep_id: str) -> RowMapping:
-    if not is_run_id(sweep_id):
+def _sweep_row(state: AppState, principal: Principal, sweep_id: str) -> RowMapping:
+    """The sweep row, or 404 (also for another owner's sweep)."""
+    if not is_sweep_id(sweep_id):
         raise ProblemError("not-found", f"no sweep with id {sweep_id!r}")
     with state.db.read() as conn:
         row = conn.execute(sa.select(sweeps).where(sweeps.c.id == sweep_id)).mappings().first()
-    if row is None:
+    if row is None or not principal.sees(row["owner"]):
         raise ProblemError("not-found", f"no sweep with id {sweep_id!r}")
     return row
 
@@ -174,8 +187,10 @@ def _metric_rows(conn: Any, sweep_id: str) -> list[tuple[int, dict[str, float]]]
     return [(int(i), scalar_metrics(dict(m or {}))) for i, m in result]
 
 
-def sweep_document(state: AppState, sweep_id: str, *, with_aggregates: bool = True) -> dict[str, Any]:
-    row = _sweep_row(state, sweep_id)
+def sweep_document(
+    state: AppState, principal: Principal, sweep_id: str, *, with_aggregates: bool = True
+) -> dict[str, Any]:
+    row = _sweep_row(state, principal, sweep_id)
     with state.db.read() as conn:
         counts = {
             str(s): int(n)
@@ -213,15 +228,20 @@ def sweep_document(state: AppState, sweep_id: str, *, with_aggregates: bool = Tr
     return doc
 
 
-def list_sweeps(state: AppState, limit: int) -> dict[str, Any]:
+def list_sweeps(state: AppState, principal: Principal, limit: int) -> dict[str, Any]:
+    """The sweeps ``principal`` may see, newest first."""
+    query = sa.select(sweeps.c.id)
+    own = principal.only_own(sweeps.c.owner)
+    if own is not None:
+        query = query.where(own)
     with state.db.read() as conn:
-        ids = conn.execute(sa.select(sweeps.c.id).order_by(sweeps.c.seq.desc()).limit(limit)).scalars().all()
-    return {"sweeps": [sweep_document(state, str(i), with_aggregates=False) for i in ids]}
+        ids = conn.execute(query.order_by(sweeps.c.seq.desc()).limit(limit)).scalars().all()
+    return {"sweeps": [sweep_document(state, principal, str(i), with_aggregates=False) for i in ids]}
 
 
-def cancel_sweep(state: AppState, sweep_id: str) -> dict[str, Any]:
+def cancel_sweep(state: AppState, principal: Principal, sweep_id: str) -> dict[str, Any]:
     """Cancel every queued member (running members finish); later GETs report ``cancelled``."""
-    _sweep_row(state, sweep_id)
+    _sweep_row(state, principal, sweep_id)
     now = utcnow()
     with state.db.write() as conn:
         conn.execute(sweeps.update().where(sweeps.c.id == sweep_id).values(cancel_requested=True, updated_at=now))
@@ -230,7 +250,7 @@ def cancel_sweep(state: AppState, sweep_id: str) -> dict[str, Any]:
             .where(runs.c.sweep_id == sweep_id, runs.c.state == "queued")
             .values(state="cancelled", cancel_requested=True, finished_at=now, updated_at=now)
         )
-    return sweep_document(state, sweep_id)
+    return sweep_document(state, principal, sweep_id)
 
 
 def _cell(value: Any) -> Any:
@@ -239,9 +259,9 @@ def _cell(value: Any) -> Any:
     return "" if value is None else value
 
 
-def runs_csv(state: AppState, sweep_id: str) -> Iterator[str]:
+def runs_csv(state: AppState, principal: Principal, sweep_id: str) -> Iterator[str]:
     """One row per member: index, run_id, state, its parameters, its scalar metrics (empty if none)."""
-    _sweep_row(state, sweep_id)
+    _sweep_row(state, principal, sweep_id)
     with state.db.read() as conn:
         members = conn.execute(
             sa.select(runs.c.member_index, runs.c.id, runs.c.state, runs.c.member_params)
