@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -122,10 +123,12 @@ def initial_state(scenario: Scenario, orbit: CircularOrbit) -> np.ndarray:
     return np.array([*q, wx, wy, ini.spin_rate_rpm * RPM_RAD_S])
 
 
+@functools.lru_cache(maxsize=256)
 def last_sunrise_before_start(orbit: CircularOrbit) -> float:
     """The ground-loaded sunrise reference [s]: the last shadow exit at or before t = 0.
 
-    Without any eclipse the clock is referenced to t = 0.
+    Without any eclipse the clock is referenced to t = 0. Cached: the members of a sweep mostly
+    share their orbit, and the search is most of a run's set-up time.
     """
     crossings = orbit.shadow_crossings(-1.05 * orbit.period_s, 0.0, step_s=5.0)
     sunrises = [t for t, kind in crossings if kind == "sunrise"]
