@@ -83,20 +83,14 @@ def acquisition_time(t: np.ndarray, err_deg: np.ndarray, mode: np.ndarray) -> fl
 
 def open_stretches(t: np.ndarray, open_mask: np.ndarray) -> list[tuple[int, int]]:
     """Index ranges [i0, i1] of consecutive open-loop samples lasting at least MIN_STRETCH_S."""
-    out = []
-    i = 0
-    n = len(t)
-    while i < n:
-        if not open_mask[i]:
-            i += 1
-            continue
-        j = i
-        while j + 1 < n and open_mask[j + 1]:
-            j += 1
-        if t[j] - t[i] >= MIN_STRETCH_S:
-            out.append((i, j))
-        i = j + 1
-    return out
+    m = np.asarray(open_mask, dtype=bool)
+    if m.size == 0:
+        return []
+    edges = np.diff(m.astype(np.int8), prepend=0, append=0)
+    starts = np.flatnonzero(edges == 1)
+    ends = np.flatnonzero(edges == -1) - 1
+    keep = t[ends] - t[starts] >= MIN_STRETCH_S
+    return [(int(i), int(j)) for i, j in zip(starts[keep], ends[keep], strict=True)]
 
 
 def precession_rate(t: np.ndarray, H: np.ndarray, stretches: list[tuple[int, int]]) -> float | None:
