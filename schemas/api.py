@@ -103,6 +103,11 @@ class Run(OutputModel):
     scenario_name: str
     preset: str | None = None
     overrides: dict[str, Any] | None = None
+    sweep_id: str | None = Field(
+        default=None, description="the sweep this run is a member of (null for a run of its own)",
+        examples=["swp_01jf3v5k9q2w8x7y6z5a4b3c2d"],
+    )  # fmt: skip
+    member_index: int | None = Field(default=None, ge=0, description="its index in the sweep (null when no member)")
     attempt: int = Field(description="number of times a worker claimed this run")
     cancel_requested: bool = False
     error: Problem | None = Field(default=None, description="why the run failed (a problem object)")

@@ -120,6 +120,32 @@ def test_a_member_whose_draw_is_no_valid_scenario_fails_at_once(client: Any, run
     assert error["type"] == "/problems/scenario-invalid" and "triangle" in error["detail"]
 
 
+def test_members_name_their_sweep_and_sweeps_have_their_own_prefix(client: Any, db: Any) -> None:
+
+    from service.models import runs, sweeps
+
+    sweep = client.post("/v1/sweeps", json=GRID).json()
+    assert sweep["id"].startswith("swp_") and len(sweep["id"]) == 30
+    rows = list(csv.DictReader(io.StringIO(client.get(f"/v1/sweeps/{sweep['id']}/runs.csv").text)))
+    for row in rows:
+        doc = client.get(f"/v1/runs/{row['run_id']}").json()
+        assert doc["sweep_id"] == sweep["id"] and doc["member_index"] == int(row["index"])
+    listed = client.get("/v1/runs").json()["runs"]
+    assert {(r["sweep_id"], r["member_index"]) for r in listed} == {(sweep["id"], i) for i in range(4)}
+    plain = client.post("/v1/runs", json={"preset": "gg-free-spin", "overrides": {"duration_s": 60.0}}).json()
+    assert plain["sweep_id"] is None and plain["member_index"] is None
+    assert client.get(f"/v1/runs/{plain['id']}").json()["sweep_id"] is None
+    # A sweep made when sweep ids were run ids stays readable.
+    old = "run_" + sweep["id"][4:]
+    with db.write() as conn:
+        conn.execute(sweeps.update().where(sweeps.c.id == sweep["id"]).values(id=old))
+        conn.execute(runs.update().where(runs.c.sweep_id == sweep["id"]).values(sweep_id=old))
+    doc = client.get(f"/v1/sweeps/{old}").json()
+    assert doc["id"] == old and doc["count"] == 4
+    assert client.post(f"/v1/sweeps/{old}/cancel").json()["cancelled"] == 4
+    assert_problem(client.get(f"/v1/sweeps/key_{sweep['id'][4:]}"), 404, "not-found")
+
+
 def test_cancel_cancels_the_queued_members(client: Any) -> None:
     sweep = client.post("/v1/sweeps", json=GRID).json()
     doc = client.post(f"/v1/sweeps/{sweep['id']}/cancel").json()
