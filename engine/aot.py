@@ -1,8 +1,9 @@
 """Ahead-of-time build of the simulation loop (numba.pycc), for processes that run one scenario.
 
-``compile_aot()`` exports :func:`engine.sim.loop.run_chunk` with its one signature into a plain
-extension module under the engine cache (named after the hash of the engine sources, so a changed
-engine is never served by an old build). engine/jit.py loads it when ``SPINAXIS_ENGINE=aot``.
+``compile_aot()`` exports :func:`engine.sim.loop.run_chunk` and :func:`engine.telemetry.truth_rows`,
+each with its one signature, into a plain extension module under the engine cache (named after the
+hash of the engine sources, so a changed engine is never served by an old build). engine/jit.py
+loads it when ``SPINAXIS_ENGINE=aot``.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ import os
 from numba import types
 from numba.pycc import CC
 from engine.sim.loop import run_chunk
+from engine.telemetry import truth_rows
 f1, f2, f3, i1 = types.float64[:], types.float64[:, :], types.float64[:, :, :], types.int64[:]
 t9 = types.UniTuple(types.float64, 9)
 cc = CC({module!r})
@@ -25,6 +27,7 @@ cc.output_dir = {out!r}
 cc.verbose = False
 cc.export("run_chunk", types.int64(f1, f1, f1, i1, f1, i1, f3, f2, f1, f1, t9, t9, f2, types.int64, types.int64,
                                    f2, f2, f2))(run_chunk.py_func)
+cc.export("truth_rows", f2(f1, f2, f1, f2, types.float64))(truth_rows.py_func)
 cc.compile()
 """
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from engine.integrators import (
@@ -18,6 +20,7 @@ from engine.integrators import (
     ORB_THETA0,
     ORB_THETA_RATE,
 )
+from engine.jit import kernel
 
 
 def dcm_from_quat_batch(q: np.ndarray) -> np.ndarray:
@@ -121,4 +124,80 @@ def truth_channels(t: np.ndarray, X: np.ndarray, orb: np.ndarray, I_B: np.ndarra
         "h_z": H_I[:, 2],
         "in_eclipse": eclipse_batch(t, orb, nadir).astype(float),
     }
+    return out
+
+
+# Columns of truth_rows, in order: the channels of truth_channels but q0..q3 and omega (copied).
+TRUTH_ROW_NAMES = (
+    "theta", "phi", "psi", "delta_x", "delta_y", "error", "spin_rate_error",
+    "torque_gg_x", "torque_gg_y", "torque_gg_z", "h_x", "h_y", "h_z", "in_eclipse",
+)  # fmt: skip
+
+
+@kernel
+def truth_rows(t: np.ndarray, X: np.ndarray, orb: np.ndarray, I_B: np.ndarray, spin_ref_rad_s: float) -> np.ndarray:
+    """``[n, len(TRUTH_ROW_NAMES)]``: truth_channels computed row by row in one compiled pass (SI, rad).
+
+    The same formulas as :func:`truth_channels` (the reference, tests/engine/test_truth_rows.py),
+    without its n x 3 x 3 temporaries: a tenth of the post-run time of a 12001-sample run.
+    """
+    n = t.shape[0]
+    out = np.empty((n, 14))
+    cg, sg = math.cos(orb[ORB_GAMMA]), math.sin(orb[ORB_GAMMA])
+    cx, sx = orb[ORB_COS_XI], orb[ORB_SIN_XI]
+    K, R, Rb = orb[ORB_K], orb[ORB_RADIUS], orb[ORB_R_BODY]
+    for r in range(n):
+        q0, q1, q2, q3 = X[r, 0], X[r, 1], X[r, 2], X[r, 3]
+        c00 = q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3
+        c01 = 2.0 * (q1 * q2 + q0 * q3)
+        c02 = 2.0 * (q1 * q3 - q0 * q2)
+        c10 = 2.0 * (q1 * q2 - q0 * q3)
+        c11 = q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3
+        c12 = 2.0 * (q2 * q3 + q0 * q1)
+        c20 = 2.0 * (q1 * q3 + q0 * q2)
+        c21 = 2.0 * (q2 * q3 - q0 * q1)
+        c22 = q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3
+        th = orb[ORB_THETA0] + orb[ORB_THETA_RATE] * t[r]
+        ct, st = math.cos(th), math.sin(th)
+        # rows x_i, y_i, z_i of frame i in I (dcm_iI_batch)
+        x0, x1, x2 = -sg, -cg, 0.0
+        y0, y1, y2 = ct * cg, -ct * sg, -st
+        z0, z1, z2 = st * cg, -st * sg, ct
+        # [b_jk] = C_BI C_iI^T (Eq. 1): row j of C_BI against row k of C_iI
+        b01 = c00 * y0 + c01 * y1 + c02 * y2
+        b02 = c00 * z0 + c01 * z1 + c02 * z2
+        b11 = c10 * y0 + c11 * y1 + c12 * y2
+        b12 = c10 * z0 + c11 * z1 + c12 * z2
+        b20 = c20 * x0 + c21 * x1 + c22 * x2
+        b21 = c20 * y0 + c21 * y1 + c22 * y2
+        b22 = c20 * z0 + c21 * z1 + c22 * z2
+        out[r, 0] = math.atan2(b20, b22)  # inverse of Eq. 2
+        out[r, 1] = math.asin(min(1.0, max(-1.0, -b21)))
+        out[r, 2] = math.atan2(b01, b11)
+        out[r, 3] = math.asin(min(1.0, max(-1.0, b12)))  # Eq. 15
+        out[r, 4] = -math.asin(min(1.0, max(-1.0, b02)))
+        out[r, 5] = math.atan2(math.hypot(b20, b21), b22)
+        w0, w1, w2 = X[r, 4], X[r, 5], X[r, 6]
+        out[r, 6] = (w2 - spin_ref_rad_s) / spin_ref_rad_s
+        a = orb[ORB_ALPHA0] + orb[ORB_N] * t[r]
+        b = orb[ORB_BETA0] + orb[ORB_BETA_RATE] * t[r]
+        ca, sa, cb, sb = math.cos(a), math.sin(a), math.cos(b), math.sin(b)
+        r0, r1, r2 = ca * sb + sa * cx * cb, sa * sx, ca * cb - sa * cx * sb  # nadir_I_batch
+        n0 = c00 * r0 + c01 * r1 + c02 * r2
+        n1 = c10 * r0 + c11 * r1 + c12 * r2
+        n2 = c20 * r0 + c21 * r1 + c22 * r2
+        i0 = I_B[0, 0] * n0 + I_B[0, 1] * n1 + I_B[0, 2] * n2
+        i1 = I_B[1, 0] * n0 + I_B[1, 1] * n1 + I_B[1, 2] * n2
+        i2 = I_B[2, 0] * n0 + I_B[2, 1] * n1 + I_B[2, 2] * n2
+        out[r, 7] = K * (n1 * i2 - n2 * i1)  # Eq. A1
+        out[r, 8] = K * (n2 * i0 - n0 * i2)
+        out[r, 9] = K * (n0 * i1 - n1 * i0)
+        h0 = I_B[0, 0] * w0 + I_B[0, 1] * w1 + I_B[0, 2] * w2
+        h1 = I_B[1, 0] * w0 + I_B[1, 1] * w1 + I_B[1, 2] * w2
+        h2 = I_B[2, 0] * w0 + I_B[2, 1] * w1 + I_B[2, 2] * w2
+        out[r, 10] = c00 * h0 + c10 * h1 + c20 * h2  # H_I = C_BI^T (I_B w)
+        out[r, 11] = c01 * h0 + c11 * h1 + c21 * h2
+        out[r, 12] = c02 * h0 + c12 * h1 + c22 * h2
+        d = r0 * z0 + r1 * z1 + r2 * z2
+        out[r, 13] = 1.0 if (d < 0.0 and R * R * (1.0 - d * d) < Rb * Rb) else 0.0
     return out

@@ -6,8 +6,9 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from engine import jit
 from engine.sim import layout as L
-from engine.telemetry import truth_channels
+from engine.telemetry import TRUTH_ROW_NAMES, truth_rows
 from engine.units import DEG
 from schemas.telemetry import CHANNELS
 
@@ -26,7 +27,11 @@ def channels_from_record(rec: np.ndarray, run: RunArrays) -> dict[str, np.ndarra
     t = rec[:, L.REC_T]
     X = rec[:, L.REC_X : L.REC_X + 7]
     si: dict[str, np.ndarray] = {"t": t}
-    si.update(truth_channels(t, X, run.orb, run.I_B, run.spin_ref_rad_s))
+    rows = jit.AOT.truth_rows if jit.AOT is not None else truth_rows
+    truth = rows(t, np.ascontiguousarray(X), run.orb, np.ascontiguousarray(run.I_B), float(run.spin_ref_rad_s))
+    si.update({name: truth[:, j] for j, name in enumerate(TRUTH_ROW_NAMES)})
+    for j, name in enumerate(("q0", "q1", "q2", "q3", "omega_x", "omega_y", "omega_z")):
+        si[name] = X[:, j]
     si["mode"] = rec[:, L.REC_MODE]
     si["mu_x"] = rec[:, L.REC_MU_X]
     si["mu_y"] = rec[:, L.REC_MU_Y]
