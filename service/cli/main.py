@@ -24,6 +24,7 @@ _COMMAND_MODULES = (
     "service.cli.engine_cmd",
     "service.cli.worker",
     "service.cli.sweep",
+    "service.cli.keys",
 )
 
 # Commands that run scenarios in this process use the ahead-of-time loop when it has been built

@@ -143,6 +143,36 @@ def _listen(host: str, port: int) -> socket.socket:
     return sock
 
 
+def _is_loopback(host: str) -> bool:
+    """Whether every address ``host`` resolves to is a loopback address (127.0.0.0/8, ::1)."""
+    import ipaddress
+
+    try:
+        infos = socket.getaddrinfo(host, None, type=socket.SOCK_STREAM)
+    except socket.gaierror:
+        return False
+    addresses = {str(info[4][0]) for info in infos}
+    return bool(addresses) and all(ipaddress.ip_address(a.split("%")[0]).is_loopback for a in addresses)
+
+
+def _check_access(url: str, host: str) -> bool:
+    """Whether API keys exist; refuse to serve an open API beyond this machine."""
+    from service.auth import count_keys
+    from service.db import Database
+
+    db = Database(url)
+    try:
+        closed = count_keys(db) > 0
+    finally:
+        db.dispose()
+    if not closed and not _is_loopback(host):
+        raise CLIError(
+            f"no API keys: refusing to serve an open API on {host}, reachable from other machines; "
+            "create a key with `spinaxis keys create --name NAME`, or listen on 127.0.0.1"
+        )
+    return closed
+
+
 def run_serve(args: argparse.Namespace) -> int:
     """Migrate, start the workers, serve the API until SIGINT/SIGTERM, then stop the workers."""
     import uvicorn
@@ -155,8 +185,16 @@ def run_serve(args: argparse.Namespace) -> int:
     logging.getLogger("alembic").setLevel(logging.WARNING)
     settings = _settings(args)
     _upgrade(settings.database_url)
+    closed = _check_access(settings.database_url, settings.host)
     sock = _listen(settings.host, settings.port)
     host, port = sock.getsockname()[:2]
+    if not closed:
+        print(
+            f"spinaxis: no API keys: the API is open to anyone who can reach {host}:{port} "
+            "(`spinaxis keys create` closes it)",
+            file=sys.stderr,
+            flush=True,
+        )
     pool: Any
     if settings.queue == "dramatiq":  # the workers are `spinaxis worker` processes, anywhere
         from service.queue_dramatiq import RemoteWorkers

@@ -22,8 +22,10 @@ from tests.service.conftest import SHORT, long_run, wait_for
 
 
 @contextmanager
-def serve(db_url: str, workers: int, cwd: Path, **env: str) -> Iterator[tuple[httpx.Client, subprocess.Popen[str]]]:
-    """Start ``spinaxis serve --port 0`` and yield a client on its address."""
+def serve(
+    db_url: str, workers: int, cwd: Path, *, host: str | None = None, seen: list[str] | None = None, **env: str
+) -> Iterator[tuple[httpx.Client, subprocess.Popen[str]]]:
+    """Start ``spinaxis serve --port 0`` and yield a client on its address (``seen``: its first stderr lines)."""
     environment = {
         **{k: v for k, v in os.environ.items() if not k.startswith("SPINAXIS_")},
         "SPINAXIS_DATABASE_URL": db_url,
@@ -33,7 +35,7 @@ def serve(db_url: str, workers: int, cwd: Path, **env: str) -> Iterator[tuple[ht
     }
     process = subprocess.Popen(
         [sys.executable, "-m", "service.cli.main", "serve", "--port", "0", "--workers", str(workers),
-         "--log-level", "warning"],
+         "--log-level", "warning", *(["--host", host] if host else [])],
         cwd=cwd, env=environment, stderr=subprocess.PIPE, text=True,
     )  # fmt: skip
     assert process.stderr is not None
@@ -41,6 +43,8 @@ def serve(db_url: str, workers: int, cwd: Path, **env: str) -> Iterator[tuple[ht
     deadline = time.monotonic() + 60
     while address is None and time.monotonic() < deadline:
         line = process.stderr.readline()
+        if seen is not None and line:
+            seen.append(line)
         if not line and process.poll() is not None:
             raise AssertionError(f"serve exited with {process.returncode}")
         found = re.search(r"listening on (http://\S+)", line)
@@ -158,3 +162,67 @@ def test_the_listening_socket_lets_asyncio_disable_nagle() -> None:
     runner.start()
     runner.join(timeout=30)
     assert seen and seen[0] != 0
+
+
+def _cli(*args: str, cwd: Path) -> subprocess.CompletedProcess[str]:
+    env = {k: v for k, v in os.environ.items() if not k.startswith("SPINAXIS_")}
+    return subprocess.run(
+        [sys.executable, "-m", "service.cli.main", *args], cwd=cwd, env=env, capture_output=True, text=True, timeout=120
+    )
+
+
+def test_serve_without_keys_says_the_api_is_open(tmp_path: Path, databases: Any) -> None:
+    seen: list[str] = []
+    with serve(databases.new(migrated=False), 0, tmp_path, seen=seen) as (client, process):
+        port = client.base_url.port
+        assert f"spinaxis: no API keys: the API is open to anyone who can reach 127.0.0.1:{port}" in "".join(seen)
+        assert client.post("/v1/runs", json=SHORT).status_code == 202  # open: no key needed
+        stop(process)
+
+
+def test_serve_refuses_an_open_api_beyond_loopback_in_one_line(tmp_path: Path, databases: Any) -> None:
+    db_url = databases.new(migrated=False)
+    env = {k: v for k, v in os.environ.items() if not k.startswith("SPINAXIS_")}
+    out = subprocess.run(
+        [sys.executable, "-m", "service.cli.main", "serve", "--host", "0.0.0.0", "--port", "0", "--workers", "0",
+         "--database-url", db_url],
+        cwd=tmp_path, env=env, capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    assert out.returncode == 2
+    assert out.stderr.count("\n") == 1, out.stderr
+    assert out.stderr.startswith("spinaxis: error: no API keys: refusing to serve an open API on 0.0.0.0")
+
+
+def test_keys_from_the_command_line_close_the_api(tmp_path: Path, databases: Any) -> None:
+    """keys create prints the key once; serve then listens anywhere and wants it; revoke takes effect at once."""
+    db_url = databases.new(migrated=False)
+    made = _cli("keys", "create", "--name", "ci", "--database-url", db_url, cwd=tmp_path)
+    assert made.returncode == 0, made.stderr
+    key = made.stdout.strip()
+    assert key.startswith("sk_") and len(key) >= 40 and made.stdout.count("\n") == 1
+    admin = _cli("keys", "create", "--name", "ops", "--admin", "--database-url", db_url, cwd=tmp_path)
+    listed = _cli("keys", "list", "--database-url", db_url, cwd=tmp_path)
+    assert listed.returncode == 0
+    assert key not in listed.stdout and admin.stdout.strip() not in listed.stdout
+    lines = listed.stdout.splitlines()
+    assert lines[0].split() == ["ID", "NAME", "CREATED", "ADMIN", "REVOKED"]
+    assert [line.split()[1:4:2] for line in lines[1:]] == [["ci", "no"], ["ops", "yes"]]
+    key_id = lines[1].split()[0]
+    assert key_id.startswith("key_") and lines[1].split()[-1] == "-"
+    seen: list[str] = []
+    with serve(db_url, 0, tmp_path, host="0.0.0.0", seen=seen) as (client, process):
+        assert "no API keys" not in "".join(seen)
+        r = client.get("/v1/runs")
+        assert r.status_code == 401 and r.headers["www-authenticate"].startswith("Bearer")
+        assert client.get("/healthz").status_code == 200
+        bearer = {"Authorization": f"Bearer {key}"}
+        assert client.post("/v1/runs", json=SHORT, headers=bearer).status_code == 202
+        revoked = _cli("keys", "revoke", key_id, "--database-url", db_url, cwd=tmp_path)
+        assert revoked.returncode == 0 and revoked.stderr.startswith(f"spinaxis: key {key_id} (ci) revoked")
+        assert client.get("/v1/runs", headers=bearer).status_code == 401
+        stop(process)
+    assert _cli("keys", "list", "--database-url", db_url, cwd=tmp_path).stdout.splitlines()[1].split()[-1] != "-"
+    again = _cli("keys", "revoke", "key_0000000000000000000000000a", "--database-url", db_url, cwd=tmp_path)
+    assert (
+        again.returncode == 2 and again.stderr == "spinaxis: error: no key with id 'key_0000000000000000000000000a'\n"
+    )
