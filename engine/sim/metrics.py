@@ -105,6 +105,12 @@ def precession_rate(t: np.ndarray, H: np.ndarray, stretches: list[tuple[int, int
     return total_angle / (total_time / 3600.0) if total_time > 0 else None
 
 
+# The telemetry channels summary_metrics reads (computed even when a run records fewer).
+METRIC_CHANNELS = frozenset(
+    ("t", "mode", "control_active", "ref_error", "omega_z", "h_x", "h_y", "h_z", "error", "in_eclipse")
+)
+
+
 def summary_metrics(run: RunArrays, tel: dict[str, np.ndarray], IV: np.ndarray) -> dict[str, Any]:
     t = tel["t"]
     ref_err = tel["ref_error"]

@@ -13,7 +13,7 @@ from engine import jit
 from engine.integrators import STATUS_DIVERGED, STATUS_NONFINITE, STATUS_OK
 from engine.sim import layout as L
 from engine.sim.loop import run_chunk
-from engine.sim.metrics import summary_metrics
+from engine.sim.metrics import METRIC_CHANNELS, summary_metrics
 from engine.sim.setup import RunArrays, build, noise_block
 from engine.sim.state import C_EV_DROPPED, C_K, C_N_EV, C_N_IV, C_N_REC
 from engine.sim.telemetry_out import channels_from_record, events_from_record
@@ -90,13 +90,13 @@ def collect(run: RunArrays, status: int, wall0: float, loop_s: float) -> SimResu
     """Telemetry, events and metrics from the loop's buffers."""
     n_rec = int(run.C[C_N_REC])
     rec = run.REC[:n_rec]
-    telemetry = channels_from_record(rec, run)
+    channels = run.scenario.telemetry.channels
+    telemetry = channels_from_record(rec, run, None if channels is None else METRIC_CHANNELS.union(channels))
     events = events_from_record(run.EV[: int(run.C[C_N_EV])])
     n_iv = min(int(run.C[C_N_IV]), run.IV.shape[0])
     metrics = summary_metrics(run, telemetry, run.IV[:n_iv])
     metrics["events_dropped"] = int(run.C[C_EV_DROPPED])
     metrics["loop_wall_s"] = round(loop_s, 6)
-    channels = run.scenario.telemetry.channels
     if channels is not None:
         telemetry = {name: telemetry[name] for name in channels}
     error = None

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Collection
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -22,8 +23,10 @@ MODE_NAMES = ("free", "acquisition", "celestial_scan", "offset_scan")
 _SCALE = {"deg": 1.0 / DEG, "deg_s": 1.0 / DEG, "pct": 100.0}
 
 
-def channels_from_record(rec: np.ndarray, run: RunArrays) -> dict[str, np.ndarray]:
-    """Every catalog channel as a float64 array, in the catalog's unit."""
+def channels_from_record(
+    rec: np.ndarray, run: RunArrays, names: Collection[str] | None = None
+) -> dict[str, np.ndarray]:
+    """The catalog channels ``names`` (default: all) as float64 arrays in the catalog's unit, catalog order."""
     t = rec[:, L.REC_T]
     X = rec[:, L.REC_X : L.REC_X + 7]
     si: dict[str, np.ndarray] = {"t": t}
@@ -49,6 +52,8 @@ def channels_from_record(rec: np.ndarray, run: RunArrays) -> dict[str, np.ndarra
     si["control_active"] = rec[:, L.REC_ACTIVE]
     out = {}
     for ch in CHANNELS:
+        if names is not None and ch.name not in names:
+            continue
         values = np.asarray(si[ch.name], dtype=np.float64)
         scale = _SCALE.get(ch.unit)
         out[ch.name] = values * scale if scale is not None else values.copy()
