@@ -4,7 +4,7 @@
 
     from spinaxis_client import Client
 
-    client = Client()  # $SPINAXIS_URL, else http://127.0.0.1:8000
+    client = Client()  # $SPINAXIS_URL, else http://127.0.0.1:8000; api_key= or $SPINAXIS_API_KEY
     run = client.runs.create(preset="celestial-scan")
     run.wait(progress=True)
     df = run.telemetry(["delta_x", "delta_y"], as_="dataframe")
@@ -34,6 +34,7 @@ from spinaxis_client._exceptions import (
     RunNotFinishedError,
     ServiceUnavailableError,
     SpinaxisError,
+    TooManyQueuedRunsError,
     UnsupportedMediaTypeError,
     ValidationError,
     WaitTimeoutError,
@@ -98,6 +99,7 @@ __all__ = [
     "SyncPage",
     "TelemetryChannel",
     "TelemetrySeries",
+    "TooManyQueuedRunsError",
     "UnsupportedMediaTypeError",
     "ValidationError",
     "ValidationIssue",

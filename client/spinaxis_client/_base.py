@@ -2,7 +2,8 @@
 
 Retries follow the policy of the Anthropic and OpenAI SDKs: connection errors, timeouts, 408, 409,
 429 and 5xx are retried (``max_retries`` times, 2 by default) after ``Retry-After`` when the server
-sends one (0..60 s), else after 0.5 s doubling to 8 s with up to 25 % jitter. A 409 whose problem
+sends one (0..60 s), else after 0.5 s doubling to 8 s with up to 25 % jitter (so a 429
+``too-many-queued-runs`` waits as long as the service asks). A 401 is never retried. A 409 whose problem
 type says the run's state must change first is not retried, nor is any 4xx else. Every POST carries
 one ``Idempotency-Key``, the same on each of its retries, so a retried POST never creates two runs.
 """
@@ -313,7 +314,7 @@ class SyncAPIClient(BaseClient):
                 self._sleep(self._retry_delay(retries_taken, response.headers))
                 retries_taken += 1
                 continue
-            raise make_status_error(response)
+            raise make_status_error(response, api_key_sent=bool(self.api_key))
 
     def get(self, path: str, model: type[M], *, params: Mapping[str, Any] | None = None) -> M:
         return self._parse(self.request(RequestOptions("GET", path, params=params)), model)
@@ -393,7 +394,7 @@ class AsyncAPIClient(BaseClient):
                 await self._sleep(self._retry_delay(retries_taken, response.headers))
                 retries_taken += 1
                 continue
-            raise make_status_error(response)
+            raise make_status_error(response, api_key_sent=bool(self.api_key))
 
     async def get(self, path: str, model: type[M], *, params: Mapping[str, Any] | None = None) -> M:
         return self._parse(await self.request(RequestOptions("GET", path, params=params)), model)

@@ -6,7 +6,7 @@
     ├── APIError                      (an HTTP exchange went wrong; .request, .body)
     │   ├── APIStatusError            (the service answered 4xx/5xx; .response, .status_code, .problem)
     │   │   ├── BadRequestError               400
-    │   │   ├── AuthenticationError           401
+    │   │   ├── AuthenticationError           401 (no key, or not a valid one: api_key=, $SPINAXIS_API_KEY)
     │   │   ├── PermissionDeniedError         403
     │   │   ├── NotFoundError                 404
     │   │   ├── ConflictError                 409
@@ -15,7 +15,8 @@
     │   │   ├── RequestTooLargeError          413
     │   │   ├── UnsupportedMediaTypeError     415
     │   │   ├── ValidationError               422 (.errors, .fields: the bad fields' paths)
-    │   │   ├── RateLimitError                429
+    │   │   ├── RateLimitError                429 (.retry_after)
+    │   │   │   └── TooManyQueuedRunsError        /problems/too-many-queued-runs
     │   │   └── InternalServerError           5xx
     │   │       └── ServiceUnavailableError       503
     │   ├── APIConnectionError        (no answer: refused, reset, DNS, ...)
@@ -61,6 +62,7 @@ __all__ = [
     "RunNotFinishedError",
     "ServiceUnavailableError",
     "SpinaxisError",
+    "TooManyQueuedRunsError",
     "UnsupportedMediaTypeError",
     "ValidationError",
     "WaitTimeoutError",
@@ -120,13 +122,21 @@ class APIStatusError(APIError):
     def detail(self) -> str | None:
         return self.problem.detail if self.problem is not None else None
 
+    @property
+    def retry_after(self) -> float | None:
+        """Seconds the service asked to wait before trying again (``Retry-After``), if it said."""
+        from spinaxis_client._base import parse_retry_after
+
+        return parse_retry_after(self.response.headers)
+
 
 class BadRequestError(APIStatusError):
     pass
 
 
 class AuthenticationError(APIStatusError):
-    pass
+    """401: the service wants an API key (``Client(api_key=...)`` or ``$SPINAXIS_API_KEY``) and got none
+    that is valid (missing, unknown or revoked). Never retried."""
 
 
 class PermissionDeniedError(APIStatusError):
@@ -171,7 +181,11 @@ class ValidationError(APIStatusError):
 
 
 class RateLimitError(APIStatusError):
-    pass
+    """429: too much at once; retried after ``Retry-After`` (``retry_after``), then raised."""
+
+
+class TooManyQueuedRunsError(RateLimitError):
+    """This key already has as many queued runs as the service allows; wait for some to start."""
 
 
 class InternalServerError(APIStatusError):
@@ -246,6 +260,7 @@ _BY_STATUS: dict[int, type[APIStatusError]] = {
 _BY_PROBLEM_TYPE: dict[str, type[APIStatusError]] = {
     "/problems/run-not-finished": RunNotFinishedError,
     "/problems/idempotency-conflict": IdempotencyConflictError,
+    "/problems/too-many-queued-runs": TooManyQueuedRunsError,
 }
 
 
@@ -270,8 +285,11 @@ def parse_problem(body: object | None) -> Problem | None:
         return None
 
 
-def make_status_error(response: httpx.Response) -> APIStatusError:
-    """The exception for an error response (read it first): by problem type, then by status."""
+def make_status_error(response: httpx.Response, *, api_key_sent: bool = True) -> APIStatusError:
+    """The exception for an error response (read it first): by problem type, then by status.
+
+    ``api_key_sent`` False adds a hint to a 401: the client had no key to send.
+    """
     body = parse_body(response)
     problem = parse_problem(body)
     cls: type[APIStatusError] = APIStatusError
@@ -292,4 +310,6 @@ def make_status_error(response: httpx.Response) -> APIStatusError:
     else:
         text = body if isinstance(body, str) else json.dumps(body) if body is not None else ""
         message = f"{response.status_code} {response.reason_phrase} ({where})" + (f": {text[:500]}" if text else "")
+    if response.status_code == 401 and not api_key_sent:
+        message += " (no API key was sent: pass api_key= or set SPINAXIS_API_KEY)"
     return cls(message, response=response, body=body, problem=problem)

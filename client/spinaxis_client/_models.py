@@ -126,6 +126,8 @@ class RunFields(SpinaxisModel):
     scenario_name: str = ""
     preset: str | None = None
     overrides: dict[str, Any] | None = None
+    sweep_id: str | None = Field(default=None, description="the sweep this run is a member of, if any")
+    member_index: int | None = Field(default=None, description="its index in that sweep")
     attempt: int = 0
     cancel_requested: bool = False
     error: Problem | None = None
