@@ -2,13 +2,17 @@
 
 SQLite runs in WAL mode with a busy timeout. The driver's own transaction handling is switched off
 so that SQLAlchemy emits ``BEGIN``: reads use a deferred ``BEGIN``, writes ``BEGIN IMMEDIATE`` (they
-take the write lock up front and wait for it instead of failing on a lock upgrade).
+take the write lock up front and wait for it instead of failing on a lock upgrade). On PostgreSQL
+the same timeout is the ``lock_timeout``, and connecting gives up after ``CONNECT_TIMEOUT_S``: a
+locked or unreachable database fails a request after a bounded wait (the API answers 503
+``database-unavailable``, see :func:`unavailable_reason`) instead of holding it forever.
 """
 
 from __future__ import annotations
 
 import datetime as dt
 import json
+import sqlite3
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -20,6 +24,7 @@ from sqlalchemy.engine import Connection, Engine
 from sqlalchemy.orm import Session
 
 _BEGIN_OPTION = "spinaxis_begin"
+CONNECT_TIMEOUT_S = 5
 
 
 def utcnow() -> dt.datetime:
@@ -37,9 +42,17 @@ def _strict_json(value: Any) -> str:
 
 
 def create_db_engine(url: str, *, busy_timeout_ms: int = 10_000) -> Engine:
-    """An engine for ``url``; SQLite connections get WAL, a busy timeout and explicit BEGINs."""
+    """An engine for ``url``; SQLite connections get WAL, a busy timeout and explicit BEGINs.
+
+    ``busy_timeout_ms`` is how long a statement waits for a lock held by another connection
+    (SQLite's busy timeout, PostgreSQL's ``lock_timeout``; 0: SQLite fails at once, PostgreSQL waits).
+    """
     if not is_sqlite(url):
-        return sa.create_engine(url, pool_pre_ping=True, json_serializer=_strict_json)
+        connect_args: dict[str, Any] = {}
+        if sa.make_url(url).get_driver_name() in ("psycopg", "psycopg2"):
+            # Options in the URL's query (e.g. ?connect_timeout=) still win: libpq reads both.
+            connect_args = {"connect_timeout": CONNECT_TIMEOUT_S, "options": f"-c lock_timeout={int(busy_timeout_ms)}"}
+        return sa.create_engine(url, pool_pre_ping=True, json_serializer=_strict_json, connect_args=connect_args)
     engine = sa.create_engine(
         url,
         connect_args={"timeout": busy_timeout_ms / 1000.0, "check_same_thread": False},
@@ -94,13 +107,69 @@ class Database:
         with Session(self._writer, expire_on_commit=False) as session:
             yield session
 
-    def ping(self) -> None:
-        """Raise unless the database answers."""
+    def ping(self, *, write_timeout_ms: int | None = None) -> None:
+        """Raise unless the database answers; with ``write_timeout_ms`` also unless SQLite's write lock
+        can be taken within that time (another process holding it would make every write fail)."""
         with self.engine.connect() as conn:
             conn.exec_driver_sql("SELECT 1").scalar_one()
+        if write_timeout_ms is None or not is_sqlite(self.url):
+            return
+        # On the driver connection: SQLAlchemy would BEGIN (with the long timeout) before the PRAGMA.
+        raw = self.engine.raw_connection()
+        try:
+            cursor = raw.cursor()
+            try:
+                restore = int(cursor.execute("PRAGMA busy_timeout").fetchone()[0])
+                cursor.execute(f"PRAGMA busy_timeout = {int(write_timeout_ms)}")
+                try:
+                    cursor.execute("BEGIN IMMEDIATE")  # the lock is released at once
+                    cursor.execute("ROLLBACK")
+                finally:
+                    cursor.execute(f"PRAGMA busy_timeout = {restore}")
+            finally:
+                cursor.close()
+        finally:
+            raw.close()
 
     def dispose(self) -> None:
         self.engine.dispose()
+
+
+def _dbapi_operational_errors() -> tuple[type[Exception], ...]:
+    errors: list[type[Exception]] = [sqlite3.OperationalError]
+    try:
+        import psycopg
+    except ModuleNotFoundError:  # pragma: no cover - psycopg is optional (PostgreSQL only)
+        pass
+    else:
+        errors.append(psycopg.OperationalError)
+    return tuple(errors)
+
+
+# Raw DB-API errors too: the hot read of GET /v1/runs/{id} runs on a driver cursor, unwrapped.
+UNAVAILABLE_ERRORS: tuple[type[Exception], ...] = (
+    sa.exc.OperationalError,
+    sa.exc.TimeoutError,  # no pooled connection free in time
+    *_dbapi_operational_errors(),
+)
+
+
+def unavailable_reason(exc: BaseException) -> str | None:
+    """``busy`` (a lock held too long), ``unavailable`` (unreachable, full, I/O error), or None.
+
+    DB-API OperationalError is "an error related to the database's operation, not necessarily
+    under the control of the programmer": a lock timeout, a lost connection, a full disk. All of
+    them pass, so the request may be retried.
+    """
+    if isinstance(exc, sa.exc.DBAPIError) and exc.connection_invalidated:
+        return "unavailable"
+    if not isinstance(exc, UNAVAILABLE_ERRORS):
+        return None
+    orig = exc.orig if isinstance(exc, sa.exc.DBAPIError) else exc
+    text = str(orig).lower()
+    if "locked" in text or "busy" in text or "lock timeout" in text or type(orig).__name__ == "LockNotAvailable":
+        return "busy"
+    return "unavailable"
 
 
 def alembic_config(url: str) -> Any:

@@ -1,4 +1,4 @@
-"""/healthz (the process answers) and /readyz (database reachable and migrated, workers alive)."""
+"""/healthz (the process answers) and /readyz (database reachable, writable and migrated, workers alive)."""
 
 from __future__ import annotations
 
@@ -17,6 +17,10 @@ from service.workers import live_workers
 log = logging.getLogger(__name__)
 router = APIRouter(tags=["health"])
 
+# The longest /readyz waits for SQLite's write lock: a lock held longer (up to the busy timeout)
+# already means writes are stalling, and probes time out after about a second.
+READY_WRITE_WAIT_MS = 1000
+
 
 @router.get("/healthz", response_model=Health, summary="Liveness")
 def healthz() -> Response:
@@ -25,11 +29,15 @@ def healthz() -> Response:
 
 @router.get("/readyz", response_model=Health, summary="Readiness", responses=problem_openapi(503))
 def readyz(state: StateDep) -> Response:
-    """200 when the database answers at the current schema and (if required) a worker is alive."""
+    """200 when the database answers at the current schema and (if required) a worker is alive.
+
+    On SQLite the database must also be writable: another process holding the write lock longer
+    than the busy timeout fails every write, so the service is not ready meanwhile.
+    """
     checks: dict[str, object] = {}
     ok = True
     try:
-        state.db.ping()
+        state.db.ping(write_timeout_ms=min(READY_WRITE_WAIT_MS, state.settings.sqlite_busy_timeout_ms))
         with state.db.read() as conn:
             current = current_revision(conn)
         head = head_revision()

@@ -16,6 +16,8 @@ from fastapi.exceptions import RequestValidationError
 from fastapi.responses import Response
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
+from service.db import UNAVAILABLE_ERRORS, unavailable_reason
+
 log = logging.getLogger(__name__)
 
 PROBLEM_MEDIA_TYPE = "application/problem+json"
@@ -159,6 +161,27 @@ def request_validation_issues(exc: RequestValidationError) -> list[dict[str, Any
     ]
 
 
+DATABASE_RETRY_AFTER_S = 1
+
+
+def database_problem(exc: BaseException) -> ProblemError | None:
+    """The 503 ``database-unavailable`` for a lock timeout or an unreachable database, else None."""
+    reason = unavailable_reason(exc)
+    if reason is None:
+        return None
+    # The driver's message stays in the log: it names files, hosts and SQL.
+    detail = (
+        "the database is busy: another writer held its lock longer than the service waits"
+        if reason == "busy"
+        else "the database is unreachable or cannot store data for the moment"
+    )
+    return ProblemError(
+        "database-unavailable",
+        f"{detail}; retry after {DATABASE_RETRY_AFTER_S} s",
+        headers={"Retry-After": str(DATABASE_RETRY_AFTER_S)},
+    )
+
+
 _HTTP_SLUGS = {404: "not-found", 405: "method-not-allowed", 413: "request-too-large", 415: "unsupported-media-type"}
 
 
@@ -185,21 +208,40 @@ def install_problem_handlers(app: FastAPI) -> None:
             problem = ProblemError(slug, detail or f"{request.method} {request.url.path}", headers=headers)
         return problem_response(problem, request)
 
+    async def on_database(request: Request, exc: Exception) -> Response:
+        problem = database_problem(exc)
+        if problem is None:  # pragma: no cover - every registered class has a reason
+            return await on_unexpected(request, exc)
+        log.warning("database unavailable on %s %s: %s", request.method, request.url.path, exc)
+        return problem_response(problem, request)
+
     async def on_unexpected(request: Request, exc: Exception) -> Response:
+        # Also what a middleware outside the routes raises (Starlette sends those here, not to
+        # the handlers by class), so a database failure there is a 503 as well.
+        if database_problem(exc) is not None:
+            return await on_database(request, exc)
         log.exception("unhandled error on %s %s", request.method, request.url.path, exc_info=exc)
         return problem_response(ProblemError("internal-error", "unexpected error; see the service log"), request)
 
     app.add_exception_handler(ProblemError, on_problem)
     app.add_exception_handler(RequestValidationError, on_validation)
     app.add_exception_handler(StarletteHTTPException, on_http)
+    for error in UNAVAILABLE_ERRORS:
+        app.add_exception_handler(error, on_database)
     app.add_exception_handler(Exception, on_unexpected)
 
 
-def problem_openapi(*statuses: int) -> dict[int | str, dict[str, Any]]:
-    """OpenAPI ``responses`` entries documenting problem answers."""
+def problem_openapi(*statuses: int, database: bool = True) -> dict[int | str, dict[str, Any]]:
+    """OpenAPI ``responses`` entries documenting problem answers.
+
+    ``database``: also 503 ``database-unavailable``, which any operation that touches the database
+    may answer.
+    """
+    documented = [(status, [t for t in _TYPES if t.status == status]) for status in statuses]
+    if database and 503 not in statuses:
+        documented.append((503, [PROBLEM_TYPES["database-unavailable"]]))
     out: dict[int | str, dict[str, Any]] = {}
-    for status in statuses:
-        kinds = [t for t in _TYPES if t.status == status]
+    for status, kinds in documented:
         out[status] = {
             "content": {PROBLEM_MEDIA_TYPE: {"schema": {"$ref": "#/components/schemas/Problem"}}},
             "description": "; ".join(f"`{t.uri}`: {t.title}" for t in kinds) or "problem",
