@@ -185,3 +185,99 @@ def test_capabilities_of_an_app_without_sweeps_routes() -> None:
 def test_dashboard_routes_stay_out_of_the_api_document(client: TestClient) -> None:
     paths = client.get("/v1/openapi.json").json()["paths"]
     assert not [p for p in paths if p.startswith(("/dashboard", "/runs", "/sweeps", "/analysis"))]
+
+
+def test_with_keys_the_pages_load_and_their_data_calls_need_the_key(app: FastAPI, client: TestClient) -> None:
+    """The pages hold no data (they load and ask for the key); what they fetch is the API's, keyed."""
+    from service.auth import create_key
+
+    _, key = create_key(app.state.spinaxis.db, "dashboard")
+    for path in ("/", *PAGES):
+        assert client.get(path, headers=HTML).status_code == 200, path
+    assert client.get("/dashboard/static/js/api.js").status_code == 200
+    for path in ("/dashboard/api/capabilities", "/dashboard/api/secular", "/v1/runs", "/v1/presets"):
+        _assert_problem(client.get(path), 401, "unauthenticated")
+        assert client.get(path, headers={"Authorization": f"Bearer {key}"}).status_code == 200, path
+
+
+# api.js run by node with a stand-in window, document and fetch: the header, the prompt, the storage.
+_NODE_HARNESS = r"""
+const store = new Map();
+const calls = [];
+const made = [];
+class El {
+  constructor(tag) { this.tag = tag; this.children = []; this.listeners = {}; this.attrs = {}; made.push(this); }
+  append(...c) { this.children.push(...c); }
+  prepend(...c) { this.children.unshift(...c); }
+  setAttribute(k, v) { this.attrs[k] = v; }
+  addEventListener(type, fn) { this.listeners[type] = fn; }
+  focus() { this.focused = true; }
+  remove() {}
+  click() {}
+}
+const main = new El("main");
+let reloads = 0;
+globalThis.window = {
+  sessionStorage: {
+    getItem: (k) => store.get(k) ?? null, setItem: (k, v) => store.set(k, v), removeItem: (k) => store.delete(k),
+  },
+  location: { href: "http://dash.test/", origin: "http://dash.test", reload: () => { reloads += 1; } },
+};
+globalThis.document = {
+  body: new El("body"),
+  createElement: (tag) => new El(tag),
+  querySelector: (sel) => (sel === "main" ? main : null),
+  addEventListener: () => {},
+};
+let status = 401;
+globalThis.fetch = async (url, init) => {
+  calls.push({ url: String(url), headers: { ...(init && init.headers) } });
+  const body = status === 401
+    ? { type: "/problems/unauthenticated", title: "Missing or invalid API key", status: 401 }
+    : { runs: [] };
+  return new Response(JSON.stringify(body), { status, headers: { "content-type": "application/json" } });
+};
+const api = await import(process.argv[2]);
+const out = {};
+try { await api.getJSON("/v1/runs"); } catch (err) { out.error = err.type; }
+out.first_auth = calls[0].headers.Authorization ?? null;
+const form = main.children[0];
+out.prompt = form ? form.id : null;
+const input = made.find((e) => e.id === "key-input");
+out.input_type = input ? input.type : null;
+input.value = "  sk_from_the_prompt  ";
+form.listeners.submit({ preventDefault() {} });
+out.stored = store.get("spinaxis.apiKey") ?? null;
+out.reloads = reloads;
+status = 200;
+await api.getJSON("/v1/runs");
+await api.postJSON("/v1/runs", { preset: "x" }, { "Idempotency-Key": "k" });
+out.later_auth = calls.slice(1).map((c) => c.headers.Authorization ?? null);
+out.idempotency = calls[2].headers["Idempotency-Key"];
+console.log(JSON.stringify(out));
+"""
+
+
+def test_api_js_sends_the_stored_key_and_asks_for_one_on_401(tmp_path: Path) -> None:
+    import shutil
+    import subprocess
+
+    node = shutil.which("node")
+    if node is None:
+        pytest.skip("node is needed to run api.js outside a browser")
+    harness = tmp_path / "harness.mjs"
+    harness.write_text(_NODE_HARNESS)
+    module = (STATIC_DIR / "js" / "api.js").resolve().as_uri()
+    out = subprocess.run([node, str(harness), module], capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0, out.stderr
+    result = json.loads(out.stdout.strip().splitlines()[-1])
+    assert result == {
+        "error": "/problems/unauthenticated",
+        "first_auth": None,  # no key yet: no header
+        "prompt": "key-prompt",
+        "input_type": "password",
+        "stored": "sk_from_the_prompt",
+        "reloads": 1,
+        "later_auth": ["Bearer sk_from_the_prompt", "Bearer sk_from_the_prompt"],
+        "idempotency": "k",
+    }

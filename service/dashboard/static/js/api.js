@@ -1,4 +1,87 @@
 // The JSON API of the service (/v1 and /dashboard/api), with RFC 9457 problems as ApiError.
+//
+// When the service has API keys, every call carries `Authorization: Bearer KEY`. The key is asked
+// for on the first 401 and kept in sessionStorage (this tab only, gone when it closes); download
+// links under /v1 are then fetched with the key too, since a plain link cannot send the header.
+
+const KEY_STORAGE = "spinaxis.apiKey";
+
+export function apiKey() {
+  try {
+    return window.sessionStorage.getItem(KEY_STORAGE) || "";
+  } catch {
+    return ""; // storage disabled: no key
+  }
+}
+
+export function setApiKey(key) {
+  if (key) window.sessionStorage.setItem(KEY_STORAGE, key);
+  else window.sessionStorage.removeItem(KEY_STORAGE);
+}
+
+function authHeaders() {
+  const key = apiKey();
+  return key ? { Authorization: `Bearer ${key}` } : {};
+}
+
+let prompting = false;
+
+// A small form above the page's content: the key is stored, then the page starts again with it.
+export function showKeyPrompt(problem) {
+  if (prompting || !document.body) return;
+  prompting = true;
+  const stored = Boolean(apiKey());
+  const form = document.createElement("form");
+  form.id = "key-prompt";
+  form.className = "card key-prompt";
+  form.setAttribute("autocomplete", "off");
+  const title = document.createElement("h2");
+  title.textContent = "API key needed";
+  const note = document.createElement("p");
+  note.className = "hint";
+  note.textContent = stored
+    ? `The stored key was refused${problem && problem.detail ? ` (${problem.detail})` : ""}. Enter another one.`
+    : "This service requires an API key (made with `spinaxis keys create`). It is kept in this tab only.";
+  const label = document.createElement("label");
+  label.textContent = "API key ";
+  const input = document.createElement("input");
+  input.type = "password";
+  input.id = "key-input";
+  input.name = "api_key";
+  input.required = true;
+  input.spellcheck = false;
+  label.append(input);
+  const actions = document.createElement("div");
+  actions.className = "actions";
+  const use = document.createElement("button");
+  use.type = "submit";
+  use.id = "key-submit";
+  use.textContent = "Use this key";
+  actions.append(use);
+  if (stored) {
+    const forget = document.createElement("button");
+    forget.type = "button";
+    forget.id = "key-forget";
+    forget.textContent = "Forget the stored key";
+    forget.addEventListener("click", () => {
+      setApiKey("");
+      window.location.reload();
+    });
+    actions.append(forget);
+  }
+  form.append(title, note, label, actions);
+  form.addEventListener("submit", (event) => {
+    event.preventDefault();
+    const key = input.value.trim();
+    if (!key) return;
+    setApiKey(key);
+    window.location.reload();
+  });
+  const main = document.querySelector("main");
+  if (main) main.prepend(form);
+  else document.body.prepend(form);
+  input.focus();
+}
 
 export class ApiError extends Error {
   constructor(status, problem, url) {
@@ -21,25 +104,27 @@ async function read(response, url) {
   else body = await response.text();
   if (!response.ok) {
     const problem = body && typeof body === "object" ? body : { title: response.statusText, detail: body || null };
+    if (response.status === 401) showKeyPrompt(problem);
     throw new ApiError(response.status, problem, url);
   }
   return body;
 }
 
 export async function getJSON(url, { signal } = {}) {
-  const response = await fetch(url, { headers: { Accept: "application/json" }, signal });
+  const response = await fetch(url, { headers: { Accept: "application/json", ...authHeaders() }, signal });
   return read(response, url);
 }
 
 export async function getText(url, { signal } = {}) {
-  const response = await fetch(url, { headers: { Accept: "text/csv, text/plain, application/json" }, signal });
+  const headers = { Accept: "text/csv, text/plain, application/json", ...authHeaders() };
+  const response = await fetch(url, { headers, signal });
   return read(response, url);
 }
 
 export async function postJSON(url, data, headers = {}) {
   const response = await fetch(url, {
     method: "POST",
-    headers: { "Content-Type": "application/json", Accept: "application/json", ...headers },
+    headers: { "Content-Type": "application/json", Accept: "application/json", ...authHeaders(), ...headers },
     body: data === undefined ? undefined : JSON.stringify(data),
   });
   return read(response, url);
@@ -110,3 +195,42 @@ export function getCapabilities() {
   capabilities = capabilities || getJSON("/dashboard/api/capabilities");
   return capabilities;
 }
+
+function downloadName(response, url) {
+  const disposition = response.headers.get("content-disposition") || "";
+  const named = /filename="?([^";]+)"?/.exec(disposition);
+  if (named) return named[1];
+  const last = new URL(url, window.location.href).pathname.split("/").filter(Boolean).pop() || "download";
+  return /\.[a-z]+$/.test(last) ? last : `${last}.json`;
+}
+
+// With a key stored, a click on a link to the API downloads it with the key (a plain navigation
+// would carry no Authorization header and get 401).
+async function keyedDownload(event) {
+  const link = event.target instanceof Element ? event.target.closest("a[href]") : null;
+  if (!link || !apiKey() || event.defaultPrevented || event.button !== 0) return;
+  if (event.metaKey || event.ctrlKey || event.shiftKey || event.altKey) return;
+  const url = new URL(link.href, window.location.href);
+  if (url.origin !== window.location.origin || !url.pathname.startsWith("/v1/") || url.pathname === "/v1/docs") return;
+  event.preventDefault();
+  try {
+    const response = await fetch(url, { headers: authHeaders() });
+    if (!response.ok) {
+      await read(response, url.href);
+      return;
+    }
+    const blob = await response.blob();
+    const objectURL = URL.createObjectURL(blob);
+    const save = document.createElement("a");
+    save.href = objectURL;
+    save.download = downloadName(response, url.href);
+    document.body.append(save);
+    save.click();
+    save.remove();
+    setTimeout(() => URL.revokeObjectURL(objectURL), 60000);
+  } catch (err) {
+    console.error(`download of ${url.pathname} failed: ${describeError(err)}`);
+  }
+}
+
+if (typeof document !== "undefined") document.addEventListener("click", keyedDownload);
