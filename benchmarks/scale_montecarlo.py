@@ -121,19 +121,34 @@ def _database(kind: str, tmp: Path) -> tuple[str, Any]:
     return url, (pg_size, drop)
 
 
+def _descendants(pid: int) -> list[int]:
+    out = []
+    for child in _children(pid):
+        out += [child, *_descendants(child)]
+    return out
+
+
 def run_once(
-    workers: int, members: int, kind: str, sample_interval_s: float | None, channels: str | None
+    workers: int, members: int, kind: str, sample_interval_s: float | None, channels: str | None, queue: str = "local"
 ) -> dict[str, Any]:
     with tempfile.TemporaryDirectory(prefix="spinaxis-scale-") as tmpdir:
         tmp = Path(tmpdir)
         url, (size, drop) = _database(kind, tmp)
         env = {**{k: v for k, v in os.environ.items() if not k.startswith("SPINAXIS_")},
                "SPINAXIS_DATABASE_URL": url, "SPINAXIS_MAX_SWEEP_MEMBERS": str(max(members, 10_000))}  # fmt: skip
+        remote = None
+        if queue == "dramatiq":
+            env.update(SPINAXIS_QUEUE="dramatiq", SPINAXIS_REDIS_NAMESPACE=f"spinaxis-bench-{secrets.token_hex(4)}")
         proc = subprocess.Popen(
-            [sys.executable, "-m", "service.cli.main", "serve", "--port", "0", "--workers", str(workers),
-             "--log-level", "warning"],
+            [sys.executable, "-m", "service.cli.main", "serve", "--port", "0",
+             "--workers", "0" if remote or queue == "dramatiq" else str(workers), "--log-level", "warning"],
             cwd=tmp, env=env, stderr=subprocess.PIPE, text=True,
         )  # fmt: skip
+        if queue == "dramatiq":
+            remote = subprocess.Popen(
+                [sys.executable, "-m", "service.cli.main", "worker", "--processes", str(workers), "--threads", "1"],
+                cwd=tmp, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+            )  # fmt: skip
         try:
             assert proc.stderr is not None
             address = None
@@ -146,6 +161,9 @@ def run_once(
             client = httpx.Client(base_url=address, timeout=600)
             while client.get("/readyz").status_code != 200:  # workers warmed up and alive
                 time.sleep(0.2)
+            if remote is not None:  # the API is ready before the workers: wait for them to register
+                while client.get("/readyz").json()["checks"]["workers"]["alive"] < workers:
+                    time.sleep(0.2)
             t0 = time.perf_counter()
             response = client.post("/v1/sweeps", json=sweep_body(members, sample_interval_s, channels))
             assert response.status_code == 202, response.text
@@ -154,10 +172,14 @@ def run_once(
             hwm: dict[int, int] = {}
             cpu: dict[int, float] = {}
             api_cpu0 = _cpu_s(proc.pid)
-            worker_cpu0 = {child: _cpu_s(child) for child in _children(proc.pid)}
+
+            def worker_pids() -> list[int]:
+                return _descendants(remote.pid) if remote is not None else _children(proc.pid)
+
+            worker_cpu0 = {child: _cpu_s(child) for child in worker_pids()}
             while True:
                 doc = client.get(location, params={}).json()
-                for child in _children(proc.pid):
+                for child in worker_pids():
                     hwm[child] = max(hwm.get(child, 0), _hwm_kib(child))
                     cpu[child] = _cpu_s(child) - worker_cpu0.get(child, 0.0)
                 api_cpu = _cpu_s(proc.pid) - api_cpu0
@@ -168,16 +190,26 @@ def run_once(
             member = client.get(f"/v1/runs/{client.get(location + '/runs.csv').text.splitlines()[1].split(',')[1]}")
             scenario = member.json()["scenario"]
             steps = scenario["duration_s"] / scenario["step_s"]
+            failures = []
+            for line in client.get(location + "/runs.csv").text.splitlines()[1:]:
+                index, run_id, state = line.split(",")[:3]
+                if state != "succeeded" and len(failures) < 5:
+                    error = client.get(f"/v1/runs/{run_id}").json().get("error") or {}
+                    failures.append({"index": int(index), "state": state, "type": error.get("type"),
+                                     "detail": error.get("detail")})  # fmt: skip
             db_bytes = size()
             client.close()
         finally:
-            proc.terminate()
-            proc.wait(timeout=60)
+            for p in (remote, proc):
+                if p is not None:
+                    p.terminate()
+                    p.wait(timeout=60)
             drop()
     return {
         "workers": workers,
         "members": members,
         "database": kind,
+        "queue": queue,
         "state": doc["state"],
         "completed": doc["completed"],
         "failed": doc["failed"],
@@ -193,6 +225,7 @@ def run_once(
         "cpu_s_workers": round(sum(cpu.values()), 2),
         "cpu_s_api": round(api_cpu, 2),
         "telemetry_samples_per_member": member.json()["telemetry"]["samples"],
+        "failures": failures,
     }
 
 
@@ -201,11 +234,14 @@ def main() -> None:
     parser.add_argument("--members", type=int, default=1000)
     parser.add_argument("--workers", default="1,2", help="comma-separated worker counts")
     parser.add_argument("--database", choices=("sqlite", "postgres"), default="sqlite")
+    parser.add_argument(
+        "--queue", choices=("local", "dramatiq"), default="local", help="dramatiq: Redis at SPINAXIS_REDIS_URL"
+    )
     parser.add_argument("--sample-interval-s", type=float, default=None, help="override the preset's 1 s")
     parser.add_argument("--channels", default=MC_CHANNELS, help="recorded channels, comma-separated ('' = all 39)")
     args = parser.parse_args()
     for n in [int(w) for w in args.workers.split(",")]:
-        result = run_once(n, args.members, args.database, args.sample_interval_s, args.channels or None)
+        result = run_once(n, args.members, args.database, args.sample_interval_s, args.channels or None, args.queue)
         result["channels"] = len(args.channels.split(",")) if args.channels else 39
         print(json.dumps(result), flush=True)
 
