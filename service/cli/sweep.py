@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import time
 from pathlib import Path
@@ -25,6 +26,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     sweep.add_argument("file", help="JSON sweep file ('-' reads stdin)")
     sweep.add_argument("--server", default="http://127.0.0.1:8000", help="server base URL (default %(default)s)")
+    sweep.add_argument(
+        "--api-key", default=None, help="API key sent as a bearer token (default: the SPINAXIS_API_KEY variable)"
+    )
     sweep.add_argument("--wait", action="store_true", help="poll until every member finished")
     sweep.add_argument("--poll-s", type=float, default=2.0, help="poll interval with --wait [s]")
     sweep.add_argument("--csv", default=None, help="with --wait: save the members' CSV here")
@@ -42,6 +46,18 @@ def _load(path: str) -> Any:
         raise CLIError(f"{path}: not JSON: {exc}") from None
 
 
+def _json(response: Any, status: int, what: str, *, parse: bool = True) -> Any:
+    """The body of an expected answer, or a one-line CLIError naming the problem."""
+    if response.status_code != status:
+        try:
+            problem = response.json()
+            reason = str(problem.get("detail") or problem.get("title") or problem)
+        except ValueError:
+            reason = response.text[:500]
+        raise CLIError(f"{what} ({response.status_code}): {' '.join(reason.split())}")
+    return response.json() if parse else None
+
+
 def run_sweep(args: argparse.Namespace) -> int:
     import httpx
 
@@ -52,20 +68,21 @@ def run_sweep(args: argparse.Namespace) -> int:
         SweepCreate.model_validate(body)
     except Exception as exc:
         raise CLIError(f"{args.file}: not a valid sweep: {str(exc).splitlines()[0]}") from None
+    key = args.api_key or os.environ.get("SPINAXIS_API_KEY")
+    headers = {"Authorization": f"Bearer {key}"} if key else {}
     try:
-        with httpx.Client(base_url=args.server.rstrip("/"), timeout=120) as client:
-            response = client.post("/v1/sweeps", json=body)
-            if response.status_code != 202:
-                raise CLIError(f"the server refused the sweep ({response.status_code}): {response.text[:2000]}")
-            doc = response.json()
-            location = response.headers.get("Location", f"/v1/sweeps/{doc['id']}")
+        with httpx.Client(base_url=args.server.rstrip("/"), timeout=120, headers=headers) as client:
+            doc = _json(client.post("/v1/sweeps", json=body), 202, "the server refused the sweep")
+            location = f"/v1/sweeps/{doc['id']}"
             while args.wait and doc["state"] in ("queued", "running"):
                 print(f"{doc['id']}: {doc['state']} {doc['completed']}+{doc['failed']}/{doc['count']}",
                       file=sys.stderr, flush=True)  # fmt: skip
                 time.sleep(args.poll_s)
-                doc = client.get(location).json()
+                doc = _json(client.get(location), 200, "cannot read the sweep")
             if args.wait and args.csv:
-                Path(args.csv).write_text(client.get(f"{location}/runs.csv").text, encoding="utf-8")
+                response = client.get(f"{location}/runs.csv")
+                _json(response, 200, "cannot read the members' CSV", parse=False)
+                Path(args.csv).write_text(response.text, encoding="utf-8")
     except httpx.HTTPError as exc:
         raise CLIError(f"cannot reach {args.server}: {exc}") from None
     print(json.dumps(doc, indent=2))
