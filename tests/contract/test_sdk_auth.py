@@ -152,3 +152,47 @@ def test_the_async_client_sends_the_key_and_raises_the_same_errors(keyed: Keyed)
             assert caught.value.retry_after == 3.0
 
     asyncio.run(go())
+
+
+@pytest.fixture(scope="module")
+def keyed_server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[tuple[Any, dict[str, str]]]:
+    """A live ``spinaxis serve`` (one worker) whose database got two keys from ``spinaxis keys create`` first."""
+    import os
+    import subprocess
+    import sys
+
+    from tests.contract.live import ROOT, start_server
+
+    directory = tmp_path_factory.mktemp("keyed-server")
+    env = {k: v for k, v in os.environ.items() if not k.startswith("SPINAXIS_")}
+    keys = {}
+    for who in ("a", "b"):
+        made = subprocess.run(
+            [sys.executable, "-m", "service.cli.main", "keys", "create", "--name", who,
+             "--database-url", f"sqlite:///{directory / 'spinaxis.db'}"],
+            cwd=ROOT, env=env, capture_output=True, text=True, timeout=120, check=True,
+        )  # fmt: skip
+        keys[who] = made.stdout.strip()
+    server = start_server(directory, workers=1)
+    try:
+        yield server, keys
+    finally:
+        server.stop()
+
+
+def test_a_keyed_live_server_runs_the_sdk_of_its_key_owner(keyed_server: tuple[Any, dict[str, str]]) -> None:
+    """Real HTTP and a real worker: the owner's run goes from create to telemetry; others cannot see it."""
+    server, keys = keyed_server
+    with Client(base_url=server.url, api_key=keys["a"], timeout=30.0) as a:
+        run = a.runs.create_and_wait(**SHORT_RUN, timeout=120.0, poll_interval=0.1)
+        assert run.state == "succeeded"
+        assert len(run.telemetry(["delta_x"]).t) == 601
+        assert a.runs.metrics(run.id).run_id == run.id
+    with Client(base_url=server.url, api_key=keys["b"], timeout=30.0) as b:
+        with pytest.raises(NotFoundError):
+            b.runs.get(run.id)
+    with Client(base_url=server.url, api_key="", timeout=30.0) as nobody:
+        with pytest.raises(AuthenticationError) as caught:
+            nobody.runs.get(run.id)
+        assert caught.value.response.headers["www-authenticate"].startswith("Bearer")
+        assert nobody.health().status == "ok"
