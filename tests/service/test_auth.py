@@ -150,7 +150,7 @@ def _sweep(env: Env, fresh: bool) -> str:
 
 CASES: dict[tuple[str, str], Owned | Shared | Listing] = {
     ("POST", "/v1/runs"): Shared("/v1/runs", 202, SHORT),
-    ("GET", "/v1/runs"): Listing("/v1/runs", lambda e: e.done_run, "runs"),
+    ("GET", "/v1/runs"): Listing("/v1/runs?page_size=500", lambda e: e.done_run, "runs"),
     ("GET", "/v1/runs/{run_id}"): Owned(lambda e, f: f"/v1/runs/{_run(e, f)}"),
     ("POST", "/v1/runs/{run_id}/cancel"): Owned(lambda e, f: f"/v1/runs/{e.queued_run()}/cancel"),
     ("DELETE", "/v1/runs/{run_id}"): Owned(lambda e, f: f"/v1/runs/{e.queued_run()}", 204),
@@ -158,7 +158,7 @@ CASES: dict[tuple[str, str], Owned | Shared | Listing] = {
     ("GET", "/v1/runs/{run_id}/events"): Owned(lambda e, f: f"/v1/runs/{e.done_run}/events"),
     ("GET", "/v1/runs/{run_id}/telemetry"): Owned(lambda e, f: f"/v1/runs/{e.done_run}/telemetry"),
     ("POST", "/v1/sweeps"): Shared("/v1/sweeps", 202, SWEEP),
-    ("GET", "/v1/sweeps"): Listing("/v1/sweeps", lambda e: e.sweep, "sweeps"),
+    ("GET", "/v1/sweeps"): Listing("/v1/sweeps?page_size=500", lambda e: e.sweep, "sweeps"),
     ("GET", "/v1/sweeps/{sweep_id}"): Owned(lambda e, f: f"/v1/sweeps/{_sweep(e, f)}"),
     ("GET", "/v1/sweeps/{sweep_id}/runs.csv"): Owned(lambda e, f: f"/v1/sweeps/{_sweep(e, f)}/runs.csv"),
     ("POST", "/v1/sweeps/{sweep_id}/cancel"): Owned(lambda e, f: f"/v1/sweeps/{e.new_sweep()}/cancel"),
