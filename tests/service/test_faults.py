@@ -297,6 +297,54 @@ def test_a_run_over_its_time_limit_fails_and_the_worker_takes_the_next(one_worke
     assert_problem(one_worker[0].get(f"/v1/runs/{failed['id']}/telemetry"), 409, "results-unavailable")
 
 
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    return "State:\tZ" not in Path(f"/proc/{pid}/status").read_text()
+
+
+def test_serve_killed_with_runs_queued_and_running_loses_nothing(tmp_path: Path, databases: Any) -> None:
+    """SIGKILL of ``spinaxis serve`` itself (no graceful stop): the next start finishes every run, once."""
+    url = databases.new(migrated=False)
+    with serve(url, 1, tmp_path) as (client, process):
+        wait_for(lambda: client.get("/readyz").status_code == 200, timeout_s=60)
+        running = client.post("/v1/runs", json=long_run(1.5e6)).json()["id"]
+        queued = [client.post("/v1/runs", json=SHORT).json()["id"] for _ in range(3)]
+        wait_for(lambda: _state(client, running)["progress"] > 0.02, timeout_s=30)
+        _, worker_pid = _worker_of(url, running)
+        process.send_signal(signal.SIGKILL)
+        process.wait(timeout=10)
+    wait_for(lambda: not _alive(worker_pid), timeout_s=15, interval_s=0.05)  # its worker did not outlive it
+    db = Database(url)
+    try:
+        with db.read() as conn:
+            states = {str(i): str(st) for i, st in conn.execute(sa.select(runs.c.id, runs.c.state)).all()}
+        assert states == dict.fromkeys([running, *queued], "queued")  # the running one was put back
+        with serve(url, 2, tmp_path) as (client, process):
+            wait_for(lambda: all(_state(client, i)["state"] == "succeeded" for i in [running, *queued]), timeout_s=90)
+        with db.read() as conn:
+            attempts = [
+                (str(r), int(a), str(o))
+                for r, a, o in conn.execute(
+                    sa.select(run_attempts.c.run_id, run_attempts.c.attempt, run_attempts.c.outcome)
+                ).all()
+            ]
+            results = {
+                str(r): int(n)
+                for r, n in conn.execute(
+                    sa.select(run_metrics.c.run_id, sa.func.count()).group_by(run_metrics.c.run_id)
+                ).all()
+            }
+            rows = conn.execute(sa.select(sa.func.count()).select_from(runs)).scalar_one()
+    finally:
+        db.dispose()
+    assert sorted(a for a in attempts if a[0] == running) == [(running, 1, "interrupted"), (running, 2, "succeeded")]
+    assert sorted(a for a in attempts if a[0] != running) == sorted((i, 1, "succeeded") for i in queued)
+    assert results == dict.fromkeys([running, *queued], 1) and rows == 4
+
+
 def _file_limited_worker(settings: Settings, worker_id: str, stop: Any, max_file_bytes: int) -> None:
     """A worker process that may not grow any file beyond ``max_file_bytes`` (a full disk, for it)."""
     from service.pool import worker_process_main
