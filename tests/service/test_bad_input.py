@@ -647,3 +647,22 @@ def test_near_valid_scenarios_never_cause_a_server_error_nor_a_half_run(
     assert run.status_code == 200 and run.json()["state"] == "queued"
     assert run.json()["scenario"]["duration_s"] > 0
     assert client.delete(r.headers["location"]).status_code == 204  # keep the queue of the module short
+
+
+@settings(max_examples=200, deadline=None)
+@given(scenario=near_valid_scenarios())
+def test_the_scenario_schema_accepts_only_what_it_can_store_and_read_back(scenario: dict[str, Any]) -> None:
+    """Validation either refuses with located errors or gives a scenario that is strict JSON and a fixed point."""
+    from pydantic import ValidationError
+
+    from schemas.scenario import Scenario
+
+    try:
+        model = Scenario.model_validate(scenario)
+    except ValidationError as exc:
+        assert exc.errors() and all(isinstance(e["loc"], tuple) for e in exc.errors())
+        return
+    stored = json.dumps(model.model_dump(mode="json"), allow_nan=False)  # as the run row keeps it
+    again = Scenario.model_validate(json.loads(stored))
+    assert again == model
+    assert json.dumps(again.model_dump(mode="json"), allow_nan=False) == stored
