@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import datetime as dt
 import hashlib
+import logging
 import secrets
 from dataclasses import dataclass
 from typing import Annotated, Any
@@ -26,8 +27,9 @@ from starlette.types import ASGIApp, Receive, Scope, Send
 from service.db import Database, utcnow
 from service.ids import new_key_id
 from service.models import api_keys
-from service.problems import ProblemError, problem_response
+from service.problems import ProblemError, database_problem, problem_response
 
+log = logging.getLogger(__name__)
 KEY_PREFIX = "sk_"
 _c = api_keys.c
 
@@ -258,6 +260,15 @@ class AuthMiddleware:
             principal = self.authenticator.authenticate(header)
         except ProblemError as problem:
             await problem_response(problem, Request(scope))(scope, receive, send)
+            return
+        except Exception as exc:
+            # Outside the routes, so the app's handlers never see it: answer the same 503 they
+            # would for a database that is locked or unreachable, rather than a bare 500.
+            unavailable = database_problem(exc)
+            if unavailable is None:
+                raise
+            log.warning("database unavailable while checking the API key on %s: %s", scope["path"], exc)
+            await problem_response(unavailable, Request(scope))(scope, receive, send)
             return
         scope.setdefault("state", {})[_SCOPE_KEY] = principal
         await self.app(scope, receive, send)

@@ -307,3 +307,21 @@ def test_the_first_key_closes_a_running_open_service(client: Any, db: Database) 
     assert client.get("/healthz").status_code == 200
     _, admin = create_key(db, "root", admin=True)
     assert client.get(f"/v1/runs/{run_id}", headers={"Authorization": f"Bearer {admin}"}).status_code == 200
+
+
+def test_a_database_error_while_checking_the_key_is_a_503(client: Any, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The key check runs before any route (and its handlers): a locked database there is still a 503."""
+    import sqlite3
+
+    authenticator = client.app.state.spinaxis.authenticator
+
+    def locked(*_args: Any) -> Any:
+        raise sqlite3.OperationalError("database is locked")
+
+    monkeypatch.setattr(authenticator, "_first", locked)
+    response = client.get("/v1/runs")
+    body = assert_problem(response, 503, "database-unavailable")
+    assert response.headers["retry-after"] == "1"
+    assert "busy" in body["detail"] and "database is locked" not in response.text  # the driver's words stay in the log
+    monkeypatch.undo()
+    assert client.get("/v1/runs").status_code == 200
