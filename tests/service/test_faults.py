@@ -152,12 +152,19 @@ def test_a_sqlite_write_lock_gives_503_then_recovers(tmp_path: Path) -> None:
     path = tmp_path / "locked.db"
     url = f"sqlite:///{path}"
     upgrade(url)
-    with serve(url, 1, tmp_path, SPINAXIS_SQLITE_BUSY_TIMEOUT_MS=str(BUSY_MS)) as (client, process):
+    env = {"SPINAXIS_SQLITE_BUSY_TIMEOUT_MS": str(BUSY_MS), "SPINAXIS_LEASE_S": "3"}
+    with serve(url, 1, tmp_path, **env) as (client, process):
         wait_for(lambda: client.get("/readyz").status_code == 200, timeout_s=60)
         before = client.post("/v1/runs", json=SHORT).json()["id"]
         wait_for(lambda: _state(client, before)["state"] == "succeeded", timeout_s=30)
+        # A run in progress while the lock is held (seconds of wall time, little telemetry: its final
+        # write holds the lock briefly): its lease renewals fail for a moment, nothing more.
+        sparse = {"duration_s": 3e6, "telemetry.sample_interval_s": 1000.0}
+        running = client.post("/v1/runs", json={"preset": "celestial-scan", "overrides": sparse}).json()["id"]
+        wait_for(lambda: _state(client, running)["progress"] > 0.02, timeout_s=30)
         headers = {"Idempotency-Key": "lock-test-1"}
         with holding(SQLITE_EXCLUSIVE, str(path)):
+            assert _state(client, running)["state"] == "running"
             for _ in range(3):
                 _assert_database_unavailable(client.post("/v1/runs", json=SHORT, headers=headers))
             ready = assert_problem(client.get("/readyz"), 503, "not-ready")
@@ -166,14 +173,25 @@ def test_a_sqlite_write_lock_gives_503_then_recovers(tmp_path: Path) -> None:
             assert _state(client, before)["state"] == "succeeded"
             assert client.get(f"/v1/runs/{before}/metrics").status_code == 200
             assert process.poll() is None
-        assert _count_runs(url) == 1  # the refused requests stored nothing
+        assert _count_runs(url) == 2  # the refused requests stored nothing
         created = client.post("/v1/runs", json=SHORT, headers=headers)
         assert created.status_code == 202, created.text
         assert "idempotent-replayed" not in created.headers  # the failed attempts did not consume the key
         run_id = created.json()["id"]
-        wait_for(lambda: _state(client, run_id)["state"] == "succeeded", timeout_s=30)
+        wait_for(lambda: _state(client, run_id)["state"] == "succeeded", timeout_s=60)
         wait_for(lambda: client.get("/readyz").status_code == 200, timeout_s=30)
-        assert _count_runs(url) == 2
+        assert _count_runs(url) == 3
+        wait_for(lambda: _state(client, running)["state"] == "succeeded", timeout_s=60)
+    db = Database(url)
+    try:
+        with db.read() as conn:
+            outcomes = (
+                conn.execute(sa.select(run_attempts.c.outcome).where(run_attempts.c.run_id == running)).scalars().all()
+            )
+            results = conn.execute(sa.select(sa.func.count()).where(run_metrics.c.run_id == running)).scalar_one()
+    finally:
+        db.dispose()
+    assert outcomes == ["succeeded"] and results == 1  # finished once, by the attempt the lock interrupted
 
 
 @contextmanager
