@@ -228,12 +228,6 @@ def test_a_postgres_table_lock_gives_503_then_recovers(tmp_path: Path, postgres_
         _recovers(client, url, 1)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    raises=(AssertionError, httpx.ReadError),
-    reason="service/auth.py AuthMiddleware runs outside the exception handlers: a database error there "
-    "becomes a 500 sent on a connection that is then reset, not a 503 (see the fix proposed for it)",
-)
 def test_postgres_refusing_connections_gives_503_then_recovers(tmp_path: Path, postgres_server: PostgresServer) -> None:
     """Every backend terminated and new connections refused: 503 and not ready, then recovery by itself."""
     import psycopg
