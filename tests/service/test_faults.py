@@ -2,9 +2,11 @@
 
 Each test starts ``spinaxis serve`` (or a worker process) as a process of its own and breaks
 something from another process: a SQLite ``BEGIN EXCLUSIVE``, a PostgreSQL ``LOCK TABLE`` or
-``ALLOW_CONNECTIONS false`` with every backend terminated, a file-size limit on the worker. The
-service answers 503 problem+json while the database is unavailable and recovers by itself; a run
-that cannot be stored is retried, then failed, and never succeeds with part of its data.
+``ALLOW_CONNECTIONS false`` with every backend terminated, a file-size limit on the worker, a
+SIGKILL of ``spinaxis serve`` itself. The service answers 503 problem+json while the database is
+unavailable and recovers by itself; a run that cannot be stored is retried, then failed, and never
+succeeds with part of its data; a run that fails numerically or runs out of time fails at once and
+the worker takes the next one.
 """
 
 from __future__ import annotations
@@ -264,7 +266,7 @@ def _worker_of(url: str, run_id: str) -> tuple[str, int]:
 
 
 DIVERGING = {"preset": "sun-acquisition", "overrides": {"max_rate_deg_s": 0.5}}
-TIME_LIMITS = {  # 1 s of wall time per run: a short run needs milliseconds, long_run(4e6) about 10 s
+TIME_LIMITS = {  # 1 s of wall time per run: a short run needs milliseconds, long_run(4e6) several seconds
     "SPINAXIS_RUN_TIME_LIMIT_BASE_S": "1.0",
     "SPINAXIS_RUN_TIME_LIMIT_PER_SIM_S": "0",
     "SPINAXIS_RUN_TIME_LIMIT_CAP_S": "1.0",
