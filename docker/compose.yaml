@@ -25,6 +25,16 @@ services:
       interval: 2s
       retries: 30
 
+  # The API listens beyond loopback, so it needs keys: the first `up` makes an admin key and prints
+  # it once (`docker compose -f docker/compose.yaml logs keys`); later starts make none.
+  keys:
+    build: {context: .., dockerfile: docker/Dockerfile}
+    environment: *env
+    command: ["spinaxis", "keys", "create", "--name", "admin", "--admin", "--if-none"]
+    depends_on:
+      postgres: {condition: service_healthy}
+    restart: "no"
+
   api:
     build: {context: .., dockerfile: docker/Dockerfile}
     environment: *env
@@ -33,6 +43,7 @@ services:
     depends_on:
       postgres: {condition: service_healthy}
       redis: {condition: service_healthy}
+      keys: {condition: service_completed_successfully}
 
   worker:
     build: {context: .., dockerfile: docker/Dockerfile}

@@ -27,6 +27,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     create.add_argument("--name", required=True, help="who or what the key is for (shown by `keys list`)")
     create.add_argument("--admin", action="store_true", help="the key sees every owner's runs and sweeps")
+    create.add_argument(
+        "--if-none",
+        action="store_true",
+        help="only if the service has no key yet (a first deployment's bootstrap); else print nothing",
+    )
     create.add_argument("--database-url", default=None, help="SQLAlchemy URL (default SPINAXIS_DATABASE_URL)")
     create.set_defaults(func=run_create)
 
@@ -50,13 +55,16 @@ def _database(args: argparse.Namespace) -> Any:
 
 
 def run_create(args: argparse.Namespace) -> int:
-    from service.auth import create_key
+    from service.auth import count_keys, create_key
 
     name = args.name.strip()
     if not name or len(name) > 200:
         raise CLIError("--name must be 1-200 characters")
     db = _database(args)
     try:
+        if args.if_none and count_keys(db) > 0:
+            print("spinaxis: the service has keys already; none created", file=sys.stderr)
+            return 0
         info, key = create_key(db, name, admin=args.admin)
     finally:
         db.dispose()

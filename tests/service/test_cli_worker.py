@@ -77,3 +77,16 @@ def test_sweep_sends_its_api_key_and_says_in_one_line_when_refused(tmp_path: Pat
     assert done.returncode == 0, done.stderr
     doc = json.loads(done.stdout)
     assert doc["state"] == "succeeded" and [s["id"] for s in listed] == [doc["id"]]  # stored under the key's owner
+
+
+def test_keys_create_if_none_makes_the_first_key_only(databases: object) -> None:
+    url = databases.new()  # type: ignore[attr-defined]
+    command = [sys.executable, "-m", "service.cli.main", "keys", "create", "--name", "admin", "--admin",
+               "--if-none", "--database-url", url]  # fmt: skip
+    first = subprocess.run(command, capture_output=True, text=True, timeout=60)
+    again = subprocess.run(command, capture_output=True, text=True, timeout=60)
+    listed = subprocess.run([sys.executable, "-m", "service.cli.main", "keys", "list", "--database-url", url],
+                            capture_output=True, text=True, timeout=60)  # fmt: skip
+    assert first.returncode == 0 and first.stdout.startswith("sk_")
+    assert again.returncode == 0 and again.stdout == "" and "none created" in again.stderr
+    assert listed.stdout.count("key_") == 1

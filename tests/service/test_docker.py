@@ -28,8 +28,9 @@ def _commands() -> list[list[str]]:
     commands = [json.loads(found.group(1))]
     yaml = pytest.importorskip("yaml", reason="PyYAML parses the compose file")
     compose = yaml.safe_load((DOCKER / "compose.yaml").read_text())
-    assert {"api", "worker", "redis", "postgres"} <= set(compose["services"])
-    for name in ("api", "worker"):
+    assert {"api", "worker", "keys", "redis", "postgres"} <= set(compose["services"])
+    assert compose["services"]["api"]["depends_on"]["keys"] == {"condition": "service_completed_successfully"}
+    for name in ("keys", "api", "worker"):
         env = compose["services"][name]["environment"]
         assert env["SPINAXIS_QUEUE"] == "dramatiq" and env["SPINAXIS_DATABASE_URL"].startswith("postgresql+psycopg://")
         commands.append(list(compose["services"][name]["command"]))
@@ -47,7 +48,9 @@ def spinaxis_exe() -> str:
 
 def test_the_image_commands_answer_help_from_a_plain_environment(spinaxis_exe: str, tmp_path: Path) -> None:
     commands = _commands()
-    assert [c[:2] for c in commands] == [["spinaxis", "serve"], ["spinaxis", "serve"], ["spinaxis", "worker"]]
+    assert [c[:2] for c in commands] == [
+        ["spinaxis", "serve"], ["spinaxis", "keys"], ["spinaxis", "serve"], ["spinaxis", "worker"]
+    ]  # fmt: skip
     env = {"PATH": os.environ.get("PATH", ""), "HOME": str(tmp_path)}  # no SPINAXIS_* and no source tree
     for command in commands:
         done = subprocess.run([spinaxis_exe, *command[1:], "--help"], capture_output=True, text=True, timeout=60,
