@@ -135,7 +135,8 @@ def run_once(
         tmp = Path(tmpdir)
         url, (size, drop) = _database(kind, tmp)
         env = {**{k: v for k, v in os.environ.items() if not k.startswith("SPINAXIS_")},
-               "SPINAXIS_DATABASE_URL": url, "SPINAXIS_MAX_SWEEP_MEMBERS": str(max(members, 10_000))}  # fmt: skip
+               "SPINAXIS_DATABASE_URL": url, "SPINAXIS_MAX_SWEEP_MEMBERS": str(max(members, 10_000)),
+               "SPINAXIS_MAX_QUEUED_RUNS_PER_OWNER": str(max(members, 10_000))}  # fmt: skip
         remote = None
         if queue == "dramatiq":
             env.update(SPINAXIS_QUEUE="dramatiq", SPINAXIS_REDIS_NAMESPACE=f"spinaxis-bench-{secrets.token_hex(4)}")
