@@ -38,6 +38,12 @@ from tests.service.conftest import SHORT, assert_problem, long_run, make_setting
 BUSY_MS = 300  # the busy timeout / lock_timeout of the service under test [ms]
 
 
+def _limit_files(max_file_bytes: int) -> None:
+    """In a child before exec: writes past ``max_file_bytes`` fail with EFBIG (Python ignores SIGXFSZ too)."""
+    signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+    resource.setrlimit(resource.RLIMIT_FSIZE, (max_file_bytes, max_file_bytes))
+
+
 class ServiceLog(list[str]):
     """The stderr lines of a service process (collected by a thread, so the pipe never fills)."""
 
@@ -46,19 +52,25 @@ class ServiceLog(list[str]):
 
 
 @contextmanager
-def serve(db_url: str, workers: int, cwd: Path, **env: str) -> Iterator[tuple[httpx.Client, subprocess.Popen[str]]]:
-    """``spinaxis serve --port 0``; on a failure its log is printed (pytest shows it with the failure)."""
+def serve(
+    db_url: str, workers: int, cwd: Path, env: dict[str, str] | None = None, *, max_file_bytes: int | None = None
+) -> Iterator[tuple[httpx.Client, subprocess.Popen[str]]]:
+    """``spinaxis serve --port 0``; on a failure its log is printed (pytest shows it with the failure).
+
+    ``max_file_bytes``: no file of the service (its workers included) may grow beyond it, a full disk.
+    """
     environment = {
         **{k: v for k, v in os.environ.items() if not k.startswith("SPINAXIS_")},
         "SPINAXIS_DATABASE_URL": db_url,
         "SPINAXIS_MAX_DURATION_S": "5e6",
         "SPINAXIS_HEARTBEAT_S": "0.1",
-        **env,
+        **(env or {}),
     }
     process = subprocess.Popen(
         [sys.executable, "-m", "service.cli.main", "serve", "--port", "0", "--workers", str(workers),
          "--log-level", "warning"],
         cwd=cwd, env=environment, stderr=subprocess.PIPE, text=True,
+        preexec_fn=None if max_file_bytes is None else lambda: _limit_files(max_file_bytes),
     )  # fmt: skip
     assert process.stderr is not None
     log = ServiceLog()
@@ -155,7 +167,7 @@ def test_a_sqlite_write_lock_gives_503_then_recovers(tmp_path: Path) -> None:
     url = f"sqlite:///{path}"
     upgrade(url)
     env = {"SPINAXIS_SQLITE_BUSY_TIMEOUT_MS": str(BUSY_MS), "SPINAXIS_LEASE_S": "3"}
-    with serve(url, 1, tmp_path, **env) as (client, process):
+    with serve(url, 1, tmp_path, env) as (client, process):
         wait_for(lambda: client.get("/readyz").status_code == 200, timeout_s=60)
         before = client.post("/v1/runs", json=SHORT).json()["id"]
         wait_for(lambda: _state(client, before)["state"] == "succeeded", timeout_s=30)
@@ -200,7 +212,7 @@ def test_a_sqlite_write_lock_gives_503_then_recovers(tmp_path: Path) -> None:
 def _postgres_service(tmp_path: Path, server: PostgresServer) -> Iterator[tuple[httpx.Client, Any, str, str]]:
     """``spinaxis serve`` with one worker on a new PostgreSQL database, and a run it has finished."""
     url = server.create()
-    with serve(url, 1, tmp_path, SPINAXIS_SQLITE_BUSY_TIMEOUT_MS=str(BUSY_MS)) as (client, process):
+    with serve(url, 1, tmp_path, {"SPINAXIS_SQLITE_BUSY_TIMEOUT_MS": str(BUSY_MS)}) as (client, process):
         wait_for(lambda: client.get("/readyz").status_code == 200, timeout_s=60)
         before = client.post("/v1/runs", json=SHORT).json()["id"]
         wait_for(lambda: _state(client, before)["state"] == "succeeded", timeout_s=30)
@@ -277,7 +289,7 @@ TIME_LIMITS = {  # 1 s of wall time per run: a short run needs milliseconds, lon
 def one_worker(databases: Any, tmp_path_factory: pytest.TempPathFactory) -> Iterator[tuple[httpx.Client, str]]:
     """``spinaxis serve`` with one local worker and a 1 s time limit per run."""
     url = databases.new()
-    with serve(url, 1, tmp_path_factory.mktemp("one-worker"), **TIME_LIMITS) as (client, _):
+    with serve(url, 1, tmp_path_factory.mktemp("one-worker"), TIME_LIMITS) as (client, _):
         yield client, url
 
 
@@ -364,8 +376,7 @@ def _file_limited_worker(settings: Settings, worker_id: str, stop: Any, max_file
     """A worker process that may not grow any file beyond ``max_file_bytes`` (a full disk, for it)."""
     from service.pool import worker_process_main
 
-    signal.signal(signal.SIGXFSZ, signal.SIG_IGN)  # writes fail with EFBIG instead of killing the process
-    resource.setrlimit(resource.RLIMIT_FSIZE, (max_file_bytes, max_file_bytes))
+    _limit_files(max_file_bytes)
     worker_process_main(settings, worker_id, None, stop)
 
 
@@ -446,3 +457,35 @@ def test_a_worker_that_cannot_write_telemetry_never_succeeds_a_run(tmp_path: Pat
     assert integrity == "ok"
     assert {i: _telemetry_csv(client, i) for i in kept} == csv_before  # the stored runs are intact
     assert os.path.getsize(path) < limit
+
+
+@pytest.mark.usefixtures("sqlite_only")
+def test_an_api_that_cannot_write_answers_503_and_stores_no_half_run(tmp_path: Path) -> None:
+    """The service's files may not grow: submissions get 503 database-unavailable, reads keep working."""
+    import sqlite3
+
+    path = tmp_path / "api-full.db"
+    url = f"sqlite:///{path}"
+    upgrade(url)
+    with sqlite3.connect(path, isolation_level=None) as raw:
+        raw.execute("PRAGMA journal_mode = WAL")
+        raw.execute("PRAGMA wal_checkpoint(TRUNCATE)")
+    limit = max(p.stat().st_size for p in tmp_path.iterdir() if p.name.startswith(path.name)) + 64 * 1024
+    with serve(url, 0, tmp_path, max_file_bytes=limit) as (client, process):
+        statuses: list[int] = []
+        accepted: list[str] = []
+        for _ in range(200):  # each run row and its WAL frames take a few KiB: the limit is met soon
+            r = client.post("/v1/runs", json=SHORT)
+            statuses.append(r.status_code)
+            if r.status_code == 202:
+                accepted.append(r.json()["id"])
+            else:
+                body = assert_problem(r, 503, "database-unavailable")
+                assert "retry" in body["detail"]
+                break
+        assert statuses[-1] == 503 and accepted, statuses
+        _assert_database_unavailable(client.post("/v1/runs", json=SHORT))  # and it stays so
+        for run_id in accepted:  # what was accepted is intact and readable
+            assert _state(client, run_id)["state"] == "queued"
+        assert process.poll() is None
+    assert _count_runs(url) == len(accepted)  # no half-stored run
