@@ -489,3 +489,64 @@ def test_an_api_that_cannot_write_answers_503_and_stores_no_half_run(tmp_path: P
             assert _state(client, run_id)["state"] == "queued"
         assert process.poll() is None
     assert _count_runs(url) == len(accepted)  # no half-stored run
+
+
+PG_DISK_FULL = """
+CREATE FUNCTION spinaxis_test_disk_full() RETURNS trigger AS $$
+BEGIN
+    IF NEW.chunk >= 1 THEN  -- the first chunk of each channel goes in: the failure comes midway
+        RAISE EXCEPTION 'could not extend file: No space left on device' USING ERRCODE = 'disk_full';
+    END IF;
+    RETURN NEW;
+END $$ LANGUAGE plpgsql;
+CREATE TRIGGER spinaxis_test_disk_full BEFORE INSERT ON telemetry_chunks
+    FOR EACH ROW EXECUTE FUNCTION spinaxis_test_disk_full();
+"""
+
+
+def test_postgres_full_during_a_telemetry_write_never_succeeds_a_run(
+    tmp_path: Path, postgres_server: PostgresServer
+) -> None:
+    """PostgreSQL answers disk_full midway through a run's telemetry: retried, failed, nothing stored; then it heals."""
+    import psycopg
+
+    url = postgres_server.create()
+    libpq_url = sa.make_url(url).set(drivername="postgresql").render_as_string(hide_password=False)
+    dense = {"preset": "gg-free-spin", "overrides": {"duration_s": 1.2e5, "telemetry.sample_interval_s": 10.0}}
+    env = {"SPINAXIS_LEASE_S": "1", "SPINAXIS_MAX_ATTEMPTS": "2"}
+    with serve(url, 1, tmp_path, env) as (client, process):
+        kept = [client.post("/v1/runs", json=SHORT).json()["id"] for _ in range(2)]
+        wait_for(lambda: all(_state(client, i)["state"] == "succeeded" for i in kept), timeout_s=60)
+        csv_before = {i: _telemetry_csv(client, i) for i in kept}
+        with psycopg.connect(libpq_url, autocommit=True) as conn:
+            conn.execute(PG_DISK_FULL)
+        big = client.post("/v1/runs", json=dense).json()["id"]
+        wait_for(lambda: _state(client, big)["state"] == "failed", timeout_s=60, interval_s=0.1)
+        doc = _state(client, big)
+        assert doc["error"]["type"] == "/problems/worker-lost" and doc["attempt"] == 2, doc
+        assert doc["telemetry"] is None
+        assert_problem(client.get(f"/v1/runs/{big}/telemetry"), 409, "results-unavailable")
+        assert {i: _telemetry_csv(client, i) for i in kept} == csv_before
+        with psycopg.connect(libpq_url, autocommit=True) as conn:
+            conn.execute("DROP TRIGGER spinaxis_test_disk_full ON telemetry_chunks")
+        healed = client.post("/v1/runs", json=dense).json()["id"]  # the same worker, space again
+        wait_for(lambda: _state(client, healed)["state"] == "succeeded", timeout_s=60)
+        assert _state(client, healed)["telemetry"]["samples"] == 12001
+        assert process.poll() is None
+    db = Database(url)
+    try:
+        with db.read() as conn:
+            outcomes = (
+                conn.execute(
+                    sa.select(run_attempts.c.outcome)
+                    .where(run_attempts.c.run_id == big)
+                    .order_by(run_attempts.c.attempt)
+                )
+                .scalars()
+                .all()
+            )
+            chunks = conn.execute(sa.select(sa.func.count()).where(telemetry_chunks.c.run_id == big)).scalar_one()
+            metrics = conn.execute(sa.select(sa.func.count()).where(run_metrics.c.run_id == big)).scalar_one()
+    finally:
+        db.dispose()
+    assert outcomes == ["lost", "lost"] and chunks == 0 and metrics == 0
