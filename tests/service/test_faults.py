@@ -336,7 +336,7 @@ def test_serve_killed_with_runs_queued_and_running_loses_nothing(tmp_path: Path,
     url = databases.new(migrated=False)
     with serve(url, 1, tmp_path) as (client, process):
         wait_for(lambda: client.get("/readyz").status_code == 200, timeout_s=60)
-        running = client.post("/v1/runs", json=long_run(4.9e6)).json()["id"]  # several seconds of wall time
+        running = client.post("/v1/runs", json=long_run(3e6)).json()["id"]  # seconds of wall time
         queued = [client.post("/v1/runs", json=SHORT).json()["id"] for _ in range(3)]
         wait_for(lambda: _state(client, running)["progress"] > 0.02, timeout_s=30)
         _, worker_pid = _worker_of(url, running)
