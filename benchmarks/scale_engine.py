@@ -38,7 +38,7 @@ def _one(members: int, channels: str) -> dict[str, float]:
     assert all(r.status == "succeeded" for r in results), [r.error for r in results if r.error][:1]
     steps = scenarios[0].duration_s / scenarios[0].step_s
     threads = int(os.environ["NUMBA_NUM_THREADS"])
-    loop = results[0].loop_s * members  # each member reports its share of set-up + compiled loop
+    loop = sum(r.loop_s for r in results)  # each member reports its share of its group's set-up and loop
     return {
         "threads": threads,
         "members": members,
