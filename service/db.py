@@ -49,9 +49,11 @@ def create_db_engine(url: str, *, busy_timeout_ms: int = 10_000) -> Engine:
     """
     if not is_sqlite(url):
         connect_args: dict[str, Any] = {}
-        if sa.make_url(url).get_driver_name() in ("psycopg", "psycopg2"):
-            # Options in the URL's query (e.g. ?connect_timeout=) still win: libpq reads both.
-            connect_args = {"connect_timeout": CONNECT_TIMEOUT_S, "options": f"-c lock_timeout={int(busy_timeout_ms)}"}
+        parsed = sa.make_url(url)
+        if parsed.get_driver_name() in ("psycopg", "psycopg2"):
+            bounded = {"connect_timeout": CONNECT_TIMEOUT_S, "options": f"-c lock_timeout={int(busy_timeout_ms)}"}
+            # connect_args would override the URL's own ?connect_timeout= / ?options=: those win.
+            connect_args = {k: v for k, v in bounded.items() if k not in parsed.query}
         return sa.create_engine(url, pool_pre_ping=True, json_serializer=_strict_json, connect_args=connect_args)
     engine = sa.create_engine(
         url,
