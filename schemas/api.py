@@ -49,6 +49,10 @@ class Problem(OutputModel):
 # --- runs ----------------------------------------------------------------------------------------
 
 
+_GIVEN: dict[str, Any] = {"not": {"type": "null"}}
+_GIVEN_PRESET: dict[str, Any] = {"type": "string"}
+
+
 class RunCreate(InputModel):
     """A run: a preset by name with dotted-path overrides, or a complete scenario (overrides apply to either)."""
 
@@ -58,7 +62,22 @@ class RunCreate(InputModel):
             "examples": [
                 {"preset": "celestial-scan"},
                 {"preset": "gg-free-spin", "overrides": {"duration_s": 600, "orbit.altitude_m": 400000}},
-            ]
+            ],
+            # _one_source, in the schema too: not both a preset and a scenario, and not neither (null =
+            # absent). Written as a `not` so that generated clients keep one RunCreate model.
+            "not": {
+                "anyOf": [
+                    {"required": ["preset", "scenario"], "properties": {"preset": _GIVEN_PRESET, "scenario": _GIVEN}},
+                    {
+                        "not": {
+                            "anyOf": [
+                                {"required": ["preset"], "properties": {"preset": _GIVEN_PRESET}},
+                                {"required": ["scenario"], "properties": {"scenario": _GIVEN}},
+                            ]
+                        }
+                    },
+                ]
+            },
         },
     }
 

@@ -89,19 +89,18 @@ def test_405_allow_lists_every_method_of_the_path(inproc: InProcess, method: str
     assert {m.strip() for m in response.headers["allow"].split(",")} == allowed
 
 
-@pytest.mark.xfail(
-    strict=True,
-    raises=AssertionError,
-    reason="SERVICE BUG (contract): RunCreate's rule 'exactly one of preset or scenario' (model validator "
-    "_one_source in schemas/api.py) is not in its JSON Schema, so {} is schema-valid yet answered 422; "
-    "generated clients and schemathesis cannot know the rule (a oneOf of required: [preset] / [scenario])",
-)
 def test_run_create_schema_requires_exactly_one_of_preset_or_scenario(spec: dict[str, Any]) -> None:
     jsonschema = pytest.importorskip("jsonschema", reason="jsonschema is not installed")
     schema = {**spec["components"]["schemas"]["RunCreate"], "components": spec["components"]}
     validator = jsonschema.Draft202012Validator(schema)
     assert validator.is_valid({"preset": "gg-free-spin"})
+    assert validator.is_valid({"preset": "gg-free-spin", "scenario": None})  # the service accepts it too
     assert not validator.is_valid({}), "{} passes the RunCreate schema but the service refuses it"
+    assert not validator.is_valid({"preset": "gg-free-spin", "scenario": {"name": "x"}})
+    assert not validator.is_valid({"preset": None, "scenario": None})
+    from engine.presets import resolve
+
+    assert validator.is_valid({"scenario": resolve("gg-free-spin").model_dump(mode="json")})
 
 
 def test_cancel_202_documents_its_run_body(spec: dict[str, Any]) -> None:
