@@ -11,6 +11,7 @@ from fastapi.routing import APIRoute
 from schemas.api import Problem, RunCreate
 from schemas.sweeps import SweepCreate
 from service import health
+from service.allow import AllowHeaderMiddleware
 from service.auth import AuthMiddleware, is_open_path
 from service.db import Database
 from service.deps import AppState
@@ -121,6 +122,7 @@ def create_app(
     )
     install_problem_handlers(app)
     app.add_middleware(AuthMiddleware, authenticator=app.state.spinaxis.authenticator)
+    app.add_middleware(AllowHeaderMiddleware, openapi=lambda: app.openapi())
     app.include_router(runs_endpoints.router)
     app.include_router(scenario_endpoints.router)
     app.include_router(sweep_endpoints.router)

@@ -15,7 +15,6 @@ from collections.abc import Callable
 from typing import Any, NamedTuple
 
 import schemathesis
-from schemathesis.openapi.checks import AllowHeaderMismatch
 
 PROBLEM_MEDIA_TYPE = "application/problem+json"
 
@@ -50,20 +49,8 @@ class KnownBug(NamedTuple):
     matches: Callable[[Any, Any, Any], bool]
 
 
-def _incomplete_allow(failure: Any, _case: Any, _response: Any) -> bool:
-    """Allow lists some of the path's documented methods and nothing else (one route's methods)."""
-    if not isinstance(failure, AllowHeaderMismatch):
-        return False
-    return bool(failure.missing_methods) and not failure.undocumented_methods
-
-
-KNOWN_BUGS = (
-    KnownBug(
-        "test_service_bugs.py::test_405_allow_lists_every_method_of_the_path",
-        "405 Allow names one route's methods, not every method of the path",
-        _incomplete_allow,
-    ),
-)
+# Failures of bugs that have a strict-xfail test in test_service_bugs.py (none open now).
+KNOWN_BUGS: tuple[KnownBug, ...] = ()
 
 
 @schemathesis.hook

@@ -68,13 +68,6 @@ def test_unknown_problem_type_404_is_documented(inproc: InProcess, spec: dict[st
     assert "404" in spec["paths"]["/problems/{slug}"]["get"]["responses"]
 
 
-@pytest.mark.xfail(
-    strict=True,
-    raises=AssertionError,
-    reason="SERVICE BUG: a 405 names in Allow only the methods of the first route whose path matched "
-    "(Starlette routing), e.g. `Allow: POST` for /v1/runs, which also has GET, and `Allow: GET` for "
-    "/v1/runs/{run_id}, which also has DELETE; RFC 9110 section 15.5.6 wants every method of the resource",
-)
 @pytest.mark.parametrize(
     ("method", "path", "allowed"),
     [
