@@ -62,10 +62,18 @@ def worker_process_main(settings: Settings, worker_id: str, doorbell: Any, stop_
     queue = LocalQueue(db, doorbell)
 
     parent = mp.parent_process()
+    if parent is not None:
+        # Also when the parent died without stopping us (SIGKILL, OOM): never outlive the service.
+        # A thread waits for it: polling parent.is_alive() from stop(), which the engine calls
+        # between chunks, starved the lease-renewal thread of the GIL.
+        def _watch_parent() -> None:
+            parent.join()
+            stopping.set()
+
+        threading.Thread(target=_watch_parent, name="parent-watch", daemon=True).start()
 
     def stop() -> bool:
-        # Also when the parent died without stopping us (SIGKILL, OOM): never outlive the service.
-        return stopping.is_set() or stop_event.is_set() or (parent is not None and not parent.is_alive())
+        return stopping.is_set() or stop_event.is_set()
 
     ctx = WorkerContext(db=db, settings=settings, worker_id=worker_id, queue=queue, stopping=stop)
     try:
