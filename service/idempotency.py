@@ -18,7 +18,10 @@ from __future__ import annotations
 import datetime as dt
 import hashlib
 import json
+import logging
 import re
+import threading
+import time
 from dataclasses import dataclass
 from typing import Any
 
@@ -28,6 +31,8 @@ from sqlalchemy.engine import Connection
 from service.db import Database, utcnow
 from service.models import idempotency_keys
 from service.problems import ProblemError
+
+log = logging.getLogger(__name__)
 
 HEADER = "Idempotency-Key"
 _KEY_RE = re.compile(r"^[\x21-\x7e](?:[\x20-\x7e]{0,253}[\x21-\x7e])?$")
@@ -140,6 +145,28 @@ class IdempotencyStore:
         )
 
     def abandon(self, scope: KeyScope) -> None:
-        """Free the key after the request failed before storing a response."""
+        """Free the key after the request failed before storing a response.
+
+        If the database refuses that too (the outage that failed the request), a thread keeps
+        trying once a second for ``in_flight_s``: the client's retry then finds the key free as
+        soon as the database is back, instead of a 409 until the in-flight key is stale.
+        """
+        try:
+            self._abandon(scope)
+        except sa.exc.OperationalError as exc:
+            log.warning("could not free Idempotency-Key %r now (%s); retrying in the background", scope.key, exc)
+            threading.Thread(target=self._abandon_later, args=(scope,), name="idempotency-abandon", daemon=True).start()
+
+    def _abandon(self, scope: KeyScope) -> None:
         with self.db.write() as conn:
             conn.execute(idempotency_keys.delete().where(scope.where(), _c.state == "in_flight"))
+
+    def _abandon_later(self, scope: KeyScope) -> None:
+        deadline = time.monotonic() + self.in_flight_s
+        while time.monotonic() < deadline:
+            time.sleep(1.0)
+            try:
+                self._abandon(scope)
+                return
+            except sa.exc.OperationalError:
+                continue

@@ -111,3 +111,32 @@ def test_replays_are_stable_after_the_run_changes(client: Any, run_inline: Any) 
     replay = client.post("/v1/runs", json=SHORT, headers={"Idempotency-Key": "stable"})
     assert replay.json() == first.json() and replay.json()["state"] == "queued"  # the first response, as sent
     assert client.get(first.headers["location"]).json()["state"] == "succeeded"
+
+
+def test_a_key_the_database_would_not_free_is_freed_once_it_is_back(db: Database, monkeypatch: Any) -> None:
+    import time
+
+    store = IdempotencyStore(db, ttl_s=3600, in_flight_s=30)
+    scope = KeyScope(key="outage-1", method="POST", path="/v1/runs")
+    assert store.begin(scope, request_hash({"preset": "gg-free-spin"})) is None  # in flight now
+    real = store._abandon
+    calls: list[int] = []
+
+    def refused_twice(s: KeyScope) -> None:
+        calls.append(1)
+        if len(calls) <= 2:
+            raise sa.exc.OperationalError("DELETE", {}, Exception("database is locked"))
+        real(s)
+
+    monkeypatch.setattr(store, "_abandon", refused_twice)
+    store.abandon(scope)  # does not raise: the request's own error is what the client must see
+
+    def rows() -> int:
+        with db.read() as conn:
+            return len(conn.execute(sa.select(idempotency_keys.c.key).where(scope.where())).all())
+
+    deadline = time.monotonic() + 10
+    while rows() and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert rows() == 0 and len(calls) == 3
+    assert store.begin(scope, request_hash({"preset": "gg-free-spin"})) is None  # the retry owns the key
