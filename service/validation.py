@@ -100,6 +100,10 @@ def paths_in_message(model: type[BaseModel], loc: Loc, message: str) -> list[Loc
     return [loc + p for p in found]
 
 
+# Depth of a too-deeply nested value's path kept in its error.
+MAX_REPORTED_DEPTH = 8
+
+
 def issues_from_pydantic(
     exc: ValidationError, model: type[BaseModel], prefix: Loc = (), *, prefer: Sequence[Loc] = ()
 ) -> list[dict[str, Any]]:
@@ -112,7 +116,10 @@ def issues_from_pydantic(
         loc: Loc = tuple(err.get("loc", ()))
         msg = str(err.get("msg", ""))
         kind = str(err.get("type", ""))
-        if kind == "value_error":
+        if kind == "recursion_loop":
+            # pydantic's message speaks of a cyclic reference and its loc runs hundreds deep.
+            msg, loc = f"nested too deeply (path cut at {MAX_REPORTED_DEPTH} levels)", loc[:MAX_REPORTED_DEPTH]
+        elif kind == "value_error":
             msg = msg.removeprefix("Value error, ")
             if _is_model(resolve(model, loc)):
                 candidates = paths_in_message(model, loc, msg)

@@ -666,3 +666,12 @@ def test_the_scenario_schema_accepts_only_what_it_can_store_and_read_back(scenar
     again = Scenario.model_validate(json.loads(stored))
     assert again == model
     assert json.dumps(again.model_dump(mode="json"), allow_nan=False) == stored
+
+
+def test_a_too_deeply_nested_value_is_named_so_with_a_short_path(client: Any) -> None:
+    r = client.request("POST", "/v1/runs", **_override("name", _nested(900)))
+    (error,) = assert_problem(r, 422, "validation-error")["errors"]
+    assert error["type"] == "recursion_loop" and error["msg"].startswith("nested too deeply")
+    from service.validation import MAX_REPORTED_DEPTH
+
+    assert error["loc"][:3] == ["body", "overrides", "name"] and len(error["loc"]) == 1 + MAX_REPORTED_DEPTH
