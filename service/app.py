@@ -91,7 +91,9 @@ def list_problem_types() -> dict[str, Any]:
     }
 
 
-@problems_router.get("/problems/{slug}", summary="Describe a problem type", responses=problem_openapi(404))
+@problems_router.get(
+    "/problems/{slug}", summary="Describe a problem type", responses=problem_openapi(404, database=False)
+)
 def get_problem_type(slug: str) -> dict[str, Any]:
     kind = PROBLEM_TYPES.get(slug)
     if kind is None:
