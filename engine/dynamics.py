@@ -11,6 +11,7 @@ import numpy as np
 from engine.jit import kernel
 
 Inertia9 = tuple[float, float, float, float, float, float, float, float, float]
+Matrix9 = Inertia9  # any 3x3 matrix as a row-major 9-tuple
 
 
 def inertia9(M: np.ndarray) -> Inertia9:
@@ -18,6 +19,22 @@ def inertia9(M: np.ndarray) -> Inertia9:
     m = np.asarray(M, dtype=float).reshape(9)
     return (float(m[0]), float(m[1]), float(m[2]), float(m[3]), float(m[4]), float(m[5]),
             float(m[6]), float(m[7]), float(m[8]))  # fmt: skip
+
+
+@kernel
+def dcm_BI(q0: float, q1: float, q2: float, q3: float) -> Matrix9:
+    """Row-major dcm_BI of the unit quaternion q_BI (rows: the body axes in frame I) [-]."""
+    return (
+        q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3,
+        2.0 * (q1 * q2 + q0 * q3),
+        2.0 * (q1 * q3 - q0 * q2),
+        2.0 * (q1 * q2 - q0 * q3),
+        q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3,
+        2.0 * (q2 * q3 + q0 * q1),
+        2.0 * (q1 * q3 + q0 * q2),
+        2.0 * (q2 * q3 - q0 * q1),
+        q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3,
+    )
 
 
 @kernel
@@ -48,16 +65,7 @@ def state_derivative(
     """
     I00, I01, I02, I10, I11, I12, I20, I21, I22 = I_B
     J00, J01, J02, J10, J11, J12, J20, J21, J22 = Iinv_B
-    # dcm_BI from q (rows: body axes in I)
-    c00 = q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3
-    c01 = 2.0 * (q1 * q2 + q0 * q3)
-    c02 = 2.0 * (q1 * q3 - q0 * q2)
-    c10 = 2.0 * (q1 * q2 - q0 * q3)
-    c11 = q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3
-    c12 = 2.0 * (q2 * q3 + q0 * q1)
-    c20 = 2.0 * (q1 * q3 + q0 * q2)
-    c21 = 2.0 * (q2 * q3 - q0 * q1)
-    c22 = q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3
+    c00, c01, c02, c10, c11, c12, c20, c21, c22 = dcm_BI(q0, q1, q2, q3)
     s0 = c00 * n0 + c01 * n1 + c02 * n2
     s1 = c10 * n0 + c11 * n1 + c12 * n2
     s2 = c20 * n0 + c21 * n1 + c22 * n2

@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 
+from engine.dynamics import dcm_BI
 from engine.integrators import (
     ORB_ALPHA0,
     ORB_BETA0,
@@ -147,16 +148,7 @@ def truth_rows(t: np.ndarray, X: np.ndarray, orb: np.ndarray, I_B: np.ndarray, s
     cx, sx = orb[ORB_COS_XI], orb[ORB_SIN_XI]
     K, R, Rb = orb[ORB_K], orb[ORB_RADIUS], orb[ORB_R_BODY]
     for r in range(n):
-        q0, q1, q2, q3 = X[r, 0], X[r, 1], X[r, 2], X[r, 3]
-        c00 = q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3
-        c01 = 2.0 * (q1 * q2 + q0 * q3)
-        c02 = 2.0 * (q1 * q3 - q0 * q2)
-        c10 = 2.0 * (q1 * q2 - q0 * q3)
-        c11 = q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3
-        c12 = 2.0 * (q2 * q3 + q0 * q1)
-        c20 = 2.0 * (q1 * q3 + q0 * q2)
-        c21 = 2.0 * (q2 * q3 - q0 * q1)
-        c22 = q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3
+        c00, c01, c02, c10, c11, c12, c20, c21, c22 = dcm_BI(X[r, 0], X[r, 1], X[r, 2], X[r, 3])
         th = orb[ORB_THETA0] + orb[ORB_THETA_RATE] * t[r]
         ct, st = math.cos(th), math.sin(th)
         # rows x_i, y_i, z_i of frame i in I (dcm_iI_batch)

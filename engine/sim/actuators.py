@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from engine.jit import kernel
-from engine.sim.layout import EV_PULSE, P_MDOT_X, P_MIN_PULSE, P_MIS_X, P_TAU_X
+from engine.sim.layout import EV_PULSE, P_MDOT_X, P_MIN_PULSE, P_MIS_COS_X, P_MIS_SIN_X, P_MIS_X, P_TAU_X
 from engine.sim.state import emit
 
 A_SIGN = 0  # 3: -1, 0, +1 while open
@@ -79,15 +79,24 @@ def valve_update(
     return s0, s1, s2, d0, d1, d2
 
 
+def set_misalignment(P: np.ndarray, j: int, angle_rad: float) -> None:
+    """Tilt couple j by angle_rad [rad] (x toward y, y toward z, z toward x), with its cos and sin."""
+    P[P_MIS_X + j] = angle_rad
+    P[P_MIS_COS_X + j] = math.cos(angle_rad)
+    P[P_MIS_SIN_X + j] = math.sin(angle_rad)
+
+
 @kernel
 def couple_torque_B(signs: tuple[float, float, float], P: np.ndarray) -> tuple[float, float, float]:
     """Body torque [N·m] of the couples with the given signs; each axis tilted by its misalignment."""
-    mx, my, mz = P[P_MIS_X], P[P_MIS_X + 1], P[P_MIS_X + 2]
+    # cos/sin of the tilts are set once per run (set_misalignment), not on every step.
+    cx, cy, cz = P[P_MIS_COS_X], P[P_MIS_COS_X + 1], P[P_MIS_COS_X + 2]
+    sx, sy, sz = P[P_MIS_SIN_X], P[P_MIS_SIN_X + 1], P[P_MIS_SIN_X + 2]
     tx = signs[0] * P[P_TAU_X]
     ty = signs[1] * P[P_TAU_X + 1]
     tz = signs[2] * P[P_TAU_X + 2]
     return (
-        tx * math.cos(mx) + tz * math.sin(mz),
-        tx * math.sin(mx) + ty * math.cos(my),
-        ty * math.sin(my) + tz * math.cos(mz),
+        tx * cx + tz * sz,
+        tx * sx + ty * cy,
+        ty * sy + tz * cz,
     )

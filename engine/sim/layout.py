@@ -45,7 +45,9 @@ P_OFFSET = 34  # [rad] initial offset of the Mode 3 reference from the Sun line
 P_OFFSET_AZ = 35  # [rad] its direction from x_i toward y_i
 P_MAX_RATE = 36  # [rad/s] divergence limit
 P_SUNRISE_REF = 37  # [s] last sunrise before t = 0 (ground-loaded clock)
-P_SIZE = 38
+P_MIS_COS_X = 38  # [-] cos of the three tilts, x y z (set with P_MIS_*: constant per run) ...
+P_MIS_SIN_X = 41  # [-] ... and their sines
+P_SIZE = 44
 
 # --- PI: integer parameters --------------------------------------------------------------------
 PI_COARSE_TICKS = 0  # ticks per RK4 step while loops are open

@@ -13,7 +13,7 @@ from engine.frames import dcm_from_euler_pry, quat_from_dcm
 from engine.integrators import ORB_SIZE
 from engine.orbit import CircularOrbit, dcm_iI
 from engine.sim import layout as L
-from engine.sim.actuators import A_SIZE
+from engine.sim.actuators import A_SIZE, set_misalignment
 from engine.sim.fsw import (
     EPH_COS_GAMMA,
     EPH_GAMMA,
@@ -172,7 +172,7 @@ def build(scenario: Scenario) -> RunArrays:
     for j in range(3):
         tau = thr.torque_nm[j] * (1.0 + thr.torque_scale_error[j])
         P[L.P_TAU_X + j] = tau
-        P[L.P_MIS_X + j] = thr.misalignment_deg[j] * DEG
+        set_misalignment(P, j, thr.misalignment_deg[j] * DEG)
         # A couple of two thrusters at arm d: each gives F = tau / d; flow 2 F / (Isp g0).
         P[L.P_MDOT_X + j] = 2.0 * tau / (thr.moment_arm_m[j] * thr.isp_s * G0_M_S2)
     P[L.P_MIN_PULSE] = thr.min_pulse_s

@@ -39,6 +39,7 @@ from engine.sim.actuators import (
     A_SIGN,
     A_SIZE,
     couple_torque_B,
+    set_misalignment,
     valve_axis,
     valve_update,
 )
@@ -242,7 +243,7 @@ def test_misalignment_rotates_the_torque_axis(j: int, about: int, angle_deg: flo
     P = np.zeros(layout.P_SIZE)
     for k in range(3):
         P[layout.P_TAU_X + k] = TAU[k]
-    P[layout.P_MIS_X + j] = angle_deg * DEG
+    set_misalignment(P, j, angle_deg * DEG)
     for sign in (1.0, -1.0):
         signs = tuple(sign if k == j else 0.0 for k in range(3))
         tau = np.array(couple_torque_B(signs, P))
@@ -258,7 +259,7 @@ def test_couple_torques_superpose() -> None:
     P = np.zeros(layout.P_SIZE)
     for k in range(3):
         P[layout.P_TAU_X + k] = TAU[k]
-        P[layout.P_MIS_X + k] = (1.0 + k) * DEG
+        set_misalignment(P, k, (1.0 + k) * DEG)
     total = np.array(couple_torque_B((1.0, -1.0, 1.0), P))
     parts = sum(np.array(couple_torque_B(tuple(s if k == j else 0.0 for k in range(3)), P))
                 for j, s in enumerate((1.0, -1.0, 1.0)))  # fmt: skip
