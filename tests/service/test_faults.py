@@ -105,6 +105,16 @@ def serve(
         process.wait(timeout=30)
 
 
+def _stored(db: Database, run_id: str) -> tuple[list[str | None], int, int]:
+    """The run's attempt outcomes in order, and its stored telemetry chunks and metrics rows."""
+    with db.read() as conn:
+        attempts = sa.select(run_attempts.c.outcome).where(run_attempts.c.run_id == run_id)
+        outcomes = list(conn.execute(attempts.order_by(run_attempts.c.attempt)).scalars())
+        chunks = conn.execute(sa.select(sa.func.count()).where(telemetry_chunks.c.run_id == run_id)).scalar_one()
+        metrics = conn.execute(sa.select(sa.func.count()).where(run_metrics.c.run_id == run_id)).scalar_one()
+    return outcomes, int(chunks), int(metrics)
+
+
 def _state(client: httpx.Client, run_id: str) -> dict[str, Any]:
     doc: dict[str, Any] = client.get(f"/v1/runs/{run_id}").json()
     return doc
@@ -440,18 +450,8 @@ def test_a_worker_that_cannot_write_telemetry_never_succeeds_a_run(tmp_path: Pat
     assert doc["error"]["type"] == "/problems/worker-lost" and doc["attempt"] == 2, doc
     assert doc["telemetry"] is None
     assert_problem(client.get(f"/v1/runs/{big_id}/telemetry"), 409, "results-unavailable")
+    outcomes, chunks, metrics = _stored(db, big_id)
     with db.read() as conn:
-        outcomes = (
-            conn.execute(
-                sa.select(run_attempts.c.outcome)
-                .where(run_attempts.c.run_id == big_id)
-                .order_by(run_attempts.c.attempt)
-            )
-            .scalars()
-            .all()
-        )
-        chunks = conn.execute(sa.select(sa.func.count()).where(telemetry_chunks.c.run_id == big_id)).scalar_one()
-        metrics = conn.execute(sa.select(sa.func.count()).where(run_metrics.c.run_id == big_id)).scalar_one()
         integrity = conn.exec_driver_sql("PRAGMA integrity_check").scalar_one()
     db.dispose()
     assert outcomes == ["lost", "lost"] and chunks == 0 and metrics == 0
@@ -536,18 +536,7 @@ def test_postgres_full_during_a_telemetry_write_never_succeeds_a_run(
         assert process.poll() is None
     db = Database(url)
     try:
-        with db.read() as conn:
-            outcomes = (
-                conn.execute(
-                    sa.select(run_attempts.c.outcome)
-                    .where(run_attempts.c.run_id == big)
-                    .order_by(run_attempts.c.attempt)
-                )
-                .scalars()
-                .all()
-            )
-            chunks = conn.execute(sa.select(sa.func.count()).where(telemetry_chunks.c.run_id == big)).scalar_one()
-            metrics = conn.execute(sa.select(sa.func.count()).where(run_metrics.c.run_id == big)).scalar_one()
+        outcomes, chunks, metrics = _stored(db, big)
     finally:
         db.dispose()
     assert outcomes == ["lost", "lost"] and chunks == 0 and metrics == 0
