@@ -156,6 +156,9 @@ UNAVAILABLE_ERRORS: tuple[type[Exception], ...] = (
 )
 
 
+_NOT_TRANSIENT = ("no such table", "no such column", "syntax error", "has no column named")
+
+
 def unavailable_reason(exc: BaseException) -> str | None:
     """``busy`` (a lock held too long), ``unavailable`` (unreachable, full, I/O error), or None.
 
@@ -169,6 +172,8 @@ def unavailable_reason(exc: BaseException) -> str | None:
         return None
     orig = exc.orig if isinstance(exc, sa.exc.DBAPIError) else exc
     text = str(orig).lower()
+    if any(bug in text for bug in _NOT_TRANSIENT):
+        return None  # SQLite reports a missing table or bad SQL as OperationalError too: a bug, not an outage
     if "locked" in text or "busy" in text or "lock timeout" in text or type(orig).__name__ == "LockNotAvailable":
         return "busy"
     return "unavailable"

@@ -151,22 +151,28 @@ class IdempotencyStore:
         trying once a second for ``in_flight_s``: the client's retry then finds the key free as
         soon as the database is back, instead of a 409 until the in-flight key is stale.
         """
+        before = utcnow()
         try:
-            self._abandon(scope)
+            self._abandon(scope, before)
         except sa.exc.OperationalError as exc:
             log.warning("could not free Idempotency-Key %r now (%s); retrying in the background", scope.key, exc)
-            threading.Thread(target=self._abandon_later, args=(scope,), name="idempotency-abandon", daemon=True).start()
+            threading.Thread(
+                target=self._abandon_later, args=(scope, before), name="idempotency-abandon", daemon=True
+            ).start()
 
-    def _abandon(self, scope: KeyScope) -> None:
+    def _abandon(self, scope: KeyScope, before: dt.datetime) -> None:
+        # Only the claim this request made: a retry that took a stale key over has a later created_at.
         with self.db.write() as conn:
-            conn.execute(idempotency_keys.delete().where(scope.where(), _c.state == "in_flight"))
+            conn.execute(
+                idempotency_keys.delete().where(scope.where(), _c.state == "in_flight", _c.created_at <= before)
+            )
 
-    def _abandon_later(self, scope: KeyScope) -> None:
+    def _abandon_later(self, scope: KeyScope, before: dt.datetime) -> None:
         deadline = time.monotonic() + self.in_flight_s
         while time.monotonic() < deadline:
             time.sleep(1.0)
             try:
-                self._abandon(scope)
+                self._abandon(scope, before)
                 return
             except sa.exc.OperationalError:
                 continue

@@ -69,6 +69,7 @@ class LeaseKeeper:
         self.lost = False
         self.timed_out = False
         self._last_renewal = time.monotonic()
+        self._lock = threading.Lock()  # a renewal and a release never interleave
         self._done = threading.Event()
         self._thread = threading.Thread(target=self._loop, name=f"lease-{self.run_id}", daemon=True)
 
@@ -96,7 +97,18 @@ class LeaseKeeper:
             self.timed_out = True
         return self.cancel_requested or self.lost or self.timed_out or self.ctx.stopping()
 
+    def release(self, run_id: str) -> None:
+        """Stop renewing ``run_id`` (its outcome is being stored)."""
+        with self._lock:
+            self.held = [h for h in self.held if h[0] != run_id]
+
     def renew(self) -> None:
+        with self._lock:
+            self._renew()
+
+    def _renew(self) -> None:
+        if not self.held:
+            return
         now = utcnow()
         try:
             with self.ctx.db.write() as conn:
@@ -114,7 +126,11 @@ class LeaseKeeper:
             # One worker holds all of them: one lost lease means this worker was given up on.
             log.warning("run %s attempt %d: lease lost, abandoning", self.run_id, self.attempt)
             self.lost = True
-        self.cancelled = {run_id for run_id, r in renewals if r.cancel_requested}
+        # Released runs keep what was last seen of them; the renewed ones are read afresh.
+        renewed = {run_id for run_id, _ in renewals}
+        self.cancelled = {r for r in self.cancelled if r not in renewed} | {
+            run_id for run_id, r in renewals if r.cancel_requested
+        }
 
     def _loop(self) -> None:
         while not self._done.wait(self.ctx.settings.heartbeat_s):
@@ -240,12 +256,14 @@ def _claim_siblings(ctx: WorkerContext, claim: repository.Claim, scenario: Scena
     from service.sweeps.batch import claim_siblings
 
     # The batch holds every member's buffers twice (its own and the stacked copy).
-    by_memory = BATCH_BYTES // max(1, 2 * buffer_bytes(scenario))
-    limit = min(ctx.settings.sweep_batch_members, by_memory) - 1
-    if limit <= 0:
+    budget = BATCH_BYTES - 2 * buffer_bytes(scenario)
+    limit = ctx.settings.sweep_batch_members - 1
+    if limit <= 0 or budget <= 0:
         return []
     with ctx.db.write() as conn:
-        return claim_siblings(conn, claim.run_id, ctx.worker_id, utcnow(), ctx.settings.lease_s, limit=limit)
+        return claim_siblings(
+            conn, claim.run_id, ctx.worker_id, utcnow(), ctx.settings.lease_s, limit=limit, budget_bytes=budget
+        )
 
 
 def _validated(ctx: WorkerContext, claims: list[repository.Claim]) -> list[tuple[repository.Claim, Scenario]]:
@@ -284,10 +302,11 @@ def process_run(ctx: WorkerContext, job: Job) -> str | None:
 
 
 def _run_claims(ctx: WorkerContext, work: list[tuple[repository.Claim, Scenario]]) -> list[str]:
-    """Simulate the claimed runs (one, or many side by side) and store each outcome, in order."""
-    from engine.sim.batch import simulate_many
-    from engine.sim.run import simulate
+    """Simulate the claimed runs (one, or many side by side) and store each outcome, in order.
 
+    Each run is stored by its own fenced transaction, while the leases of those still waiting are
+    renewed; a run that cannot be stored is released as lost (re-queued), the others still are.
+    """
     claims = [c for c, _ in work]
     scenarios = [s for _, s in work]
     # Members run together share one limit: the base once, plus their simulated time together.
@@ -295,30 +314,64 @@ def _run_claims(ctx: WorkerContext, work: list[tuple[repository.Claim, Scenario]
     deadline = time.monotonic() + limit
     with LeaseKeeper(ctx, [(c.run_id, c.attempt) for c in claims], deadline=deadline) as keeper:
         try:
-            if len(work) == 1:
-                opts = {"progress": keeper.set_progress, "should_cancel": keeper.should_cancel}
-                results = [simulate(scenarios[0], **opts)]  # type: ignore[arg-type]
-            else:
-                results = simulate_many(scenarios, progress=keeper.set_progress, should_cancel=keeper.should_cancel)
+            results = _simulate(scenarios, keeper)
         except INFRA_ERRORS as exc:
             log.exception("run %s attempt %d: infrastructure error", keeper.run_id, keeper.attempt)
             for claim in claims:
                 _lost(ctx, claim, f"{type(exc).__name__}: {exc}")
             return ["lost"] * len(claims)
-        except Exception as exc:
-            log.exception("run %s attempt %d: engine error", keeper.run_id, keeper.attempt)
-            detail = f"{type(exc).__name__}: {exc}"[:2000]
-            return [
-                "failed" if _finish(ctx, c, "failed", error=run_error("engine-error", detail)) else "abandoned"
-                for c in claims
-            ]
-    if keeper.lost:
-        return ["abandoned"] * len(claims)
-    return [_conclude(ctx, keeper, claim, result, limit) for claim, result in zip(claims, results, strict=True)]
+        if keeper.lost:
+            return ["abandoned"] * len(claims)
+        outcomes = []
+        for claim, result in zip(claims, results, strict=True):
+            keeper.release(claim.run_id)  # its own transaction decides from here
+            try:
+                outcomes.append(_conclude(ctx, keeper, claim, result, limit))
+            except Exception as exc:
+                log.exception("run %s attempt %d: outcome not stored", claim.run_id, claim.attempt)
+                outcomes.append(_release_lost(ctx, claim, f"{type(exc).__name__}: {exc}"))
+        return outcomes
+
+
+def _simulate(scenarios: list[Scenario], keeper: LeaseKeeper) -> list[Any]:
+    """The engine's result per scenario, or the exception it raised for that scenario alone.
+
+    A batch that raises is run again member by member, so that only the member that raises fails
+    (as it would have alone). Infrastructure errors propagate.
+    """
+    from engine.sim.batch import simulate_many
+    from engine.sim.run import simulate
+
+    if len(scenarios) > 1:
+        try:
+            return simulate_many(scenarios, progress=keeper.set_progress, should_cancel=keeper.should_cancel)
+        except INFRA_ERRORS:
+            raise
+        except Exception:
+            log.exception("run %s: a batch of %d members raised; running each alone", keeper.run_id, len(scenarios))
+            return [_simulate([s], keeper)[0] for s in scenarios]
+    try:
+        return [simulate(scenarios[0], progress=keeper.set_progress, should_cancel=keeper.should_cancel)]
+    except INFRA_ERRORS:
+        raise
+    except Exception as exc:
+        log.exception("run %s: engine error", keeper.run_id)
+        return [exc]
+
+
+def _release_lost(ctx: WorkerContext, claim: repository.Claim, reason: str) -> str:
+    try:
+        _lost(ctx, claim, reason)
+    except Exception:  # the database is gone too: the lease expires and the reconciler re-queues it
+        log.exception("run %s attempt %d: could not release", claim.run_id, claim.attempt)
+    return "lost"
 
 
 def _conclude(ctx: WorkerContext, keeper: LeaseKeeper, claim: repository.Claim, result: Any, limit_s: float) -> str:
     """Store one run's outcome; see :func:`process_run` for the outcomes."""
+    if isinstance(result, Exception):
+        detail = f"{type(result).__name__}: {result}"[:2000]
+        return "failed" if _finish(ctx, claim, "failed", error=run_error("engine-error", detail)) else "abandoned"
     if claim.run_id in keeper.cancelled:
         return "cancelled" if _finish(ctx, claim, "cancelled") else "abandoned"
     if result.status == "cancelled":

@@ -147,8 +147,13 @@ def buffer_rows(k_total: int, sample_ticks: int) -> tuple[int, int]:
 
 def buffer_bytes(scenario: Scenario) -> int:
     """Memory of a run's telemetry and event buffers [bytes]."""
-    tick_s = scenario.control.control_period_s
-    n_rec, n_ev = buffer_rows(ticks(scenario.duration_s, tick_s), ticks(scenario.telemetry.sample_interval_s, tick_s))
+    s = scenario
+    return buffer_bytes_for(s.duration_s, s.control.control_period_s, s.telemetry.sample_interval_s)
+
+
+def buffer_bytes_for(duration_s: float, control_period_s: float, sample_interval_s: float) -> int:
+    """:func:`buffer_bytes` from the three numbers it depends on [bytes]."""
+    n_rec, n_ev = buffer_rows(ticks(duration_s, control_period_s), ticks(sample_interval_s, control_period_s))
     return 8 * (n_rec * L.REC_WIDTH + n_ev * L.EV_WIDTH)
 
 

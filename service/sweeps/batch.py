@@ -9,12 +9,27 @@ running and are dropped; a member whose worker dies is re-queued alone when its 
 from __future__ import annotations
 
 import datetime as dt
+from typing import Any
 
 import sqlalchemy as sa
 from sqlalchemy.engine import Connection
 
 from service.models import runs
 from service.runs import repository
+
+
+def _member_bytes(scenario: dict[str, Any]) -> int:
+    """Engine buffer memory of a stored member scenario [bytes] (huge when it does not say)."""
+    from engine.sim.setup import buffer_bytes_for
+
+    try:
+        return buffer_bytes_for(
+            float(scenario["duration_s"]),
+            float(scenario["control"]["control_period_s"]),
+            float(scenario["telemetry"]["sample_interval_s"]),
+        )
+    except (KeyError, TypeError, ValueError, ZeroDivisionError):
+        return 2**62
 
 
 def claim_siblings(
@@ -25,22 +40,32 @@ def claim_siblings(
     lease_s: float,
     *,
     limit: int,
+    budget_bytes: int,
 ) -> list[repository.Claim]:
-    """Claim up to ``limit`` queued members of the sweep of ``run_id`` (none if it is not a member)."""
+    """Claim up to ``limit`` queued members of the sweep of ``run_id`` (none if it is not a member).
+
+    Members are taken in order while their engine buffers, twice over (each member's own and the
+    batch's stacked copy), fit in ``budget_bytes``: the members of one sweep may differ in duration
+    and sampling.
+    """
     if limit <= 0:
         return []
     sweep_id = conn.execute(sa.select(runs.c.sweep_id).where(runs.c.id == run_id)).scalar_one_or_none()
     if sweep_id is None:
         return []
     rows = conn.execute(
-        sa.select(runs.c.id, runs.c.attempt)
+        sa.select(runs.c.id, runs.c.attempt, runs.c.scenario)
         .where(runs.c.sweep_id == sweep_id, runs.c.state == "queued")
         .order_by(runs.c.member_index)
         .limit(limit)
     ).all()
     claims = []
     for row in rows:
+        need = 2 * _member_bytes(dict(row.scenario or {}))
+        if need > budget_bytes:
+            break
         claim = repository.claim(conn, str(row.id), int(row.attempt) + 1, worker_id, now, lease_s)
         if claim is not None:
             claims.append(claim)
+            budget_bytes -= need
     return claims

@@ -122,11 +122,11 @@ def test_a_key_the_database_would_not_free_is_freed_once_it_is_back(db: Database
     real = store._abandon
     calls: list[int] = []
 
-    def refused_twice(s: KeyScope) -> None:
+    def refused_twice(s: KeyScope, before: dt.datetime) -> None:
         calls.append(1)
         if len(calls) <= 2:
             raise sa.exc.OperationalError("DELETE", {}, Exception("database is locked"))
-        real(s)
+        real(s, before)
 
     monkeypatch.setattr(store, "_abandon", refused_twice)
     store.abandon(scope)  # does not raise: the request's own error is what the client must see
@@ -140,3 +140,20 @@ def test_a_key_the_database_would_not_free_is_freed_once_it_is_back(db: Database
         time.sleep(0.1)
     assert rows() == 0 and len(calls) == 3
     assert store.begin(scope, request_hash({"preset": "gg-free-spin"})) is None  # the retry owns the key
+
+
+def test_a_late_release_never_frees_a_key_a_retry_took_over(db: Database) -> None:
+    store = IdempotencyStore(db, ttl_s=3600, in_flight_s=30)
+    scope = KeyScope(key="outage-2", method="POST", path="/v1/runs")
+    digest = request_hash({"preset": "gg-free-spin"})
+    assert store.begin(scope, digest) is None
+    before = utcnow()
+    with db.write() as conn:  # the first claim went stale; a retry takes the key over now
+        conn.execute(
+            idempotency_keys.update().where(scope.where()).values(created_at=before - dt.timedelta(seconds=60))
+        )
+    assert store.begin(scope, digest) is None
+    store._abandon(scope, before)  # the first request's release, arriving late
+    with db.read() as conn:
+        rows = conn.execute(sa.select(idempotency_keys.c.state).where(scope.where())).all()
+    assert [r.state for r in rows] == ["in_flight"]  # still the retry's

@@ -139,3 +139,76 @@ def test_a_run_over_its_wall_time_limit_fails_with_a_clear_problem(db_url: str, 
         client.post("/v1/runs", json=SHORT)
         assert _next(db, settings_ok)[0] == "succeeded"
     db.dispose()
+
+
+GRID = {
+    "name": "durations",
+    "preset": "celestial-scan",
+    "grid": [{"path": "duration_s", "values": [400.0, 400.0, 4000.0, 400.0]}],
+}
+
+
+def test_siblings_are_claimed_while_their_own_buffers_fit_the_budget(db_url: str, monkeypatch: Any) -> None:
+    from engine.sim.setup import buffer_bytes_for
+    from service import worker
+
+    small, large = buffer_bytes_for(400.0, 0.05, 1.0), buffer_bytes_for(4000.0, 0.05, 1.0)
+    assert large > 4 * small
+    # room for three small members (twice over each), not for the large third member behind them
+    monkeypatch.setattr(worker, "BATCH_BYTES", 2 * small * 3 + small)
+    client, db, settings = _app(db_url)
+    with client:
+        sweep_id = client.post("/v1/sweeps", json=GRID).json()["id"]
+        assert _next(db, settings)[0] == "succeeded"
+        assert [m["state"] for m in _members(db, sweep_id)] == ["succeeded", "succeeded", "queued", "queued"]
+    db.dispose()
+
+
+def test_a_batch_that_raises_is_rerun_member_by_member_and_only_the_bad_one_fails(
+    db_url: str, monkeypatch: Any
+) -> None:
+    import engine.sim.batch
+    import engine.sim.run
+
+    def broken_batch(*_a: Any, **_k: Any) -> Any:
+        raise RuntimeError("batch kernel broke")
+
+    real = engine.sim.run.simulate
+
+    def one_bad(scenario: Any, **kwargs: Any) -> Any:
+        if scenario.duration_s == 4000.0:
+            raise ValueError("this member cannot run")
+        return real(scenario, **kwargs)
+
+    monkeypatch.setattr(engine.sim.batch, "simulate_many", broken_batch)
+    monkeypatch.setattr(engine.sim.run, "simulate", one_bad)
+    client, db, settings = _app(db_url)
+    with client:
+        sweep_id = client.post("/v1/sweeps", json=GRID).json()["id"]
+        assert _next(db, settings)[0] == "succeeded"
+        members = _members(db, sweep_id)
+        assert [m["state"] for m in members] == ["succeeded", "succeeded", "failed", "succeeded"]
+        assert members[2]["error"]["type"].endswith("/engine-error")
+        assert "ValueError: this member cannot run" in members[2]["error"]["detail"]
+    db.dispose()
+
+
+def test_a_member_that_cannot_be_stored_is_requeued_and_the_others_are_stored(db_url: str, monkeypatch: Any) -> None:
+    from service import worker
+
+    real = worker._store
+
+    def refuse_third(ctx: Any, claim: Any, *args: Any) -> bool:
+        if claim.scenario["duration_s"] == 4000.0:
+            raise RuntimeError("storage refused")
+        return bool(real(ctx, claim, *args))
+
+    monkeypatch.setattr(worker, "_store", refuse_third)
+    client, db, settings = _app(db_url)
+    with client:
+        sweep_id = client.post("/v1/sweeps", json=GRID).json()["id"]
+        assert _next(db, settings)[0] == "succeeded"
+        members = _members(db, sweep_id)
+        assert [m["state"] for m in members] == ["succeeded", "succeeded", "queued", "succeeded"]
+        assert members[2]["lost_attempts"] == 1 and not members[2]["results_stored"]
+    db.dispose()

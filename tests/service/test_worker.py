@@ -6,7 +6,6 @@ import datetime as dt
 from collections.abc import Callable
 from typing import Any
 
-import pytest
 import sqlalchemy as sa
 
 from service.db import Database, utcnow
@@ -189,16 +188,16 @@ def test_a_half_written_run_is_never_succeeded(client: Any, db: Database, settin
     monkeypatch.setattr(results, "write_telemetry", fail_midway)
     monkeypatch.setattr("service.worker.time.sleep", lambda _s: None)
     run_id = client.post("/v1/runs", json=SHORT).json()["id"]
-    with pytest.raises(sa.exc.OperationalError):
-        process_run(_ctx(db, settings), Job(run_id, 1))
+    queue = RecordingQueue()
+    assert process_run(_ctx(db, settings, queue), Job(run_id, 1)) == "lost"
     assert calls["n"] == 3  # retried, then given up
     row = _run(db, run_id)
-    assert row["state"] == "running" and not row["results_stored"]
+    # Released at once as a lost attempt (not left running until its lease expires), results unseen.
+    assert row["state"] == "queued" and row["lost_attempts"] == 1 and not row["results_stored"]
     assert _count(db, telemetry_chunks, run_id) == 0 and _count(db, run_metrics, run_id) == 0
     assert client.get(f"/v1/runs/{run_id}/telemetry").status_code == 409
-    # The lease runs out; the run goes back to the queue and then succeeds.
+    assert [(j.run_id, j.attempt) for j in queue.jobs] == [(run_id, 2)]
     monkeypatch.setattr(results, "write_telemetry", real)
-    reconcile(db, RecordingQueue(), max_attempts=3, now=utcnow() + dt.timedelta(seconds=settings.lease_s + 1))
     assert process_run(_ctx(db, settings), Job(run_id, 2)) == "succeeded"
     assert _count(db, telemetry_chunks, run_id) == 39 * 3
 
