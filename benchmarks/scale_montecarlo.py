@@ -191,7 +191,7 @@ def run_once(
             member = client.get(f"/v1/runs/{client.get(location + '/runs.csv').text.splitlines()[1].split(',')[1]}")
             scenario = member.json()["scenario"]
             steps = scenario["duration_s"] / scenario["step_s"]
-            failures = []
+            failures: list[dict[str, Any]] = []
             for line in client.get(location + "/runs.csv").text.splitlines()[1:]:
                 index, run_id, state = line.split(",")[:3]
                 if state != "succeeded" and len(failures) < 5:
