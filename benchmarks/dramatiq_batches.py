@@ -26,6 +26,7 @@ import httpx
 import sqlalchemy as sa
 
 from benchmarks.scale_montecarlo import MC_CHANNELS, sweep_body
+from benchmarks.service_common import server
 
 _LOG_TIME = re.compile(r"^\[(\d{4}-\d\d-\d\d \d\d:\d\d:\d\d,\d{3})\] \[PID (\d+)\].*attempt 1: None$")
 
@@ -39,33 +40,23 @@ def main() -> None:
     env = {**{k: v for k, v in os.environ.items() if not k.startswith("SPINAXIS_") or k == "SPINAXIS_REDIS_URL"},
            "SPINAXIS_DATABASE_URL": url, "SPINAXIS_QUEUE": "dramatiq",
            "SPINAXIS_REDIS_NAMESPACE": f"spinaxis-dq-{secrets.token_hex(3)}"}  # fmt: skip
-    api = subprocess.Popen([sys.executable, "-m", "service.cli.main", "serve", "--port", "0", "--workers", "0",
-                            "--log-level", "warning"], cwd=tmp, env=env, stderr=subprocess.PIPE, text=True)  # fmt: skip
     log_path = tmp / "workers.log"
-    with log_path.open("w") as log:
+    with server(url, serve_workers=0, env=env) as address, log_path.open("w") as log:
         workers = subprocess.Popen([sys.executable, "-m", "service.cli.main", "worker", "--processes", "2",
                                     "--threads", "1"], cwd=tmp, env=env, stdout=log, stderr=log)  # fmt: skip
-    try:
-        assert api.stderr is not None
-        address = None
-        while address is None:
-            line = api.stderr.readline()
-            if not line:
-                raise SystemExit(f"serve exited: {api.wait()}")
-            found = re.search(r"listening on (http://\S+)", line)
-            address = found.group(1) if found else None
-        client = httpx.Client(base_url=address, timeout=60)
-        while client.get("/readyz").json()["checks"]["workers"]["alive"] < 2:
-            time.sleep(0.2)
-        t0 = time.perf_counter()
-        location = client.post("/v1/sweeps", json=sweep_body(args.members, None, MC_CHANNELS)).headers["Location"]
-        while client.get(location).json()["state"] in ("queued", "running"):
-            time.sleep(0.3)
-        wall = time.perf_counter() - t0
-    finally:
-        for process in (workers, api):
-            process.terminate()
-            process.wait(timeout=60)
+        try:
+            client = httpx.Client(base_url=address, timeout=60)
+            while client.get("/readyz").json()["checks"]["workers"]["alive"] < 2:
+                time.sleep(0.2)
+            t0 = time.perf_counter()
+            body = sweep_body(args.members, None, MC_CHANNELS)
+            location = client.post("/v1/sweeps", json=body).headers["Location"]
+            while client.get(location).json()["state"] in ("queued", "running"):
+                time.sleep(0.3)
+            wall = time.perf_counter() - t0
+        finally:
+            workers.terminate()
+            workers.wait(timeout=60)
     engine = sa.create_engine(url)
     with engine.connect() as conn:
         rows = conn.execute(sa.text("SELECT worker_id, started_at FROM run_attempts ORDER BY started_at")).all()
