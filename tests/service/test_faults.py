@@ -34,6 +34,7 @@ from service.models import run_attempts, run_metrics, runs, telemetry_chunks, wo
 from service.settings import Settings
 from tests.service._backends import PostgresServer
 from tests.service.conftest import SHORT, assert_problem, long_run, make_settings, wait_for
+from tests.service.test_serve import serve_command, serve_environment
 
 BUSY_MS = 300  # the busy timeout / lock_timeout of the service under test [ms]
 
@@ -59,17 +60,8 @@ def serve(
 
     ``max_file_bytes``: no file of the service (its workers included) may grow beyond it, a full disk.
     """
-    environment = {
-        **{k: v for k, v in os.environ.items() if not k.startswith("SPINAXIS_")},
-        "SPINAXIS_DATABASE_URL": db_url,
-        "SPINAXIS_MAX_DURATION_S": "5e6",
-        "SPINAXIS_HEARTBEAT_S": "0.1",
-        **(env or {}),
-    }
     process = subprocess.Popen(
-        [sys.executable, "-m", "service.cli.main", "serve", "--port", "0", "--workers", str(workers),
-         "--log-level", "warning"],
-        cwd=cwd, env=environment, stderr=subprocess.PIPE, text=True,
+        serve_command(workers), cwd=cwd, env=serve_environment(db_url, env or {}), stderr=subprocess.PIPE, text=True,
         preexec_fn=None if max_file_bytes is None else lambda: _limit_files(max_file_bytes),
     )  # fmt: skip
     assert process.stderr is not None

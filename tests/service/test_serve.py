@@ -21,23 +21,31 @@ from service.models import run_attempts
 from tests.service.conftest import SHORT, long_run, wait_for
 
 
-@contextmanager
-def serve(
-    db_url: str, workers: int, cwd: Path, *, host: str | None = None, seen: list[str] | None = None, **env: str
-) -> Iterator[tuple[httpx.Client, subprocess.Popen[str]]]:
-    """Start ``spinaxis serve --port 0`` and yield a client on its address (``seen``: its first stderr lines)."""
-    environment = {
+def serve_command(workers: int, host: str | None = None) -> list[str]:
+    """``spinaxis serve`` on any free port with ``workers`` local workers."""
+    return [sys.executable, "-m", "service.cli.main", "serve", "--port", "0", "--workers", str(workers),
+            "--log-level", "warning", *(["--host", host] if host else [])]  # fmt: skip
+
+
+def serve_environment(db_url: str, env: dict[str, str]) -> dict[str, str]:
+    """This process's environment without its SPINAXIS_* settings, plus the database and ``env``."""
+    return {
         **{k: v for k, v in os.environ.items() if not k.startswith("SPINAXIS_")},
         "SPINAXIS_DATABASE_URL": db_url,
         "SPINAXIS_MAX_DURATION_S": "5e6",
         "SPINAXIS_HEARTBEAT_S": "0.1",
         **env,
     }
+
+
+@contextmanager
+def serve(
+    db_url: str, workers: int, cwd: Path, *, host: str | None = None, seen: list[str] | None = None, **env: str
+) -> Iterator[tuple[httpx.Client, subprocess.Popen[str]]]:
+    """Start ``spinaxis serve --port 0`` and yield a client on its address (``seen``: its first stderr lines)."""
     process = subprocess.Popen(
-        [sys.executable, "-m", "service.cli.main", "serve", "--port", "0", "--workers", str(workers),
-         "--log-level", "warning", *(["--host", host] if host else [])],
-        cwd=cwd, env=environment, stderr=subprocess.PIPE, text=True,
-    )  # fmt: skip
+        serve_command(workers, host), cwd=cwd, env=serve_environment(db_url, env), stderr=subprocess.PIPE, text=True
+    )
     assert process.stderr is not None
     address = None
     deadline = time.monotonic() + 60
