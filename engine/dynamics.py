@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from engine.jit import kernel
+from engine.jit import inline_kernel
 
 Inertia9 = tuple[float, float, float, float, float, float, float, float, float]
 Matrix9 = Inertia9  # any 3x3 matrix as a row-major 9-tuple
@@ -21,7 +21,7 @@ def inertia9(M: np.ndarray) -> Inertia9:
             float(m[6]), float(m[7]), float(m[8]))  # fmt: skip
 
 
-@kernel
+@inline_kernel
 def dcm_BI(q0: float, q1: float, q2: float, q3: float) -> Matrix9:
     """Row-major dcm_BI of the unit quaternion q_BI (rows: the body axes in frame I) [-]."""
     return (
@@ -37,7 +37,7 @@ def dcm_BI(q0: float, q1: float, q2: float, q3: float) -> Matrix9:
     )
 
 
-@kernel
+@inline_kernel
 def state_derivative(
     q0: float,
     q1: float,

@@ -10,7 +10,7 @@ import math
 import numpy as np
 
 from engine.dynamics import Inertia9, state_derivative
-from engine.jit import kernel
+from engine.jit import inline_kernel, loop_kernel
 
 # Layout of the orbit parameter vector handed to the compiled loop (SI, rad).
 ORB_RADIUS = 0  # [m]
@@ -37,7 +37,7 @@ STATUS_NONFINITE = 1
 STATUS_DIVERGED = 2
 
 
-@kernel
+@inline_kernel
 def nadir_I(t: float, orb: np.ndarray) -> tuple[float, float, float]:
     """Unit vector from the Earth's centre to the spacecraft in frame I at time t [s]."""
     a = orb[ORB_ALPHA0] + orb[ORB_N] * t
@@ -45,14 +45,14 @@ def nadir_I(t: float, orb: np.ndarray) -> tuple[float, float, float]:
     return nadir_from_trig(math.cos(a), math.sin(a), math.cos(b), math.sin(b), orb)
 
 
-@kernel
+@inline_kernel
 def nadir_from_trig(ca: float, sa: float, cb: float, sb: float, orb: np.ndarray) -> tuple[float, float, float]:
     """Unit position vector in frame I from cos/sin of alpha and beta."""
     cx, sx = orb[ORB_COS_XI], orb[ORB_SIN_XI]
     return ca * sb + sa * cx * cb, sa * sx, ca * cb - sa * cx * sb
 
 
-@kernel
+@inline_kernel
 def orbit_trig(t: float, orb: np.ndarray) -> tuple[float, float, float, float]:
     """``(cos a, sin a, cos b, sin b)`` of the orbit angles alpha, beta at time t [s], exactly."""
     a = orb[ORB_ALPHA0] + orb[ORB_N] * t
@@ -60,7 +60,7 @@ def orbit_trig(t: float, orb: np.ndarray) -> tuple[float, float, float, float]:
     return math.cos(a), math.sin(a), math.cos(b), math.sin(b)
 
 
-@kernel
+@inline_kernel
 def half_step_rotation(h: float, orb: np.ndarray) -> tuple[float, float, float, float]:
     """cos/sin of the alpha and beta increments over h/2 [s] (constant for a fixed step)."""
     da = orb[ORB_N] * 0.5 * h
@@ -68,7 +68,7 @@ def half_step_rotation(h: float, orb: np.ndarray) -> tuple[float, float, float, 
     return math.cos(da), math.sin(da), math.cos(db), math.sin(db)
 
 
-@kernel
+@inline_kernel
 def rotate(c: float, s: float, cd: float, sd: float) -> tuple[float, float]:
     """Angle addition: cos/sin of (x + d) from cos/sin of x and d."""
     return c * cd - s * sd, s * cd + c * sd
@@ -79,7 +79,7 @@ Trig4 = tuple[float, float, float, float]
 Vec3 = tuple[float, float, float]
 
 
-@kernel
+@inline_kernel
 def to_inertial(
     q0: float, q1: float, q2: float, q3: float, v0: float, v1: float, v2: float
 ) -> tuple[float, float, float]:
@@ -91,7 +91,7 @@ def to_inertial(
     )
 
 
-@kernel
+@inline_kernel
 def rk4_step(
     x: State7,
     h: float,
@@ -178,7 +178,7 @@ def rk4_step(
     return xn, (ca, sa, cb, sb), hg, ht
 
 
-@kernel
+@inline_kernel
 def check_state(x: State7, max_rate_rad_s: float) -> int:
     """STATUS_OK, STATUS_NONFINITE (NaN/Inf anywhere) or STATUS_DIVERGED (|w| above the limit)."""
     for v in x:
@@ -189,7 +189,7 @@ def check_state(x: State7, max_rate_rad_s: float) -> int:
     return STATUS_OK
 
 
-@kernel
+@loop_kernel
 def propagate(
     x0: np.ndarray,
     orb: np.ndarray,

@@ -93,6 +93,32 @@ def kernel(fn: F) -> F:
     return _numba.njit(cache=True, error_model="numpy", fastmath={"contract"})(fn)  # type: ignore[no-any-return,unused-ignore]
 
 
+def loop_kernel(fn: F) -> F:
+    """Like :func:`kernel`, for the hot loop: compiled without numba's reference counting.
+
+    Arrays passed in are only borrowed, so a call costs no atomic increments and decrements of
+    their counts (they were half of the loop's time, and two threads contend for the count of a
+    shared array). Such a function must not allocate arrays.
+    """
+    if _numba is None:
+        return fn
+    return _numba.njit(cache=True, error_model="numpy", fastmath={"contract"}, _nrt=False)(fn)  # type: ignore[no-any-return,unused-ignore]
+
+
+def inline_kernel(fn: F) -> F:
+    """Like :func:`loop_kernel`, inlined into every compiled caller (helpers and the stages of a pass).
+
+    LLVM leaves many of these as calls that pass tuples through memory; inlining them keeps the values
+    in registers (a 200-minute ``celestial-scan`` loop: 7.6 to 6.3 ms). Rarely called functions stay
+    calls, so that compiling stays short.
+    """
+    if _numba is None:
+        return fn
+    return _numba.njit(  # type: ignore[no-any-return,unused-ignore]
+        cache=True, error_model="numpy", fastmath={"contract"}, _nrt=False, inline="always"
+    )(fn)
+
+
 def parallel_kernel(fn: F) -> F:
     """Like :func:`kernel`, with ``numba.prange`` loops run on threads (plain ``range`` without numba)."""
     if _numba is None:

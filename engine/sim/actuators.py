@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from engine.jit import kernel
+from engine.jit import inline_kernel
 from engine.sim.layout import EV_PULSE, P_MDOT_X, P_MIN_PULSE, P_MIS_COS_X, P_MIS_SIN_X, P_MIS_X, P_TAU_X
 from engine.sim.state import emit
 
@@ -29,7 +29,7 @@ A_SIZE = 20
 INF = math.inf
 
 
-@kernel
+@inline_kernel
 def valve_axis(
     j: int, t: float, h: float, c: float, P: np.ndarray, A: np.ndarray, EV: np.ndarray, C: np.ndarray
 ) -> tuple[float, float]:
@@ -64,7 +64,7 @@ def valve_axis(
     return v, d
 
 
-@kernel
+@inline_kernel
 def valve_update(
     t: float, h: float, cmd: tuple[float, float, float], P: np.ndarray, A: np.ndarray, EV: np.ndarray, C: np.ndarray
 ) -> tuple[float, float, float, float, float, float]:
@@ -86,7 +86,7 @@ def set_misalignment(P: np.ndarray, j: int, angle_rad: float) -> None:
     P[P_MIS_SIN_X + j] = math.sin(angle_rad)
 
 
-@kernel
+@inline_kernel
 def couple_torque_B(signs: tuple[float, float, float], P: np.ndarray) -> tuple[float, float, float]:
     """Body torque [N·m] of the couples with the given signs; each axis tilted by its misalignment."""
     # cos/sin of the tilts are set once per run (set_misalignment), not on every step.

@@ -21,7 +21,7 @@ import math
 
 import numpy as np
 
-from engine.jit import kernel
+from engine.jit import inline_kernel, loop_kernel
 from engine.sim.layout import (
     CMD_A,
     CMD_GAINS,
@@ -92,7 +92,7 @@ EPH_SIN_GAMMA = 4
 EPH_SIZE = 5
 
 
-@kernel
+@inline_kernel
 def schmitt(e: float, state: float, deadzone: float, hysteresis: float) -> float:
     """Pulse modulator with deadzone and hysteresis: the new thruster command (-1, 0, +1).
 
@@ -115,7 +115,7 @@ def schmitt(e: float, state: float, deadzone: float, hysteresis: float) -> float
     return 1.0 if e < -off else 0.0
 
 
-@kernel
+@inline_kernel
 def quat_propagate(
     q0: float, q1: float, q2: float, q3: float, w0: float, w1: float, w2: float, dt: float
 ) -> tuple[float, float, float, float]:
@@ -137,7 +137,7 @@ def quat_propagate(
     return r0 * n, r1 * n, r2 * n, r3 * n
 
 
-@kernel
+@inline_kernel
 def body_from_inertial(F: np.ndarray, v0: float, v1: float, v2: float) -> tuple[float, float, float]:
     """A frame-I vector in estimated body axes, C_BI(q_est) v."""
     q0, q1, q2, q3 = F[F_QEST], F[F_QEST + 1], F[F_QEST + 2], F[F_QEST + 3]
@@ -147,7 +147,7 @@ def body_from_inertial(F: np.ndarray, v0: float, v1: float, v2: float) -> tuple[
     return b0, b1, b2
 
 
-@kernel
+@inline_kernel
 def ephemeris_frame(t: float, eph: np.ndarray) -> tuple[float, float, float, float, float, float, float, float, float]:
     """Rows x_i, y_i, z_i of the quasi-inertial frame in frame I, from the onboard Sun ephemeris."""
     th = eph[EPH_THETA0] + eph[EPH_THETA_RATE] * t
@@ -156,7 +156,7 @@ def ephemeris_frame(t: float, eph: np.ndarray) -> tuple[float, float, float, flo
     return -sg, -cg, 0.0, ct * cg, -ct * sg, -st, st * cg, -st * sg, ct
 
 
-@kernel
+@inline_kernel
 def psi1(t: float, F: np.ndarray, eph: np.ndarray) -> float:
     """Gyro-derived yaw psi_1 [rad]: the estimate's yaw relative to the onboard frame i (Eq. 2 inverse)."""
     _, _, _, y0, y1, y2, _, _, _ = ephemeris_frame(t, eph)
@@ -164,7 +164,7 @@ def psi1(t: float, F: np.ndarray, eph: np.ndarray) -> float:
     return math.atan2(by0, by1)  # b12 / b22, with b_jk = (body axis j) . (axis k of frame i)
 
 
-@kernel
+@loop_kernel
 def set_offset_reference(t: float, F: np.ndarray, eph: np.ndarray) -> None:
     """Fix the Mode 3 reference axis in frame I: offset from the current Sun line toward azimuth."""
     x0, x1, x2, y0, y1, y2, z0, z1, z2 = ephemeris_frame(t, eph)
@@ -175,7 +175,7 @@ def set_offset_reference(t: float, F: np.ndarray, eph: np.ndarray) -> None:
     F[F_REF + 2] = ri0 * x2 + ri1 * y2 + ri2 * z2
 
 
-@kernel
+@loop_kernel
 def next_arm_time(t: float, F: np.ndarray, P: np.ndarray) -> float:
     """First arming point after t: sunrise + delay + j * period / 2 (clock referenced to sunrise)."""
     half = 0.5 * P[P_PERIOD]
@@ -186,7 +186,7 @@ def next_arm_time(t: float, F: np.ndarray, P: np.ndarray) -> float:
     return first + j * half
 
 
-@kernel
+@loop_kernel
 def enter_mode(
     mode: int, t: float, arm_now: bool, F: np.ndarray, P: np.ndarray, eph: np.ndarray, EV: np.ndarray, C: np.ndarray
 ) -> None:
@@ -213,7 +213,7 @@ def enter_mode(
     F[F_ACTIVE] = 1.0 if mode == MODE_ACQ else 0.0
 
 
-@kernel
+@loop_kernel
 def fsw_apply_command(
     cmd: np.ndarray,
     t: float,
@@ -249,7 +249,7 @@ def fsw_apply_command(
         emit(EV, C, EV_GROUND, t, -1, 0, 0.0)
 
 
-@kernel
+@inline_kernel
 def fsw_step(
     t: float,
     meas: tuple,

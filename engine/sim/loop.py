@@ -36,7 +36,7 @@ from engine.integrators import (
     orbit_trig,
     rk4_step,
 )
-from engine.jit import kernel
+from engine.jit import inline_kernel, loop_kernel
 from engine.sim.actuators import (
     A_IMP_AXIS,
     A_IMPULSE,
@@ -121,7 +121,7 @@ from engine.sim.state import (
 )
 
 
-@kernel
+@inline_kernel
 def shadow(r0: float, r1: float, r2: float, s0: float, s1: float, s2: float, orb: np.ndarray) -> float:
     """Signed distance to the shadow cylinder [m] (< 0 in shadow), as engine.orbit.CircularOrbit.shadow_batch."""
     d = r0 * s0 + r1 * s1 + r2 * s2
@@ -131,7 +131,7 @@ def shadow(r0: float, r1: float, r2: float, s0: float, s1: float, s2: float, orb
     return R * math.sqrt(max(0.0, 1.0 - d * d)) - orb[ORB_R_BODY]
 
 
-@kernel
+@loop_kernel
 def star_tracker_uplink(x: tuple, sigma: float, n0: float, n1: float, n2: float) -> tuple[float, float, float, float]:
     """Ground attitude estimate: the true q_BI times a small random rotation of sigma rad per axis."""
     e0, e1, e2 = 0.5 * sigma * n0, 0.5 * sigma * n1, 0.5 * sigma * n2
@@ -145,7 +145,7 @@ def star_tracker_uplink(x: tuple, sigma: float, n0: float, n1: float, n2: float)
     )
 
 
-@kernel
+@inline_kernel
 def record(
     REC: np.ndarray, C: np.ndarray, t: float, x: tuple, meas: tuple, S: np.ndarray, F: np.ndarray,
     A: np.ndarray, eph: np.ndarray, sample_s: float, s0: float, s1: float, s2: float,
@@ -186,7 +186,7 @@ def record(
     C[C_N_REC] = r + 1
 
 
-@kernel
+@inline_kernel
 def interval_edge(
     IV: np.ndarray, C: np.ndarray, opening: bool, t: float, x: tuple, S: np.ndarray, A: np.ndarray
 ) -> None:
@@ -218,7 +218,7 @@ def interval_edge(
         IV[n, IV_X_END + j] = x[j]
 
 
-@kernel
+@loop_kernel
 def run_chunk(
     S: np.ndarray,
     F: np.ndarray,

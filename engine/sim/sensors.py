@@ -17,7 +17,7 @@ import math
 
 import numpy as np
 
-from engine.jit import kernel
+from engine.jit import inline_kernel
 from engine.sim.layout import (
     NZ_COARSE,
     NZ_DRIFT,
@@ -40,19 +40,19 @@ from engine.sim.state import S_GBIAS
 Measurement = tuple[float, float, float, float, float, float, float, float, float, float]
 
 
-@kernel
+@inline_kernel
 def stage_scale(value: float, scale_error: float) -> float:
     """Scale-factor stage: value (1 + error)."""
     return value * (1.0 + scale_error)
 
 
-@kernel
+@inline_kernel
 def stage_error(value: float, bias: float, sigma: float, unit_normal: float) -> float:
     """Bias + white-noise stage: value + bias + sigma n."""
     return value + bias + sigma * unit_normal
 
 
-@kernel
+@inline_kernel
 def stage_quantize(value: float, quantum: float) -> float:
     """Quantization stage: nearest multiple of the quantum (none when quantum <= 0)."""
     if quantum <= 0.0:
@@ -60,13 +60,13 @@ def stage_quantize(value: float, quantum: float) -> float:
     return quantum * math.floor(value / quantum + 0.5)
 
 
-@kernel
+@inline_kernel
 def stage_limit(value: float, limit: float) -> float:
     """Saturation stage: clip to +-limit."""
     return max(-limit, min(limit, value))
 
 
-@kernel
+@inline_kernel
 def sun_in_body(x: tuple, s0: float, s1: float, s2: float) -> tuple[float, float, float]:
     """Sun unit vector in body axes, C_BI(q) z_i (truth)."""
     q0, q1, q2, q3 = x[0], x[1], x[2], x[3]
@@ -76,7 +76,7 @@ def sun_in_body(x: tuple, s0: float, s1: float, s2: float) -> tuple[float, float
     return b0, b1, b2
 
 
-@kernel
+@inline_kernel
 def fine_sun_sensor(
     sb0: float, sb1: float, sb2: float, eclipse: bool, P: np.ndarray, nx: float, ny: float
 ) -> tuple[float, float, float]:
@@ -92,7 +92,7 @@ def fine_sun_sensor(
     return math.sin(dx), -math.sin(dy), 1.0
 
 
-@kernel
+@inline_kernel
 def coarse_sun_sensor(
     sb0: float, sb1: float, sb2: float, eclipse: bool, P: np.ndarray, n0: float, n1: float, n2: float
 ) -> tuple[float, float, float, float]:
@@ -107,7 +107,7 @@ def coarse_sun_sensor(
     return v0 / norm, v1 / norm, v2 / norm, 1.0
 
 
-@kernel
+@inline_kernel
 def rate_gyros(
     w0: float, w1: float, w2: float, dt: float, P: np.ndarray, S: np.ndarray, row: np.ndarray
 ) -> tuple[float, float, float]:
@@ -131,7 +131,7 @@ def rate_gyros(
     return out0, out1, out2
 
 
-@kernel
+@inline_kernel
 def sense(
     x: tuple, s0: float, s1: float, s2: float, eclipse: bool, dt: float, P: np.ndarray, row: np.ndarray, S: np.ndarray
 ) -> Measurement:

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from engine.jit import kernel
+from engine.jit import inline_kernel
 from engine.sim.layout import EV_AXIS, EV_SIGN, EV_T, EV_TYPE, EV_VALUE
 
 # S: truth
@@ -36,7 +36,7 @@ C_EV_DROPPED = 6  # events beyond the buffer
 C_SIZE = 7
 
 
-@kernel
+@inline_kernel
 def emit(EV: np.ndarray, C: np.ndarray, kind: int, t: float, axis: int, sign: int, value: float) -> None:
     """Append one event; beyond the buffer it is counted, not stored."""
     n = C[C_N_EV]
