@@ -136,14 +136,23 @@ TRUTH_ROW_NAMES = (
 
 
 @kernel
-def truth_rows(t: np.ndarray, X: np.ndarray, orb: np.ndarray, I_B: np.ndarray, spin_ref_rad_s: float) -> np.ndarray:
+def truth_rows(
+    t: np.ndarray, X: np.ndarray, orb: np.ndarray, I_B: np.ndarray, spin_ref_rad_s: float, want: np.ndarray
+) -> np.ndarray:
     """``[n, len(TRUTH_ROW_NAMES)]``: truth_channels computed row by row in one compiled pass (SI, rad).
 
     The same formulas as :func:`truth_channels` (the reference, tests/engine/test_truth_rows.py),
     without its n x 3 x 3 temporaries: a tenth of the post-run time of a 12001-sample run.
+    ``want[j]`` (0 or 1) asks for column j; the others are NaN and cost nothing (a run that records
+    a few channels skips most of the trigonometry).
     """
     n = t.shape[0]
-    out = np.empty((n, 14))
+    out = np.full((n, 14), np.nan)
+    angles = want[0] or want[1] or want[2]
+    sun = want[3] or want[4] or want[5]
+    torque = want[7] or want[8] or want[9]
+    momentum = want[10] or want[11] or want[12]
+    nadir = torque or want[13]
     cg, sg = math.cos(orb[ORB_GAMMA]), math.sin(orb[ORB_GAMMA])
     cx, sx = orb[ORB_COS_XI], orb[ORB_SIN_XI]
     K, R, Rb = orb[ORB_K], orb[ORB_RADIUS], orb[ORB_R_BODY]
@@ -155,41 +164,47 @@ def truth_rows(t: np.ndarray, X: np.ndarray, orb: np.ndarray, I_B: np.ndarray, s
         x0, x1, x2 = -sg, -cg, 0.0
         y0, y1, y2 = ct * cg, -ct * sg, -st
         z0, z1, z2 = st * cg, -st * sg, ct
-        # [b_jk] = C_BI C_iI^T (Eq. 1): row j of C_BI against row k of C_iI
-        b01 = c00 * y0 + c01 * y1 + c02 * y2
-        b02 = c00 * z0 + c01 * z1 + c02 * z2
-        b11 = c10 * y0 + c11 * y1 + c12 * y2
-        b12 = c10 * z0 + c11 * z1 + c12 * z2
-        b20 = c20 * x0 + c21 * x1 + c22 * x2
-        b21 = c20 * y0 + c21 * y1 + c22 * y2
-        b22 = c20 * z0 + c21 * z1 + c22 * z2
-        out[r, 0] = math.atan2(b20, b22)  # inverse of Eq. 2
-        out[r, 1] = math.asin(min(1.0, max(-1.0, -b21)))
-        out[r, 2] = math.atan2(b01, b11)
-        out[r, 3] = math.asin(min(1.0, max(-1.0, b12)))  # Eq. 15
-        out[r, 4] = -math.asin(min(1.0, max(-1.0, b02)))
-        out[r, 5] = math.atan2(math.hypot(b20, b21), b22)
+        if angles or sun:
+            # [b_jk] = C_BI C_iI^T (Eq. 1): row j of C_BI against row k of C_iI
+            b01 = c00 * y0 + c01 * y1 + c02 * y2
+            b02 = c00 * z0 + c01 * z1 + c02 * z2
+            b11 = c10 * y0 + c11 * y1 + c12 * y2
+            b12 = c10 * z0 + c11 * z1 + c12 * z2
+            b20 = c20 * x0 + c21 * x1 + c22 * x2
+            b21 = c20 * y0 + c21 * y1 + c22 * y2
+            b22 = c20 * z0 + c21 * z1 + c22 * z2
+            if angles:
+                out[r, 0] = math.atan2(b20, b22)  # inverse of Eq. 2
+                out[r, 1] = math.asin(min(1.0, max(-1.0, -b21)))
+                out[r, 2] = math.atan2(b01, b11)
+            if sun:
+                out[r, 3] = math.asin(min(1.0, max(-1.0, b12)))  # Eq. 15
+                out[r, 4] = -math.asin(min(1.0, max(-1.0, b02)))
+                out[r, 5] = math.atan2(math.hypot(b20, b21), b22)
         w0, w1, w2 = X[r, 4], X[r, 5], X[r, 6]
         out[r, 6] = (w2 - spin_ref_rad_s) / spin_ref_rad_s
-        a = orb[ORB_ALPHA0] + orb[ORB_N] * t[r]
-        b = orb[ORB_BETA0] + orb[ORB_BETA_RATE] * t[r]
-        ca, sa, cb, sb = math.cos(a), math.sin(a), math.cos(b), math.sin(b)
-        r0, r1, r2 = ca * sb + sa * cx * cb, sa * sx, ca * cb - sa * cx * sb  # nadir_I_batch
-        n0 = c00 * r0 + c01 * r1 + c02 * r2
-        n1 = c10 * r0 + c11 * r1 + c12 * r2
-        n2 = c20 * r0 + c21 * r1 + c22 * r2
-        i0 = I_B[0, 0] * n0 + I_B[0, 1] * n1 + I_B[0, 2] * n2
-        i1 = I_B[1, 0] * n0 + I_B[1, 1] * n1 + I_B[1, 2] * n2
-        i2 = I_B[2, 0] * n0 + I_B[2, 1] * n1 + I_B[2, 2] * n2
-        out[r, 7] = K * (n1 * i2 - n2 * i1)  # Eq. A1
-        out[r, 8] = K * (n2 * i0 - n0 * i2)
-        out[r, 9] = K * (n0 * i1 - n1 * i0)
-        h0 = I_B[0, 0] * w0 + I_B[0, 1] * w1 + I_B[0, 2] * w2
-        h1 = I_B[1, 0] * w0 + I_B[1, 1] * w1 + I_B[1, 2] * w2
-        h2 = I_B[2, 0] * w0 + I_B[2, 1] * w1 + I_B[2, 2] * w2
-        out[r, 10] = c00 * h0 + c10 * h1 + c20 * h2  # H_I = C_BI^T (I_B w)
-        out[r, 11] = c01 * h0 + c11 * h1 + c21 * h2
-        out[r, 12] = c02 * h0 + c12 * h1 + c22 * h2
-        d = r0 * z0 + r1 * z1 + r2 * z2
-        out[r, 13] = 1.0 if (d < 0.0 and R * R * (1.0 - d * d) < Rb * Rb) else 0.0
+        if nadir:
+            a = orb[ORB_ALPHA0] + orb[ORB_N] * t[r]
+            b = orb[ORB_BETA0] + orb[ORB_BETA_RATE] * t[r]
+            ca, sa, cb, sb = math.cos(a), math.sin(a), math.cos(b), math.sin(b)
+            r0, r1, r2 = ca * sb + sa * cx * cb, sa * sx, ca * cb - sa * cx * sb  # nadir_I_batch
+            if torque:
+                n0 = c00 * r0 + c01 * r1 + c02 * r2
+                n1 = c10 * r0 + c11 * r1 + c12 * r2
+                n2 = c20 * r0 + c21 * r1 + c22 * r2
+                i0 = I_B[0, 0] * n0 + I_B[0, 1] * n1 + I_B[0, 2] * n2
+                i1 = I_B[1, 0] * n0 + I_B[1, 1] * n1 + I_B[1, 2] * n2
+                i2 = I_B[2, 0] * n0 + I_B[2, 1] * n1 + I_B[2, 2] * n2
+                out[r, 7] = K * (n1 * i2 - n2 * i1)  # Eq. A1
+                out[r, 8] = K * (n2 * i0 - n0 * i2)
+                out[r, 9] = K * (n0 * i1 - n1 * i0)
+            d = r0 * z0 + r1 * z1 + r2 * z2
+            out[r, 13] = 1.0 if (d < 0.0 and R * R * (1.0 - d * d) < Rb * Rb) else 0.0
+        if momentum:
+            h0 = I_B[0, 0] * w0 + I_B[0, 1] * w1 + I_B[0, 2] * w2
+            h1 = I_B[1, 0] * w0 + I_B[1, 1] * w1 + I_B[1, 2] * w2
+            h2 = I_B[2, 0] * w0 + I_B[2, 1] * w1 + I_B[2, 2] * w2
+            out[r, 10] = c00 * h0 + c10 * h1 + c20 * h2  # H_I = C_BI^T (I_B w)
+            out[r, 11] = c01 * h0 + c11 * h1 + c21 * h2
+            out[r, 12] = c02 * h0 + c12 * h1 + c22 * h2
     return out

@@ -25,7 +25,8 @@ def recorded():
 def test_truth_rows_equal_the_numpy_reference(recorded) -> None:
     run, t, X = recorded
     ref = truth_channels(t, X, run.orb, run.I_B, run.spin_ref_rad_s)
-    got = truth_rows(t, np.ascontiguousarray(X), run.orb, np.ascontiguousarray(run.I_B), run.spin_ref_rad_s)
+    every = np.ones(len(TRUTH_ROW_NAMES), dtype=np.uint8)
+    got = truth_rows(t, np.ascontiguousarray(X), run.orb, np.ascontiguousarray(run.I_B), run.spin_ref_rad_s, every)
     assert got.shape == (t.size, len(TRUTH_ROW_NAMES))
     for j, name in enumerate(TRUTH_ROW_NAMES):
         scale = max(1.0, float(np.abs(ref[name]).max()))
@@ -33,3 +34,21 @@ def test_truth_rows_equal_the_numpy_reference(recorded) -> None:
     assert np.array_equal(got[:, TRUTH_ROW_NAMES.index("in_eclipse")], ref["in_eclipse"])
     assert 0 < ref["in_eclipse"].mean() < 1  # the run crosses the shadow both ways
     assert np.abs(ref["torque_gg_x"]).max() > 0 and np.abs(ref["h_y"]).max() > 0
+
+
+@pytest.mark.parametrize("names", [("delta_x",), ("h_y", "in_eclipse"), ("torque_gg_z", "psi", "spin_rate_error"), ()])
+def test_truth_rows_compute_only_the_columns_asked_for(recorded, names) -> None:
+    run, t, X = recorded
+    args = (t, np.ascontiguousarray(X), run.orb, np.ascontiguousarray(run.I_B), run.spin_ref_rad_s)
+    full = truth_rows(*args, np.ones(len(TRUTH_ROW_NAMES), dtype=np.uint8))
+    want = np.array([name in names for name in TRUTH_ROW_NAMES], dtype=np.uint8)
+    got = truth_rows(*args, want)
+    for j, name in enumerate(TRUTH_ROW_NAMES):
+        if want[j] or name == "spin_rate_error":  # one subtraction: always computed
+            assert np.array_equal(got[:, j], full[:, j]), name
+        else:  # skipped, or computed with a column of its group that was asked for
+            assert np.isnan(got[:, j]).all() or np.array_equal(got[:, j], full[:, j]), name
+    skipped = [name for j, name in enumerate(TRUTH_ROW_NAMES) if np.isnan(got[:, j]).all()]
+    assert len(skipped) >= len(TRUTH_ROW_NAMES) - 1 - 3 * max(1, len(names))
+    if not names:
+        assert skipped == [name for name in TRUTH_ROW_NAMES if name != "spin_rate_error"]
