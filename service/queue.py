@@ -12,6 +12,7 @@ from __future__ import annotations
 import datetime as dt
 import logging
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any, Protocol
 
@@ -35,6 +36,17 @@ class JobQueue(Protocol):
     def enqueue(self, job: Job) -> None:
         """Deliver ``job``; called only after the run row it names is committed."""
         ...
+
+
+def enqueue_groups(queue: JobQueue, groups: Sequence[Sequence[Job]]) -> None:
+    """Deliver jobs meant to run together: one message a group where the queue sends messages."""
+    send_group = getattr(queue, "enqueue_group", None)
+    for group in groups:
+        if send_group is not None and len(group) > 1:
+            send_group(list(group))
+        else:
+            for job in group:
+                queue.enqueue(job)
 
 
 class JobSource(Protocol):

@@ -67,7 +67,11 @@ def infra_only(max_retries: int) -> Any:
 
 
 class DramatiqQueue:
-    """Sends one message per job (ids and attempt only) to the workers' Redis queue."""
+    """Sends one message per job, or per group of sweep members, to the workers' Redis queue.
+
+    A message carries ids and attempts only: ``(run_id, attempt)``, and for a group the others as
+    ``group=[[run_id, attempt], ...]`` (service.worker.process_run claims each, fenced by attempt).
+    """
 
     def __init__(self, settings: Settings, db: Database, broker: Any | None = None) -> None:
         self.settings = settings
@@ -90,6 +94,20 @@ class DramatiqQueue:
             args=(job.run_id, job.attempt),
             kwargs={},
             options={"time_limit": limit_ms},
+        )
+        self.broker.enqueue(message)
+
+    def enqueue_group(self, jobs: list[Job]) -> None:
+        """One message for sweep members meant to run together (rows just committed)."""
+        from dramatiq import Message
+
+        lead, rest = jobs[0], jobs[1:]
+        message: Any = Message(
+            queue_name=self.settings.dramatiq_queue_name,
+            actor_name=ACTOR_NAME,
+            args=(lead.run_id, lead.attempt),
+            kwargs={"group": [[j.run_id, j.attempt] for j in rest]},
+            options={"time_limit": int((self.settings.run_time_limit_cap_s + BACKSTOP_S) * 1000)},
         )
         self.broker.enqueue(message)
 
@@ -163,14 +181,14 @@ class WorkerRuntime:
             except Exception:  # the broker may be down for a while; keep reconciling
                 log.exception("reconcile failed")
 
-    def process(self, run_id: str, attempt: int) -> str | None:
+    def process(self, run_id: str, attempt: int, group: list[list[Any]] | None = None) -> str | None:
         from service.worker import process_run
 
         reg = self.registration
         if reg is not None:
             reg.set("busy", run_id)
         try:
-            outcome = process_run(self.ctx, Job(run_id, attempt))
+            outcome = process_run(self.ctx, Job(run_id, attempt), [Job(str(r), int(a)) for r, a in group or ()])
         finally:
             if reg is not None:
                 reg.runs_done += 1
@@ -202,8 +220,8 @@ def install_worker(settings: Settings) -> Any:
     dramatiq.set_broker(broker)
 
     @dramatiq.actor(actor_name=ACTOR_NAME, queue_name=settings.dramatiq_queue_name, broker=broker)
-    def process_run_actor(run_id: str, attempt: int) -> None:
-        runtime.process(run_id, attempt)
+    def process_run_actor(run_id: str, attempt: int, group: list[list[Any]] | None = None) -> None:
+        runtime.process(run_id, attempt, group)
 
     broker.spinaxis_runtime = runtime
     return broker

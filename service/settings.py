@@ -65,6 +65,11 @@ class Settings(BaseSettings):
     sweep_batch_members: int = Field(
         default=64, ge=1, le=10_000, description="queued members of one sweep a worker runs together in one task"
     )
+    sweep_batch_bytes: int = Field(
+        default=256 * 2**20,
+        ge=2**20,
+        description="engine buffer memory of the members run together in one task [bytes]",
+    )
 
     # Queue backend.
     queue: Literal["local", "dramatiq"] = Field(

@@ -15,7 +15,7 @@ from __future__ import annotations
 import logging
 import threading
 import time
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -247,16 +247,12 @@ def time_limit_s(settings: Settings, duration_s: float) -> float:
     return min(limit, settings.run_time_limit_cap_s)
 
 
-# Telemetry and event buffers of the members run together in one task, at most [bytes].
-BATCH_BYTES = 256 * 2**20
-
-
 def _claim_siblings(ctx: WorkerContext, claim: repository.Claim, scenario: Scenario) -> list[repository.Claim]:
     from engine.sim.setup import buffer_bytes
     from service.sweeps.batch import claim_siblings
 
     # The batch holds every member's buffers twice (its own and the stacked copy).
-    budget = BATCH_BYTES - 2 * buffer_bytes(scenario)
+    budget = ctx.settings.sweep_batch_bytes - 2 * buffer_bytes(scenario)
     limit = ctx.settings.sweep_batch_members - 1
     if limit <= 0 or budget <= 0:
         return []
@@ -278,14 +274,30 @@ def _validated(ctx: WorkerContext, claims: list[repository.Claim]) -> list[tuple
     return out
 
 
-def process_run(ctx: WorkerContext, job: Job) -> str | None:
+def process_run(ctx: WorkerContext, job: Job, group: Sequence[Job] = ()) -> str | None:
     """Run attempt ``job.attempt`` of ``job.run_id``; returns how it ended, or None if not claimed.
 
     A sweep member is run together with up to ``sweep_batch_members - 1`` queued siblings it claims
-    (engine.sim.batch.simulate_many, identical results); each is stored on its own. Outcomes (of
-    ``job.run_id``): succeeded, failed, cancelled, interrupted (re-queued on shutdown), lost
-    (re-queued after an infrastructure error), abandoned (the lease was lost to another attempt).
+    (engine.sim.batch.simulate_many, identical results); each is stored on its own. A broker message
+    for a group of members names them in ``group``: those are claimed instead of any siblings, and
+    the first one claimed leads when ``job`` itself is no longer queued. Outcomes (of the lead):
+    succeeded, failed, cancelled, interrupted (re-queued on shutdown), lost (re-queued after an
+    infrastructure error), abandoned (the lease was lost to another attempt).
     """
+    if group:
+        with ctx.db.write() as conn:
+            now = utcnow()
+            claims = [
+                c
+                for j in (job, *group)
+                if (c := repository.claim(conn, j.run_id, j.attempt, ctx.worker_id, now, ctx.settings.lease_s))
+            ]
+        if not claims:
+            return None
+        log.info("run %s attempt %d claimed by %s with %d of its group", claims[0].run_id, claims[0].attempt,
+                 ctx.worker_id, len(claims) - 1)  # fmt: skip
+        valid = _validated(ctx, claims)
+        return _run_claims(ctx, valid)[0] if valid else "failed"
     claim = claim_job(ctx, job)
     if claim is None:
         return None

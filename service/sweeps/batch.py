@@ -2,8 +2,13 @@
 
 Each sibling is claimed with the same conditional UPDATE as a single run (``repository.claim``), so
 a member is still held by exactly one attempt of one worker, its lease is renewed, and its results
-are stored by its own fenced transaction. The broker's messages for the siblings then find them
-running and are dropped; a member whose worker dies is re-queued alone when its lease expires.
+are stored by its own fenced transaction. A member whose worker dies is re-queued alone when its
+lease expires.
+
+With a broker, a new sweep is sent as one message per group of members (:func:`message_groups`,
+the same budget a worker claims by) rather than one per member: a message that a batch had made
+idle still cost the broker's handling of it. The worker claims exactly the members its message
+lists, each fenced by its attempt as above.
 """
 
 from __future__ import annotations
@@ -15,6 +20,7 @@ import sqlalchemy as sa
 from sqlalchemy.engine import Connection
 
 from service.models import runs
+from service.queue import Job
 from service.runs import repository
 
 
@@ -69,3 +75,23 @@ def claim_siblings(
             claims.append(claim)
             budget_bytes -= need
     return claims
+
+
+def message_groups(members: list[tuple[Job, dict[str, Any]]], *, limit: int, budget_bytes: int) -> list[list[Job]]:
+    """The jobs of a sweep's queued members (with their scenarios) cut into the groups one task takes.
+
+    In member order, a group grows while it has fewer than ``limit`` members and their buffers, twice
+    over, fit in ``budget_bytes`` (as a worker counts its siblings, ``sweep_batch_bytes``); a member
+    too big for the budget is a group of its own.
+    """
+    groups: list[list[Job]] = []
+    used = 0
+    for job, scenario in members:
+        need = 2 * _member_bytes(scenario)
+        if groups and len(groups[-1]) < max(1, limit) and used + need <= budget_bytes:
+            groups[-1].append(job)
+            used += need
+        else:
+            groups.append([job])
+            used = need
+    return groups

@@ -28,10 +28,11 @@ from service.deps import AppState
 from service.ids import is_sweep_id, new_run_id, new_sweep_id
 from service.models import run_metrics, runs, sweeps
 from service.problems import ProblemError, run_error, validation_problem
-from service.queue import Job
+from service.queue import Job, enqueue_groups
 from service.runs.service import check_queue_room
 from service.runs.views import iso
 from service.scenarios.resolve import control_steps, preset_scenario, telemetry_samples
+from service.sweeps.batch import message_groups
 from service.validation import issues_from_pydantic
 from service.version import service_version
 
@@ -142,9 +143,11 @@ def create_sweep(state: AppState, principal: Principal, request: SweepCreate) ->
         )  # fmt: skip
         for start in range(0, len(rows), _INSERT_BATCH):
             conn.execute(runs.insert(), rows[start : start + _INSERT_BATCH])
-    for row in rows:  # after the commit: a job never names a row that is not there
-        if row["state"] == "queued":
-            state.queue.enqueue(Job(row["id"], 1))
+    # After the commit (a job never names a row that is not there), in the groups a worker takes.
+    queued = [(Job(row["id"], 1), row["scenario"]) for row in rows if row["state"] == "queued"]
+    settings = state.settings
+    groups = message_groups(queued, limit=settings.sweep_batch_members, budget_bytes=settings.sweep_batch_bytes)
+    enqueue_groups(state.queue, groups)
     return sweep_document(state, principal, sweep_id)
 
 

@@ -7,6 +7,7 @@ where Redis or PostgreSQL is absent. Each test session uses its own Redis namesp
 
 from __future__ import annotations
 
+import json
 import os
 import secrets
 import signal
@@ -20,7 +21,7 @@ import pytest
 import sqlalchemy as sa
 
 from service.db import Database
-from service.models import run_attempts, run_events, run_metrics, telemetry_chunks, workers
+from service.models import run_attempts, run_events, run_metrics, runs, telemetry_chunks, workers
 from service.settings import Settings
 from tests.service._backends import REDIS_URL, PostgresServer, redis_missing
 from tests.service.conftest import SHORT, long_run, make_settings, wait_for
@@ -106,6 +107,26 @@ def _worker(env: dict[str, str], log: Path) -> subprocess.Popen[bytes]:
     )  # fmt: skip
 
 
+def _env(url: str, redis_namespace: str, **extra: str) -> dict[str, str]:
+    return {
+        **{k: v for k, v in os.environ.items() if not k.startswith("SPINAXIS_")},
+        "SPINAXIS_DATABASE_URL": url,
+        "SPINAXIS_QUEUE": "dramatiq",
+        "SPINAXIS_REDIS_URL": REDIS_URL,
+        "SPINAXIS_REDIS_NAMESPACE": redis_namespace,
+        "SPINAXIS_LEASE_S": "3",
+        "SPINAXIS_HEARTBEAT_S": "0.2",
+        "SPINAXIS_RECONCILE_S": "0.5",
+        "SPINAXIS_MAX_DURATION_S": "5e6",
+        **extra,
+    }
+
+
+def _idle_workers(db: Database) -> int:
+    with db.read() as conn:
+        return len(conn.execute(sa.select(workers.c.id).where(workers.c.state == "idle")).all())
+
+
 def _stop(process: subprocess.Popen[bytes]) -> None:
     if process.poll() is None:
         process.send_signal(signal.SIGTERM)
@@ -120,30 +141,15 @@ def test_api_and_two_workers_a_sigkilled_worker_run_finishes_once(
     tmp_path: Path, postgres_server: PostgresServer, redis_namespace: str
 ) -> None:
     url = postgres_server.create()
-    env = {
-        **{k: v for k, v in os.environ.items() if not k.startswith("SPINAXIS_")},
-        "SPINAXIS_DATABASE_URL": url,
-        "SPINAXIS_QUEUE": "dramatiq",
-        "SPINAXIS_REDIS_URL": REDIS_URL,
-        "SPINAXIS_REDIS_NAMESPACE": redis_namespace,
-        "SPINAXIS_LEASE_S": "3",
-        "SPINAXIS_HEARTBEAT_S": "0.2",
-        "SPINAXIS_RECONCILE_S": "0.5",
-        "SPINAXIS_MAX_DURATION_S": "5e6",
-    }
+    env = _env(url, redis_namespace)
     api_env = {k: v for k, v in env.items() if k.startswith("SPINAXIS_") and k != "SPINAXIS_DATABASE_URL"}
     procs = [_worker(env, tmp_path / f"worker{i}.log") for i in (1, 2)]
     db = Database(url)
     try:
         with serve(url, 0, tmp_path, **api_env) as (client, _api):
-
-            def alive() -> int:
-                with db.read() as conn:
-                    return len(conn.execute(sa.select(workers.c.id).where(workers.c.state == "idle")).all())
-
-            wait_for(lambda: alive() >= 2, timeout_s=120, interval_s=0.2)
+            wait_for(lambda: _idle_workers(db) >= 2, timeout_s=120, interval_s=0.2)
             short = [client.post("/v1/runs", json=SHORT).json()["id"] for _ in range(4)]
-            long_id = client.post("/v1/runs", json=long_run(2.0e6)).json()["id"]
+            long_id = client.post("/v1/runs", json=long_run(4.0e6)).json()["id"]
             wait_for(lambda: all(client.get(f"/v1/runs/{i}").json()["state"] == "succeeded" for i in short),
                      timeout_s=120, interval_s=0.1)  # fmt: skip
             wait_for(lambda: client.get(f"/v1/runs/{long_id}").json()["progress"] > 0.05, timeout_s=60)
@@ -156,7 +162,7 @@ def test_api_and_two_workers_a_sigkilled_worker_run_finishes_once(
                 timeout_s=120, interval_s=0.1,
             )  # fmt: skip
             assert doc["state"] == "succeeded", doc
-            assert doc["attempt"] == 2 and doc["telemetry"]["samples"] == 20001
+            assert doc["attempt"] == 2 and doc["telemetry"]["samples"] == 40001
             with db.read() as conn:
                 attempts = conn.execute(
                     sa.select(run_attempts.c.attempt, run_attempts.c.outcome, run_attempts.c.worker_id)
@@ -176,7 +182,7 @@ def test_api_and_two_workers_a_sigkilled_worker_run_finishes_once(
             assert [(a, o) for a, o, _ in attempts] == [(1, "lost"), (2, "succeeded")]
             assert attempts[0][2] != attempts[1][2]  # the other worker finished it
             assert metrics_rows == 1
-            assert chunks and all(total == 20001 for _, _, total in chunks)
+            assert chunks and all(total == 40001 for _, _, total in chunks)
             assert events[0] == events[1]
             # Redelivery of the dead worker's message later is harmless: its attempt can no longer claim.
             doc_again = client.get(f"/v1/runs/{long_id}").json()
@@ -184,4 +190,70 @@ def test_api_and_two_workers_a_sigkilled_worker_run_finishes_once(
     finally:
         for p in procs:
             _stop(p)
+        db.dispose()
+
+
+def test_a_sweep_is_one_message_per_group_and_a_sigkilled_group_finishes_once(
+    tmp_path: Path, postgres_server: PostgresServer, redis_namespace: str
+) -> None:
+    """Two groups of three long members on two workers; the worker of one group is SIGKILLed."""
+    import redis
+
+    url = postgres_server.create()
+    namespace = f"{redis_namespace}-groups"
+    # Long members have large event buffers (80 MB each): a budget that takes three of them.
+    env = _env(url, namespace, SPINAXIS_SWEEP_BATCH_MEMBERS="3", SPINAXIS_SWEEP_BATCH_BYTES=str(2**30))
+    api_env = {k: v for k, v in env.items() if k.startswith("SPINAXIS_") and k != "SPINAXIS_DATABASE_URL"}
+    sweep = {"name": "groups", **long_run(3.0e6), "grid": [{"path": "initial.roll_deg", "values": [0, 1, 2, 3, 4, 5]}]}
+    db = Database(url)
+    procs: list[subprocess.Popen[bytes]] = []
+    r = redis.Redis.from_url(REDIS_URL)
+    try:
+        with serve(url, 0, tmp_path, **api_env) as (client, _api):
+            sweep_id = client.post("/v1/sweeps", json=sweep).json()["id"]
+            key = f"{namespace}:{Settings().dramatiq_queue_name}.msgs"
+            messages = [json.loads(m) for m in r.hvals(key)]
+            assert len(messages) == 2  # not six
+            assert sorted(len(m["kwargs"]["group"]) for m in messages) == [2, 2]
+            procs = [_worker(env, tmp_path / f"worker{i}.log") for i in (1, 2)]
+
+            def members() -> list[dict[str, Any]]:
+                with db.read() as conn:
+                    rows = conn.execute(
+                        sa.select(runs.c.state).where(runs.c.sweep_id == sweep_id).order_by(runs.c.member_index)
+                    )
+                    return [dict(m) for m in rows.mappings()]
+
+            wait_for(lambda: sum(m["state"] == "running" for m in members()) == 6, timeout_s=120, interval_s=0.2)
+            with db.read() as conn:
+                holders = conn.execute(sa.text("SELECT DISTINCT worker_id FROM runs WHERE sweep_id = :s"),
+                                       {"s": sweep_id}).scalars().all()  # fmt: skip
+                assert len(holders) == 2  # a group on each worker
+
+            def pid_of(worker_id: str) -> int | None:
+                with db.read() as conn:
+                    return conn.execute(sa.select(workers.c.pid).where(workers.c.id == worker_id)).scalar_one_or_none()
+
+            os.kill(int(wait_for(lambda: pid_of(holders[0]), timeout_s=30, interval_s=0.1)), signal.SIGKILL)
+
+            def finished() -> list[str] | None:
+                states = [m["state"] for m in members()]
+                return states if all(s in ("succeeded", "failed") for s in states) else None
+
+            assert wait_for(finished, timeout_s=180, interval_s=0.2) == ["succeeded"] * 6
+            with db.read() as conn:
+                rows = conn.execute(sa.text(
+                    "SELECT r.id, r.worker_id, r.attempt, (SELECT count(*) FROM run_metrics m WHERE m.run_id = r.id)"
+                    " FROM runs r WHERE r.sweep_id = :s"), {"s": sweep_id}).all()  # fmt: skip
+            assert all(n == 1 for *_, n in rows)  # each stored once
+            # The killed worker's three members were re-queued (attempt 2) and finished by the other.
+            assert sorted(a for _, _, a, _ in rows) == [1, 1, 1, 2, 2, 2]
+            assert {w for _, w, _, _ in rows} == {holders[1]}
+    finally:
+        for p in procs:
+            _stop(p)
+        keys = list(r.scan_iter(match=f"{namespace}*"))
+        if keys:
+            r.delete(*keys)
+        r.close()
         db.dispose()

@@ -148,15 +148,13 @@ GRID = {
 }
 
 
-def test_siblings_are_claimed_while_their_own_buffers_fit_the_budget(db_url: str, monkeypatch: Any) -> None:
+def test_siblings_are_claimed_while_their_own_buffers_fit_the_budget(db_url: str) -> None:
     from engine.sim.setup import buffer_bytes_for
-    from service import worker
 
     small, large = buffer_bytes_for(400.0, 0.05, 1.0), buffer_bytes_for(4000.0, 0.05, 1.0)
     assert large > 4 * small
     # room for three small members (twice over each), not for the large third member behind them
-    monkeypatch.setattr(worker, "BATCH_BYTES", 2 * small * 3 + small)
-    client, db, settings = _app(db_url)
+    client, db, settings = _app(db_url, sweep_batch_bytes=2 * small * 3 + small)
     with client:
         sweep_id = client.post("/v1/sweeps", json=GRID).json()["id"]
         assert _next(db, settings)[0] == "succeeded"
@@ -211,4 +209,66 @@ def test_a_member_that_cannot_be_stored_is_requeued_and_the_others_are_stored(db
         members = _members(db, sweep_id)
         assert [m["state"] for m in members] == ["succeeded", "succeeded", "queued", "succeeded"]
         assert members[2]["lost_attempts"] == 1 and not members[2]["results_stored"]
+    db.dispose()
+
+
+class _Messages:
+    """A queue that records what a broker would be sent: single jobs, and groups in one message."""
+
+    def __init__(self) -> None:
+        self.single: list[Job] = []
+        self.groups: list[list[Job]] = []
+
+    def enqueue(self, job: Job) -> None:
+        self.single.append(job)
+
+    def enqueue_group(self, jobs: list[Job]) -> None:
+        self.groups.append(jobs)
+
+
+def _app_with(db_url: str, queue: Any, **overrides: Any) -> tuple[Any, Database, Any]:
+    from fastapi.testclient import TestClient
+
+    from service.app import create_app
+
+    settings = make_settings(db_url, **overrides)
+    return TestClient(create_app(settings, queue=queue, require_workers=False)), Database(db_url), settings
+
+
+def test_a_new_sweep_is_one_message_per_group_and_a_group_runs_exactly_its_members(db_url: str) -> None:
+    sent = _Messages()
+    client, db, settings = _app_with(db_url, sent, sweep_batch_members=2)
+    with client:
+        sweep_id = client.post("/v1/sweeps", json=SWEEP).json()["id"]
+        ids = [m["id"] for m in _members(db, sweep_id)]
+        assert sent.groups == [[Job(ids[0], 1), Job(ids[1], 1)], [Job(ids[2], 1), Job(ids[3], 1)]]
+        assert sent.single == [Job(ids[4], 1)]  # a group of one is a plain message
+        ctx = WorkerContext(db=db, settings=settings, worker_id="w-group", queue=LocalQueue(db))
+        lead, *rest = sent.groups[1]
+        assert process_run(ctx, lead, rest) == "succeeded"
+        # Its own members, and no queued sibling: those have messages of their own.
+        assert [m["state"] for m in _members(db, sweep_id)] == ["queued", "queued", "succeeded", "succeeded", "queued"]
+        assert process_run(ctx, lead, rest) is None  # the message delivered again: nothing left to claim
+        # A group whose lead is no longer queued still runs the others.
+        assert client.post(f"/v1/runs/{ids[0]}/cancel").status_code == 200
+        lead, *rest = sent.groups[0]
+        assert process_run(ctx, lead, rest) == "succeeded"
+        states = [m["state"] for m in _members(db, sweep_id)]
+        assert states == ["cancelled", "succeeded", "succeeded", "succeeded", "queued"]
+        with db.read() as conn:
+            attempts = conn.execute(sa.select(run_attempts.c.run_id, run_attempts.c.outcome)).all()
+        assert sorted(attempts) == sorted((i, "succeeded") for i in ids[1:4])  # one attempt each
+    db.dispose()
+
+
+def test_message_groups_follow_the_budget_a_worker_claims_by(db_url: str) -> None:
+    from engine.sim.setup import buffer_bytes_for
+
+    small = buffer_bytes_for(400.0, 0.05, 1.0)
+    sent = _Messages()
+    client, db, _ = _app_with(db_url, sent, sweep_batch_bytes=2 * small * 3 + small)  # as in the sibling test
+    with client:
+        ids = [m["id"] for m in _members(db, client.post("/v1/sweeps", json=GRID).json()["id"])]
+        assert sent.groups == [[Job(ids[0], 1), Job(ids[1], 1)]]
+        assert sent.single == [Job(ids[2], 1), Job(ids[3], 1)]  # the large member alone, then the last
     db.dispose()
