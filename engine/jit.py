@@ -87,10 +87,14 @@ JIT_ENABLED: bool = _numba is not None
 
 
 def kernel(fn: F) -> F:
-    """Compile ``fn`` with numba (``error_model='numpy'``: 1/0 gives inf, checked by the caller)."""
+    """Compile ``fn`` with numba (``error_model='numpy'``: 1/0 gives inf, checked by the caller).
+
+    Every compiled function releases the GIL (``nogil``): a worker's lease thread keeps renewing
+    while the loop runs, and the members of a batch are post-processed on threads.
+    """
     if _numba is None:
         return fn
-    return _numba.njit(cache=True, error_model="numpy", fastmath={"contract"})(fn)  # type: ignore[no-any-return,unused-ignore]
+    return _numba.njit(cache=True, error_model="numpy", fastmath={"contract"}, nogil=True)(fn)  # type: ignore[no-any-return,unused-ignore]
 
 
 def loop_kernel(fn: F) -> F:
@@ -102,7 +106,7 @@ def loop_kernel(fn: F) -> F:
     """
     if _numba is None:
         return fn
-    return _numba.njit(cache=True, error_model="numpy", fastmath={"contract"}, _nrt=False)(fn)  # type: ignore[no-any-return,unused-ignore]
+    return _numba.njit(cache=True, error_model="numpy", fastmath={"contract"}, nogil=True, _nrt=False)(fn)  # type: ignore[no-any-return,unused-ignore]
 
 
 def inline_kernel(fn: F) -> F:
@@ -115,7 +119,7 @@ def inline_kernel(fn: F) -> F:
     if _numba is None:
         return fn
     return _numba.njit(  # type: ignore[no-any-return,unused-ignore]
-        cache=True, error_model="numpy", fastmath={"contract"}, _nrt=False, inline="always"
+        cache=True, error_model="numpy", fastmath={"contract"}, nogil=True, _nrt=False, inline="always"
     )(fn)
 
 
@@ -123,7 +127,7 @@ def parallel_kernel(fn: F) -> F:
     """Like :func:`kernel`, with ``numba.prange`` loops run on threads (plain ``range`` without numba)."""
     if _numba is None:
         return fn
-    return _numba.njit(cache=True, error_model="numpy", fastmath={"contract"}, parallel=True)(fn)  # type: ignore[no-any-return,unused-ignore]
+    return _numba.njit(cache=True, error_model="numpy", fastmath={"contract"}, nogil=True, parallel=True)(fn)  # type: ignore[no-any-return,unused-ignore]
 
 
 def prange(*args: int) -> range:

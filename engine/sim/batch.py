@@ -9,9 +9,11 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Sequence
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
+from engine import jit
 from engine.integrators import STATUS_OK
 from engine.jit import parallel_kernel, prange
 from engine.sim import layout as L
@@ -45,22 +47,27 @@ def _run_members(
         )  # fmt: skip
 
 
-def _stack(runs: Sequence[RunArrays], name: str, *, used: int | None = None) -> np.ndarray:
+def _stack(
+    runs: Sequence[RunArrays], name: str, *, used: int | None = None, spare: np.ndarray | None = None
+) -> np.ndarray:
     """The members' arrays ``name`` as one zero-padded ``[member, ...]`` array.
 
     ``used``: the counter (C index) of the rows written so far in an output buffer; only those
-    are copied, so the rest is first touched by the loop that fills it, not by a copy of zeros
-    (gigabytes for a large batch).
+    are copied and the rest is left as it is (the loop writes a row before anything reads it), in
+    ``spare`` when that has the shape: a previous group's buffer, already touched (first-touching
+    a fresh one costs as much as the physics).
     """
     arrays = [getattr(r, name) for r in runs]
-    shape = tuple(max(a.shape[d] for a in arrays) for d in range(arrays[0].ndim))
-    out = np.zeros((len(arrays), *shape), dtype=arrays[0].dtype)
-    for i, (r, a) in enumerate(zip(runs, arrays, strict=True)):
-        if used is None:
+    shape = (len(arrays), *(max(a.shape[d] for a in arrays) for d in range(arrays[0].ndim)))
+    if used is None:
+        out = np.zeros(shape, dtype=arrays[0].dtype)
+        for i, a in enumerate(arrays):
             out[i][tuple(slice(0, n) for n in a.shape)] = a
-        else:
-            rows = int(r.C[used])
-            out[i, :rows] = a[:rows]
+        return out
+    out = spare if spare is not None and spare.shape == shape else np.empty(shape, dtype=arrays[0].dtype)
+    for i, (r, a) in enumerate(zip(runs, arrays, strict=True)):
+        rows = int(r.C[used])
+        out[i, :rows] = a[:rows]
     return out
 
 
@@ -78,6 +85,7 @@ def simulate_many(
     is the fraction of all members' ticks done.
     """
     results: list[SimResult] = []
+    spare: dict[str, np.ndarray] = {}  # output buffers handed from group to group
     ticks_all = float(sum(max(1, build_ticks(s)) for s in scenarios))
     ticks_done = 0.0
     for start in range(0, len(scenarios), max(1, group)):
@@ -88,7 +96,7 @@ def simulate_many(
             if progress is not None:
                 progress((done + fraction * size) / ticks_all)
 
-        out = _simulate_group(part, part_progress, should_cancel, chunk_ticks)
+        out = _simulate_group(part, part_progress, should_cancel, chunk_ticks, spare)
         results += out
         ticks_done += part_ticks
         if any(r.status == "cancelled" for r in out):
@@ -107,14 +115,21 @@ def _simulate_group(
     progress: Callable[[float], None] | None,
     should_cancel: Callable[[], bool] | None,
     chunk_ticks: int,
+    spare: dict[str, np.ndarray],
 ) -> list[SimResult]:
+    """Run one group of members.
+
+    ``spare`` offers output buffers to reuse and receives this group's, which no result refers to
+    (telemetry and events are copied out of them).
+    """
     wall0 = time.perf_counter()
     runs = [build(s) for s in scenarios]
     n = len(runs)
     S, F, A, C = (_stack(runs, k) for k in ("S", "F", "A", "C"))
     P, PI, LAW, CMD = (_stack(runs, k) for k in ("P", "PI", "LAW", "CMD"))
     orb, eph = _stack(runs, "orb"), _stack(runs, "eph")
-    REC, EV = _stack(runs, "REC", used=C_N_REC), _stack(runs, "EV", used=C_N_EV)
+    REC = _stack(runs, "REC", used=C_N_REC, spare=spare.pop("REC", None))
+    EV = _stack(runs, "EV", used=C_N_EV, spare=spare.pop("EV", None))
     IV = _stack(runs, "IV")
     IV[:] = np.where(IV == 0.0, np.nan, IV) if IV.size else IV
     for i, r in enumerate(runs):
@@ -150,16 +165,30 @@ def _simulate_group(
         if progress is not None:
             progress(float(np.sum(np.minimum(C[:, C_K], k_total))) / float(np.sum(k_total)))
     loop_s = time.perf_counter() - wall0
-    results = []
-    for i, r in enumerate(runs):
-        if cancelled:
-            results.append(SimResult(status="cancelled", scenario=r.scenario))
-            continue
+    if cancelled:
+        return [SimResult(status="cancelled", scenario=r.scenario) for r in runs]
+
+    def member(i: int) -> SimResult:
+        r = runs[i]
         for name, big in (("S", S), ("F", F), ("A", A), ("C", C), ("LAW", LAW)):
             arr = getattr(r, name)
             arr[...] = big[i][tuple(slice(0, m) for m in arr.shape)]
         r.REC = REC[i, : r.REC.shape[0]]
         r.EV = EV[i, : r.EV.shape[0]]
         r.IV = IV[i, : r.IV.shape[0]]
-        results.append(collect(r, int(status[i]), wall0, loop_s / n))
+        return collect(r, int(status[i]), wall0, loop_s / n)
+
+    # Each member's post-processing reads only its own arrays; the compiled parts release the GIL.
+    with ThreadPoolExecutor(max_workers=max(1, min(n, _threads()))) as pool:
+        results = list(pool.map(member, range(n)))
+    spare.update(REC=REC, EV=EV)
     return results
+
+
+def _threads() -> int:
+    """The engine's thread count (numba's; 1 without numba)."""
+    if not jit.JIT_ENABLED:
+        return 1
+    import numba
+
+    return int(numba.get_num_threads())
