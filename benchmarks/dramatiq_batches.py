@@ -3,7 +3,8 @@
 Starts the API (`spinaxis serve --workers 0`, SQLite) and `spinaxis worker --processes 2` over the
 Redis at SPINAXIS_REDIS_URL, runs one Monte Carlo sweep of `celestial-scan` (7 channels), then
 reads the batches from `run_attempts` (attempts started by one worker within 50 ms) and, from the
-workers' log, the time between consecutive dropped messages (`attempt 1: None`).
+workers' log, the messages whose runs a batch had already taken (`attempt 1: None`) and the time
+between consecutive ones. A new sweep is one message per group of members, so there should be none.
 
     python benchmarks/dramatiq_batches.py --members 300
 """
@@ -83,7 +84,8 @@ def main() -> None:
     ]
     gaps = [g for g in gaps if g < 100]  # consecutive drops, not the gap across a batch
     print(f"wall {wall:.2f} s; {len(rows)} attempts in {len(batches)} batches of {[len(b) for b in batches]}")
-    print(f"dropped messages: {sum(map(len, dropped.values()))}; median {statistics.median(gaps):.1f} ms apart")
+    spacing = f"; median {statistics.median(gaps):.1f} ms apart" if gaps else ""
+    print(f"dropped messages (their runs already taken by a batch): {sum(map(len, dropped.values()))}{spacing}")
 
 
 if __name__ == "__main__":
