@@ -80,6 +80,10 @@ if _numba_wanted() and AOT is None:
     try:
         _set_cache_dir()
         import numba as _numba
+
+        # numba reads NUMBA_CACHE_DIR when it is first imported: in a process that imported it before
+        # the engine it would cache next to the sources, where a changed callee is served stale.
+        _numba.config.CACHE_DIR = os.environ["NUMBA_CACHE_DIR"]
     except ImportError:  # pragma: no cover - exercised by the SPINAXIS_JIT=0 tests in a subprocess
         _numba = None
 
