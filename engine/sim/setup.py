@@ -246,8 +246,8 @@ def build(scenario: Scenario) -> RunArrays:
     A = np.zeros(A_SIZE)
     C = np.zeros(C_SIZE, dtype=np.int64)
     n_rec, n_ev = buffer_rows(k_total, sample)
-    # Written by the loop before anything reads them (rows [:C_N_REC], [:C_N_EV]): no zeroing, which
-    # for megabytes a run costs about as much as touching them.
+    # Not zeroed: the loop writes each row before anything reads it (rows [:C_N_REC], [:C_N_EV]), and
+    # zeroing a run's megabytes costs about as much as the loop's own first touch of them.
     REC = np.empty((n_rec, L.REC_WIDTH))
     EV = np.empty((n_ev, L.EV_WIDTH))
     IV = np.full((int(scenario.duration_s / (0.5 * orbit.period_s)) * 2 + 16, L.IV_WIDTH), np.nan)
