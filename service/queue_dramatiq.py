@@ -79,35 +79,28 @@ class DramatiqQueue:
         self.broker = broker if broker is not None else make_broker(settings)
 
     def enqueue(self, job: Job) -> None:
-        from dramatiq import Message
-
         with self.db.read() as conn:
             duration = conn.execute(sa.select(runs.c.duration_s).where(runs.c.id == job.run_id)).scalar_one_or_none()
         if duration is None:
             return  # deleted meanwhile
+        self._send(job, {})
+
+    def enqueue_group(self, jobs: list[Job]) -> None:
+        """One message for sweep members meant to run together (rows just committed)."""
+        self._send(jobs[0], {"group": [[j.run_id, j.attempt] for j in jobs[1:]]})
+
+    def _send(self, lead: Job, kwargs: dict[str, Any]) -> None:
+        from dramatiq import Message
+
         # The worker fails a run cleanly at its own limit (service.worker.time_limit_s, which also
         # covers sweep members run together); the broker's limit is only a backstop past the cap.
         limit_ms = int((self.settings.run_time_limit_cap_s + BACKSTOP_S) * 1000)
         message: Any = Message(
             queue_name=self.settings.dramatiq_queue_name,
             actor_name=ACTOR_NAME,
-            args=(job.run_id, job.attempt),
-            kwargs={},
-            options={"time_limit": limit_ms},
-        )
-        self.broker.enqueue(message)
-
-    def enqueue_group(self, jobs: list[Job]) -> None:
-        """One message for sweep members meant to run together (rows just committed)."""
-        from dramatiq import Message
-
-        lead, rest = jobs[0], jobs[1:]
-        message: Any = Message(
-            queue_name=self.settings.dramatiq_queue_name,
-            actor_name=ACTOR_NAME,
             args=(lead.run_id, lead.attempt),
-            kwargs={"group": [[j.run_id, j.attempt] for j in rest]},
-            options={"time_limit": int((self.settings.run_time_limit_cap_s + BACKSTOP_S) * 1000)},
+            kwargs=kwargs,
+            options={"time_limit": limit_ms},
         )
         self.broker.enqueue(message)
 
