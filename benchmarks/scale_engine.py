@@ -1,10 +1,10 @@
 """The engine alone on a Monte Carlo of the 200-minute celestial-scan preset: members side by side.
 
 The same members as benchmarks/scale_montecarlo.py (inertia dispersed 1 % per axis, each its own
-noise seed), run by engine.sim.batch.simulate_many in one process with 1 and 2 numba threads; no
-service, no database. Reported: wall time, the compiled loop's share, ns per member-step (wall x
-threads / (members x steps)), peak RSS. The thread count must be set before numba starts, so each
-count runs in its own process.
+noise seed), run by engine.sim.batch.simulate_many in one process with 1 and 2 engine threads
+(NUMBA_NUM_THREADS); no service, no database. Reported: wall time, the compiled loop's share of the
+threads' time, ns per member-step (wall x threads / (members x steps)), peak RSS. The thread count
+must be set before numba starts, so each count runs in its own process.
 
     python benchmarks/scale_engine.py --members 1000 --threads 1,2
 """
@@ -38,15 +38,15 @@ def _one(members: int, channels: str) -> dict[str, float]:
     assert all(r.status == "succeeded" for r in results), [r.error for r in results if r.error][:1]
     steps = scenarios[0].duration_s / scenarios[0].step_s
     threads = int(os.environ["NUMBA_NUM_THREADS"])
-    loop = sum(r.loop_s for r in results)  # each member reports its share of its group's set-up and loop
+    loop = sum(r.loop_s for r in results)  # each member's own compiled loop (thread time)
     return {
         "threads": threads,
         "members": members,
         "wall_s": round(wall, 3),
-        "setup_and_loop_s": round(loop, 3),
-        "telemetry_and_metrics_s": round(wall - loop, 3),
+        "loop_thread_s": round(loop, 3),
+        "loop_share_of_thread_time": round(loop / (wall * threads), 3),
         "ns_per_member_step": round(wall * threads / (members * steps) * 1e9, 1),
-        "setup_and_loop_ns_per_member_step": round(loop * threads / (members * steps) * 1e9, 1),
+        "loop_ns_per_member_step": round(loop / (members * steps) * 1e9, 1),
         "member_runs_per_s": round(members / wall, 1),
         "peak_rss_mib": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, 1),
     }

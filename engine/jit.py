@@ -125,19 +125,3 @@ def inline_kernel(fn: F) -> F:
     return _numba.njit(  # type: ignore[no-any-return,unused-ignore]
         cache=True, error_model="numpy", fastmath={"contract"}, nogil=True, _nrt=False, inline="always"
     )(fn)
-
-
-def parallel_kernel(fn: F) -> F:
-    """Like :func:`kernel`, with ``numba.prange`` loops run on threads (plain ``range`` without numba)."""
-    if _numba is None:
-        return fn
-    return _numba.njit(cache=True, error_model="numpy", fastmath={"contract"}, nogil=True, parallel=True)(fn)  # type: ignore[no-any-return,unused-ignore]
-
-
-def prange(*args: int) -> range:
-    """``numba.prange`` inside a parallel kernel; ``range`` in plain Python."""
-    return range(*args)
-
-
-if _numba is not None:
-    prange = _numba.prange  # noqa: F811

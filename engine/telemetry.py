@@ -139,7 +139,9 @@ TRUTH_ROW_NAMES = (
 def truth_rows(
     t: np.ndarray, X: np.ndarray, orb: np.ndarray, I_B: np.ndarray, spin_ref_rad_s: float, want: np.ndarray
 ) -> np.ndarray:
-    """``[n, len(TRUTH_ROW_NAMES)]``: truth_channels computed row by row in one compiled pass (SI, rad).
+    """``[len(TRUTH_ROW_NAMES), n]``: truth_channels computed sample by sample in one compiled pass (SI, rad).
+
+    ``X`` is ``[7, n]``, the state one component per row (the loop's record layout).
 
     The same formulas as :func:`truth_channels` (the reference, tests/engine/test_truth_rows.py),
     without its n x 3 x 3 temporaries: a tenth of the post-run time of a 12001-sample run.
@@ -147,17 +149,28 @@ def truth_rows(
     a few channels skips most of the trigonometry).
     """
     n = t.shape[0]
-    out = np.full((n, 14), np.nan)
+    out = np.empty((14, n))
     angles = want[0] or want[1] or want[2]
     sun = want[3] or want[4] or want[5]
     torque = want[7] or want[8] or want[9]
     momentum = want[10] or want[11] or want[12]
     nadir = torque or want[13]
+    # Columns not computed are NaN; each group is written whole when any of its columns is asked for.
+    if not angles:
+        out[0:3] = np.nan
+    if not sun:
+        out[3:6] = np.nan
+    if not torque:
+        out[7:10] = np.nan
+    if not momentum:
+        out[10:13] = np.nan
+    if not nadir:
+        out[13] = np.nan
     cg, sg = math.cos(orb[ORB_GAMMA]), math.sin(orb[ORB_GAMMA])
     cx, sx = orb[ORB_COS_XI], orb[ORB_SIN_XI]
     K, R, Rb = orb[ORB_K], orb[ORB_RADIUS], orb[ORB_R_BODY]
     for r in range(n):
-        c00, c01, c02, c10, c11, c12, c20, c21, c22 = dcm_BI(X[r, 0], X[r, 1], X[r, 2], X[r, 3])
+        c00, c01, c02, c10, c11, c12, c20, c21, c22 = dcm_BI(X[0, r], X[1, r], X[2, r], X[3, r])
         th = orb[ORB_THETA0] + orb[ORB_THETA_RATE] * t[r]
         ct, st = math.cos(th), math.sin(th)
         # rows x_i, y_i, z_i of frame i in I (dcm_iI_batch)
@@ -174,15 +187,15 @@ def truth_rows(
             b21 = c20 * y0 + c21 * y1 + c22 * y2
             b22 = c20 * z0 + c21 * z1 + c22 * z2
             if angles:
-                out[r, 0] = math.atan2(b20, b22)  # inverse of Eq. 2
-                out[r, 1] = math.asin(min(1.0, max(-1.0, -b21)))
-                out[r, 2] = math.atan2(b01, b11)
+                out[0, r] = math.atan2(b20, b22)  # inverse of Eq. 2
+                out[1, r] = math.asin(min(1.0, max(-1.0, -b21)))
+                out[2, r] = math.atan2(b01, b11)
             if sun:
-                out[r, 3] = math.asin(min(1.0, max(-1.0, b12)))  # Eq. 15
-                out[r, 4] = -math.asin(min(1.0, max(-1.0, b02)))
-                out[r, 5] = math.atan2(math.hypot(b20, b21), b22)
-        w0, w1, w2 = X[r, 4], X[r, 5], X[r, 6]
-        out[r, 6] = (w2 - spin_ref_rad_s) / spin_ref_rad_s
+                out[3, r] = math.asin(min(1.0, max(-1.0, b12)))  # Eq. 15
+                out[4, r] = -math.asin(min(1.0, max(-1.0, b02)))
+                out[5, r] = math.atan2(math.hypot(b20, b21), b22)
+        w0, w1, w2 = X[4, r], X[5, r], X[6, r]
+        out[6, r] = (w2 - spin_ref_rad_s) / spin_ref_rad_s
         if nadir:
             a = orb[ORB_ALPHA0] + orb[ORB_N] * t[r]
             b = orb[ORB_BETA0] + orb[ORB_BETA_RATE] * t[r]
@@ -195,16 +208,16 @@ def truth_rows(
                 i0 = I_B[0, 0] * n0 + I_B[0, 1] * n1 + I_B[0, 2] * n2
                 i1 = I_B[1, 0] * n0 + I_B[1, 1] * n1 + I_B[1, 2] * n2
                 i2 = I_B[2, 0] * n0 + I_B[2, 1] * n1 + I_B[2, 2] * n2
-                out[r, 7] = K * (n1 * i2 - n2 * i1)  # Eq. A1
-                out[r, 8] = K * (n2 * i0 - n0 * i2)
-                out[r, 9] = K * (n0 * i1 - n1 * i0)
+                out[7, r] = K * (n1 * i2 - n2 * i1)  # Eq. A1
+                out[8, r] = K * (n2 * i0 - n0 * i2)
+                out[9, r] = K * (n0 * i1 - n1 * i0)
             d = r0 * z0 + r1 * z1 + r2 * z2
-            out[r, 13] = 1.0 if (d < 0.0 and R * R * (1.0 - d * d) < Rb * Rb) else 0.0
+            out[13, r] = 1.0 if (d < 0.0 and R * R * (1.0 - d * d) < Rb * Rb) else 0.0
         if momentum:
             h0 = I_B[0, 0] * w0 + I_B[0, 1] * w1 + I_B[0, 2] * w2
             h1 = I_B[1, 0] * w0 + I_B[1, 1] * w1 + I_B[1, 2] * w2
             h2 = I_B[2, 0] * w0 + I_B[2, 1] * w1 + I_B[2, 2] * w2
-            out[r, 10] = c00 * h0 + c10 * h1 + c20 * h2  # H_I = C_BI^T (I_B w)
-            out[r, 11] = c01 * h0 + c11 * h1 + c21 * h2
-            out[r, 12] = c02 * h0 + c12 * h1 + c22 * h2
+            out[10, r] = c00 * h0 + c10 * h1 + c20 * h2  # H_I = C_BI^T (I_B w)
+            out[11, r] = c01 * h0 + c11 * h1 + c21 * h2
+            out[12, r] = c02 * h0 + c12 * h1 + c22 * h2
     return out

@@ -56,7 +56,8 @@ PI_INITIAL_MODE = 2
 PI_AUTO_SCAN = 3  # 1: acquisition -> celestial scan when complete
 PI_NOISE = 4  # 1: any noise source is on
 PI_K_TOTAL = 5  # the run's last tick
-PI_SIZE = 6
+PI_REC_MASK = 6  # bit j set: REC row j is written (the rows of the channels kept and of the metrics)
+PI_SIZE = 7
 
 # --- LAW[mode_set, axis, field]: rate-plus-position law and modulator (mutable by commands) -----
 LAW_ACQ = 0
@@ -131,7 +132,8 @@ IV_HGG_I = 22  # 3: gravity-gradient angular impulse (frame I) since the previou
 IV_HTHR_I = 25  # 3: thruster angular impulse (frame I) during the interval
 IV_WIDTH = 28
 
-# --- REC[n, REC_WIDTH]: recorded channels per telemetry sample --------------------------------
+# --- REC[REC_WIDTH, n]: recorded channels per telemetry sample, one row per channel -------------
+# (column-major: a channel is read out as one contiguous row, and rows nobody writes are never touched)
 REC_T = 0
 REC_X = 1  # 7 state values
 REC_MODE = 8
@@ -151,6 +153,7 @@ REC_REF_ERR = 25  # true angle between z_b and the reference axis
 REC_HGG_I = 26  # 3: cumulative gravity-gradient angular impulse, frame I
 REC_HTHR_I = 29  # 3: cumulative thruster angular impulse, frame I
 REC_WIDTH = 32
+REC_ALL = (1 << REC_WIDTH) - 1  # every row, the impulse accounting's included
 
 # --- Noise columns per tick ---------------------------------------------------------------------
 NZ_FINE_X = 0

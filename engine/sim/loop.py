@@ -5,7 +5,7 @@ One pass per flight-software sample at tick k (t = k * Tc, never accumulated):
 1. truth environment at t (orbit, Sun, shadow) and the sensor measurements (engine/sim/sensors.py);
 2. time-tagged commands due, then the flight software (engine/sim/fsw.py), which sees only the
    measurement tuple, ground uplinks and its own state, and sets thruster on/off commands;
-3. a telemetry record when k is a sample tick (the run's last tick is processed up to here);
+3. a telemetry sample (a column of REC) when k is a sample tick (the run's last tick is processed up to here);
 4. the valves (engine/sim/actuators.py) turn commands into on-windows, honouring the minimum pulse;
 5. RK4 over the next step with the torque held, split exactly where a valve closes inside it.
 
@@ -79,6 +79,7 @@ from engine.sim.layout import (
     P_TC,
     PI_COARSE_TICKS,
     PI_K_TOTAL,
+    PI_REC_MASK,
     PI_SAMPLE_TICKS,
     REC_ACTIVE,
     REC_ECLIPSE,
@@ -148,41 +149,60 @@ def star_tracker_uplink(x: tuple, sigma: float, n0: float, n1: float, n2: float)
 @inline_kernel
 def record(
     REC: np.ndarray, C: np.ndarray, t: float, x: tuple, meas: tuple, S: np.ndarray, F: np.ndarray,
-    A: np.ndarray, eph: np.ndarray, sample_s: float, s0: float, s1: float, s2: float,
+    A: np.ndarray, eph: np.ndarray, sample_s: float, s0: float, s1: float, s2: float, rows: int,
 ) -> None:  # fmt: skip
-    """One telemetry row: truth state, measurements, flight-software signals, actuator totals."""
+    """One telemetry sample (column ``C[C_N_REC]`` of REC) in the rows of bit mask ``rows``: truth
+    state, measurements, flight-software signals, actuator totals. Rows left out are not written:
+    their pages are never touched, and psi1's trigonometry is skipped."""
     r = C[C_N_REC]
-    if r >= REC.shape[0]:
+    if r >= REC.shape[1]:
         return
-    REC[r, REC_T] = t
-    for j in range(7):
-        REC[r, REC_X + j] = x[j]
-    REC[r, REC_MODE] = F[F_MODE]
-    REC[r, REC_MU_X] = meas[0]
-    REC[r, REC_MU_Y] = meas[1]
-    REC[r, REC_SUN_VALID] = meas[6]
+    REC[REC_T, r] = t
+    if rows >> REC_X & 1:
+        for j in range(7):
+            REC[REC_X + j, r] = x[j]
+    if rows >> REC_MODE & 1:
+        REC[REC_MODE, r] = F[F_MODE]
+    if rows >> REC_MU_X & 1:
+        REC[REC_MU_X, r] = meas[0]
+    if rows >> REC_MU_Y & 1:
+        REC[REC_MU_Y, r] = meas[1]
+    if rows >> REC_SUN_VALID & 1:
+        REC[REC_SUN_VALID, r] = meas[6]
     for j in range(3):
-        REC[r, REC_GYRO + j] = meas[7 + j]
-        REC[r, REC_THR + j] = A[A_ON_ACC + j] / sample_s if r > 0 else 0.0
+        if rows >> (REC_GYRO + j) & 1:
+            REC[REC_GYRO + j, r] = meas[7 + j]
+        if rows >> (REC_THR + j) & 1:
+            REC[REC_THR + j, r] = A[A_ON_ACC + j] / sample_s if r > 0 else 0.0
         A[A_ON_ACC + j] = 0.0
-        REC[r, REC_HGG_I + j] = S[S_HGG + j]
-        REC[r, REC_HTHR_I + j] = S[S_HTHR + j]
-    REC[r, REC_ERR_X] = F[F_ERR_X]
-    REC[r, REC_ERR_Y] = F[F_ERR_Y]
-    REC[r, REC_PSI1] = psi1(t, F, eph)
-    REC[r, REC_IMPULSE] = A[A_IMPULSE]
-    REC[r, REC_PROP] = A[A_PROP]
-    REC[r, REC_ECLIPSE] = S[S_ECL]
-    REC[r, REC_ACTIVE] = F[F_ACTIVE]
-    # True angle between z_b and the reference axis (the Sun line outside Mode 3), as atan2(|z x r|, z . r):
-    # acos of the dot product loses half the digits near zero error.
-    q0, q1, q2, q3 = x[0], x[1], x[2], x[3]
-    zb0, zb1, zb2 = 2.0 * (q1 * q3 + q0 * q2), 2.0 * (q2 * q3 - q0 * q1), q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3
-    r0, r1, r2 = s0, s1, s2
-    if int(F[F_MODE]) == MODE_OFFSET:
-        r0, r1, r2 = F[F_REF], F[F_REF + 1], F[F_REF + 2]
-    c0, c1, c2 = zb1 * r2 - zb2 * r1, zb2 * r0 - zb0 * r2, zb0 * r1 - zb1 * r0
-    REC[r, REC_REF_ERR] = math.atan2(math.sqrt(c0 * c0 + c1 * c1 + c2 * c2), zb0 * r0 + zb1 * r1 + zb2 * r2)
+        if rows >> (REC_HGG_I + j) & 1:
+            REC[REC_HGG_I + j, r] = S[S_HGG + j]
+        if rows >> (REC_HTHR_I + j) & 1:
+            REC[REC_HTHR_I + j, r] = S[S_HTHR + j]
+    if rows >> REC_ERR_X & 1:
+        REC[REC_ERR_X, r] = F[F_ERR_X]
+    if rows >> REC_ERR_Y & 1:
+        REC[REC_ERR_Y, r] = F[F_ERR_Y]
+    if rows >> REC_PSI1 & 1:
+        REC[REC_PSI1, r] = psi1(t, F, eph)
+    if rows >> REC_IMPULSE & 1:
+        REC[REC_IMPULSE, r] = A[A_IMPULSE]
+    if rows >> REC_PROP & 1:
+        REC[REC_PROP, r] = A[A_PROP]
+    if rows >> REC_ECLIPSE & 1:
+        REC[REC_ECLIPSE, r] = S[S_ECL]
+    if rows >> REC_ACTIVE & 1:
+        REC[REC_ACTIVE, r] = F[F_ACTIVE]
+    if rows >> REC_REF_ERR & 1:
+        # True angle between z_b and the reference axis (the Sun line outside Mode 3), as
+        # atan2(|z x r|, z . r): acos of the dot product loses half the digits near zero error.
+        q0, q1, q2, q3 = x[0], x[1], x[2], x[3]
+        zb0, zb1, zb2 = 2.0 * (q1 * q3 + q0 * q2), 2.0 * (q2 * q3 - q0 * q1), q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3
+        r0, r1, r2 = s0, s1, s2
+        if int(F[F_MODE]) == MODE_OFFSET:
+            r0, r1, r2 = F[F_REF], F[F_REF + 1], F[F_REF + 2]
+        c0, c1, c2 = zb1 * r2 - zb2 * r1, zb2 * r0 - zb0 * r2, zb0 * r1 - zb1 * r0
+        REC[REC_REF_ERR, r] = math.atan2(math.sqrt(c0 * c0 + c1 * c1 + c2 * c2), zb0 * r0 + zb1 * r1 + zb2 * r2)
     C[C_N_REC] = r + 1
 
 
@@ -246,6 +266,7 @@ def run_chunk(
     Tc = P[P_TC]
     coarse = PI[PI_COARSE_TICKS]
     sample_ticks = PI[PI_SAMPLE_TICKS]
+    rec_rows = PI[PI_REC_MASK]
     noisy = noise.shape[0] > 1
     rot_coarse = half_step_rotation(coarse * Tc, orb)
     rot_fine = half_step_rotation(Tc, orb)
@@ -295,7 +316,7 @@ def run_chunk(
             interval_edge(IV, C, not was_in_interval, t, x, S, A)
         # 3. telemetry: truth, measurements and the flight software's outputs of this same sample
         if k % sample_ticks == 0:
-            record(REC, C, t, x, meas, S, F, A, eph, sample_ticks * Tc, s0, s1, s2)
+            record(REC, C, t, x, meas, S, F, A, eph, sample_ticks * Tc, s0, s1, s2, rec_rows)
         if k >= k_total:
             break
         # 4. valves: commands -> on-windows over the next step

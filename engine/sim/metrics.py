@@ -18,6 +18,7 @@ Definitions (docs/paper-notes.md, "Metrics"):
 from __future__ import annotations
 
 import math
+from collections.abc import Collection
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -109,6 +110,11 @@ def precession_rate(t: np.ndarray, H: np.ndarray, stretches: list[tuple[int, int
 METRIC_CHANNELS = frozenset(
     ("t", "mode", "control_active", "ref_error", "omega_z", "h_x", "h_y", "h_z", "error", "in_eclipse")
 )
+
+
+def computed_channels(channels: Collection[str] | None) -> frozenset[str] | None:
+    """The channels a run computes: those it keeps and those its metrics need (None: all)."""
+    return None if channels is None else METRIC_CHANNELS.union(channels)
 
 
 def summary_metrics(run: RunArrays, tel: dict[str, np.ndarray], IV: np.ndarray) -> dict[str, Any]:

@@ -13,7 +13,7 @@ from engine import jit
 from engine.integrators import STATUS_DIVERGED, STATUS_NONFINITE, STATUS_OK
 from engine.sim import layout as L
 from engine.sim.loop import run_chunk
-from engine.sim.metrics import METRIC_CHANNELS, summary_metrics
+from engine.sim.metrics import computed_channels, summary_metrics
 from engine.sim.setup import RunArrays, build, noise_block
 from engine.sim.state import C_EV_DROPPED, C_K, C_N_EV, C_N_IV, C_N_REC
 from engine.sim.telemetry_out import channels_from_record, events_from_record
@@ -61,14 +61,23 @@ def simulate(
     progress: Callable[[float], None] | None = None,
     should_cancel: Callable[[], bool] | None = None,
     chunk_ticks: int | None = None,
+    buffers: dict[str, np.ndarray] | None = None,
 ) -> SimResult:
     """Run ``scenario`` to the end (or to a failure or cancellation) and collect the results.
 
     ``progress(fraction)`` is called between chunks with the simulated-time fraction; when
     ``should_cancel()`` returns True the run stops with status "cancelled" and no results.
+    ``buffers``: the loop's output buffers of an earlier run, reused when their shapes match (the
+    loop writes every entry it reads, and first-touching fresh megabytes costs about as much as the
+    physics); receives this run's, which no result refers to.
     """
     wall0 = time.perf_counter()
     run = build(scenario)
+    if buffers is not None:
+        for name in ("REC", "EV"):
+            spare = buffers.pop(name, None)
+            if spare is not None and spare.shape == getattr(run, name).shape:
+                setattr(run, name, spare)
     step = chunk_ticks or (CHUNK_TICKS if (progress or should_cancel) else run.k_total)
     status = STATUS_OK
     loop_s = 0.0
@@ -83,15 +92,18 @@ def simulate(
             break
         if progress is not None:
             progress(int(run.C[C_K]) / run.k_total)
-    return collect(run, status, wall0, loop_s)
+    result = collect(run, status, wall0, loop_s)
+    if buffers is not None:
+        buffers.update(REC=run.REC, EV=run.EV)
+    return result
 
 
 def collect(run: RunArrays, status: int, wall0: float, loop_s: float) -> SimResult:
     """Telemetry, events and metrics from the loop's buffers."""
     n_rec = int(run.C[C_N_REC])
-    rec = run.REC[:n_rec]
+    rec = run.REC[:, :n_rec]
     channels = run.scenario.telemetry.channels
-    telemetry = channels_from_record(rec, run, None if channels is None else METRIC_CHANNELS.union(channels))
+    telemetry = channels_from_record(rec, run, computed_channels(channels))
     events = events_from_record(run.EV[: int(run.C[C_N_EV])])
     n_iv = min(int(run.C[C_N_IV]), run.IV.shape[0])
     metrics = summary_metrics(run, telemetry, run.IV[:n_iv])

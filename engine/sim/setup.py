@@ -33,7 +33,9 @@ from engine.sim.fsw import (
     F_T_PREV,
     enter_mode,
 )
+from engine.sim.metrics import computed_channels
 from engine.sim.state import C_SIZE, S_GBIAS, S_SIZE, S_SUN_K, S_TRIG_K, S_X
+from engine.sim.telemetry_out import record_mask
 from engine.units import DEG, RPM_RAD_S
 from schemas.scenario import MODE_CODES, AxisLaw, GainCommand, GroundUpdateCommand, ModeCommand, OffsetCommand, Scenario
 
@@ -212,6 +214,7 @@ def build(scenario: Scenario) -> RunArrays:
     PI[L.PI_INITIAL_MODE] = MODE_CODES[scenario.schedule.initial_mode]
     PI[L.PI_AUTO_SCAN] = 1 if scenario.schedule.auto_scan_after_acquisition else 0
     PI[L.PI_K_TOTAL] = k_total
+    PI[L.PI_REC_MASK] = record_mask(computed_channels(scenario.telemetry.channels))
     noisy = any(
         v > 0.0
         for v in (
@@ -246,9 +249,9 @@ def build(scenario: Scenario) -> RunArrays:
     A = np.zeros(A_SIZE)
     C = np.zeros(C_SIZE, dtype=np.int64)
     n_rec, n_ev = buffer_rows(k_total, sample)
-    # Not zeroed: the loop writes each row before anything reads it (rows [:C_N_REC], [:C_N_EV]), and
-    # zeroing a run's megabytes costs about as much as the loop's own first touch of them.
-    REC = np.empty((n_rec, L.REC_WIDTH))
+    # Not zeroed: the loop writes each sample before anything reads it (REC[:, :C_N_REC], EV[:C_N_EV]),
+    # and zeroing a run's megabytes costs about as much as the loop's own first touch of them.
+    REC = np.empty((L.REC_WIDTH, n_rec))
     EV = np.empty((n_ev, L.EV_WIDTH))
     IV = np.full((int(scenario.duration_s / (0.5 * orbit.period_s)) * 2 + 16, L.IV_WIDTH), np.nan)
 

@@ -47,16 +47,47 @@ def test_batch_cancel_returns_cancelled(members):
     assert all(not r.telemetry for r in results)
 
 
-def test_groups_change_nothing_and_progress_covers_all_members(members):
-    """Members run a group at a time give the same results; progress rises to 1 over all groups."""
-    whole = simulate_many(members)
+def test_threads_change_nothing_and_progress_covers_all_members(members):
+    """One thread or several give the same results; progress rises to 1 over all members."""
+    whole = simulate_many(members, threads=3)
     seen: list[float] = []
-    grouped = simulate_many(members, group=2, chunk_ticks=20_000, progress=seen.append)
+    grouped = simulate_many(members, threads=1, chunk_ticks=20_000, progress=seen.append)
     for a, b in zip(whole, grouped, strict=True):
         for name, values in a.telemetry.items():
             np.testing.assert_array_equal(b.telemetry[name], values, err_msg=name)
         assert a.events == b.events
     assert seen == sorted(seen) and seen[-1] == pytest.approx(1.0) and len(seen) > 2
-    # the first group (two members) ends at its share of all members' ticks
+    # one thread: the first two members end at their share of all members' ticks
     ticks = [round(m.duration_s / m.control.control_period_s) for m in members]
     assert min(abs(f - sum(ticks[:2]) / sum(ticks)) for f in seen) < 1e-12
+
+
+def test_reused_buffers_change_nothing() -> None:
+    """Members of one shape on one thread reuse each other's touched buffers: a member that keeps few
+    channels after one that kept all (stale rows below), and a noisy one, still equal their runs alone."""
+    same = [
+        resolve("celestial-scan", {"duration_s": 3200.0}),
+        resolve("celestial-scan", {"duration_s": 3200.0, "telemetry.channels": ["thr_x", "psi1"]}),
+        resolve("celestial-scan", {"duration_s": 3200.0, "sensors.gyros.noise_deg_s": 1e-4, "seed": 3}),
+    ]
+    batch = simulate_many(same, threads=1)
+    for scenario, got in zip(same, batch, strict=True):
+        alone = simulate(scenario)
+        assert list(got.telemetry) == list(alone.telemetry)
+        for name, values in alone.telemetry.items():
+            np.testing.assert_array_equal(got.telemetry[name], values, err_msg=name)
+        assert got.events == alone.events and _strip(got.metrics) == _strip(alone.metrics)
+
+
+def test_a_cancel_mid_batch_keeps_the_members_finished(members):
+    """On one thread, a cancel raised during the second member: the first keeps its results."""
+    calls: list[int] = []
+
+    def cancel_later() -> bool:
+        calls.append(1)
+        return len(calls) > 3  # the first member checks before each of its chunks
+
+    results = simulate_many(members, threads=1, chunk_ticks=30_000, should_cancel=cancel_later)
+    assert results[0].status == "succeeded" and results[0].telemetry
+    assert [r.status for r in results[1:]] == ["cancelled", "cancelled"]
+    assert all(not r.telemetry for r in results[1:])

@@ -3,15 +3,30 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from engine.presets import resolve
-from engine.sim.run import simulate
+from engine.sim import layout
+from engine.sim.metrics import METRIC_CHANNELS, computed_channels
+from engine.sim.run import advance, simulate
+from engine.sim.setup import build
+from engine.sim.state import C_N_REC
+from engine.sim.telemetry_out import record_mask
 
 
-def test_a_channel_subset_changes_neither_the_channels_kept_nor_the_metrics() -> None:
-    full = simulate(resolve("celestial-scan", {"duration_s": 3200.0}))
-    few = simulate(resolve("celestial-scan", {"duration_s": 3200.0, "telemetry.channels": ["thr_y", "t", "delta_x"]}))
-    assert list(few.telemetry) == ["thr_y", "t", "delta_x"]
+@pytest.fixture(scope="module")
+def full():
+    return simulate(resolve("celestial-scan", {"duration_s": 3200.0}))
+
+
+@pytest.mark.parametrize(
+    "channels",
+    [["thr_y", "t", "delta_x"], ["psi1"], ["gyro_x", "err_y", "mu_x", "propellant"], ["t"], ["q2", "sun_valid"]],
+)
+def test_a_channel_subset_changes_neither_the_channels_kept_nor_the_metrics(full, channels) -> None:
+    few = simulate(resolve("celestial-scan", {"duration_s": 3200.0, "telemetry.channels": channels}))
+    expected = ["t", *[c for c in channels if c != "t"]] if "t" not in channels else channels
+    assert list(few.telemetry) == expected
     for name in few.telemetry:
         np.testing.assert_array_equal(few.telemetry[name], full.telemetry[name], err_msg=name)
     drop = {"loop_wall_s"}
@@ -19,3 +34,23 @@ def test_a_channel_subset_changes_neither_the_channels_kept_nor_the_metrics() ->
         k: v for k, v in full.metrics.items() if k not in drop
     }
     assert full.metrics["control_interval_count"] == 1 and few.events == full.events
+
+
+def test_the_loop_writes_only_the_record_rows_of_the_channels_computed() -> None:
+    """Rows outside the mask keep what was there (never touched); rows inside are written at every sample."""
+    scenario = resolve("celestial-scan", {"duration_s": 600.0, "telemetry.channels": ["thr_x", "psi1"]})
+    run = build(scenario)
+    mask = record_mask(computed_channels(scenario.telemetry.channels))
+    run.REC[:] = 7.0  # a sentinel no recorded value takes at every sample
+    advance(run, run.k_total)
+    rec = run.REC[:, : int(run.C[C_N_REC])]
+    written = {j for j in range(layout.REC_WIDTH) if mask >> j & 1}
+    assert {layout.REC_T, layout.REC_THR, layout.REC_PSI1, layout.REC_REF_ERR, layout.REC_X + 6} <= written
+    assert layout.REC_GYRO not in written and layout.REC_HGG_I not in written and layout.REC_MU_X not in written
+    for j in range(layout.REC_WIDTH):
+        if j in written:
+            assert not np.all(rec[j] == 7.0), j
+        else:
+            assert np.all(rec[j] == 7.0), j
+    assert record_mask(None) == layout.REC_ALL
+    assert record_mask(METRIC_CHANNELS) & ~mask == 0

@@ -63,7 +63,7 @@ def _H(res: SimResult) -> np.ndarray:
 def test_momentum_change_equals_external_angular_impulse(accounted: tuple[RunArrays, SimResult]) -> None:
     """H(t) - H(0) = H_gg(t) + H_thr(t) in frame I at every sample, to 1e-9 |H| (measured ~1e-12)."""
     run, res = accounted
-    rec = run.REC[: int(run.C[C_N_REC])]
+    rec = run.REC[:, : int(run.C[C_N_REC])].T
     H = _H(res)
     gg = rec[:, layout.REC_HGG_I : layout.REC_HGG_I + 3]
     thr = rec[:, layout.REC_HTHR_I : layout.REC_HTHR_I + 3]
@@ -79,7 +79,7 @@ def test_momentum_only_changes_by_gravity_gradient_with_loops_open(accounted: tu
     """Between intervals the thruster impulse is constant (valves closed): the momentum change there is
     the gravity-gradient impulse alone."""
     run, res = accounted
-    rec = run.REC[: int(run.C[C_N_REC])]
+    rec = run.REC[:, : int(run.C[C_N_REC])].T
     t = res.telemetry["t"]
     thr = rec[:, layout.REC_HTHR_I : layout.REC_HTHR_I + 3]
     ivs = res.metrics["control_intervals"]
@@ -118,7 +118,7 @@ def test_pulse_events_sum_to_the_per_axis_impulse(accounted: tuple[RunArrays, Si
 def test_vector_impulse_bounded_by_scalar_impulse(accounted: tuple[RunArrays, SimResult]) -> None:
     """|integral of C_IB tau dt| <= integral of |tau| dt (triangle inequality), per interval."""
     run, res = accounted
-    rec = run.REC[: int(run.C[C_N_REC])]
+    rec = run.REC[:, : int(run.C[C_N_REC])].T
     t = res.telemetry["t"]
     thr = rec[:, layout.REC_HTHR_I : layout.REC_HTHR_I + 3]
     for iv in res.metrics["control_intervals"]:

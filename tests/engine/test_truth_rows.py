@@ -18,20 +18,20 @@ def recorded():
     """A 200-minute celestial-scan run with a product of inertia (every term of the torque and H)."""
     run = build(resolve("celestial-scan", {"spacecraft.products_kg_m2": [3.0, -2.0, 1.5]}))
     advance(run, run.k_total)
-    rec = run.REC[: int(run.C[C_N_REC])]
-    return run, rec[:, layout.REC_T], rec[:, layout.REC_X : layout.REC_X + 7]
+    rec = run.REC[:, : int(run.C[C_N_REC])]
+    return run, rec[layout.REC_T], rec[layout.REC_X : layout.REC_X + 7]
 
 
 def test_truth_rows_equal_the_numpy_reference(recorded) -> None:
     run, t, X = recorded
-    ref = truth_channels(t, X, run.orb, run.I_B, run.spin_ref_rad_s)
+    ref = truth_channels(t, np.ascontiguousarray(X.T), run.orb, run.I_B, run.spin_ref_rad_s)
     every = np.ones(len(TRUTH_ROW_NAMES), dtype=np.uint8)
-    got = truth_rows(t, np.ascontiguousarray(X), run.orb, np.ascontiguousarray(run.I_B), run.spin_ref_rad_s, every)
-    assert got.shape == (t.size, len(TRUTH_ROW_NAMES))
+    got = truth_rows(t, X, run.orb, np.ascontiguousarray(run.I_B), run.spin_ref_rad_s, every)
+    assert got.shape == (len(TRUTH_ROW_NAMES), t.size)
     for j, name in enumerate(TRUTH_ROW_NAMES):
         scale = max(1.0, float(np.abs(ref[name]).max()))
-        np.testing.assert_allclose(got[:, j], ref[name], rtol=0, atol=1e-13 * scale, err_msg=name)
-    assert np.array_equal(got[:, TRUTH_ROW_NAMES.index("in_eclipse")], ref["in_eclipse"])
+        np.testing.assert_allclose(got[j], ref[name], rtol=0, atol=1e-13 * scale, err_msg=name)
+    assert np.array_equal(got[TRUTH_ROW_NAMES.index("in_eclipse")], ref["in_eclipse"])
     assert 0 < ref["in_eclipse"].mean() < 1  # the run crosses the shadow both ways
     assert np.abs(ref["torque_gg_x"]).max() > 0 and np.abs(ref["h_y"]).max() > 0
 
@@ -39,16 +39,16 @@ def test_truth_rows_equal_the_numpy_reference(recorded) -> None:
 @pytest.mark.parametrize("names", [("delta_x",), ("h_y", "in_eclipse"), ("torque_gg_z", "psi", "spin_rate_error"), ()])
 def test_truth_rows_compute_only_the_columns_asked_for(recorded, names) -> None:
     run, t, X = recorded
-    args = (t, np.ascontiguousarray(X), run.orb, np.ascontiguousarray(run.I_B), run.spin_ref_rad_s)
+    args = (t, X, run.orb, np.ascontiguousarray(run.I_B), run.spin_ref_rad_s)
     full = truth_rows(*args, np.ones(len(TRUTH_ROW_NAMES), dtype=np.uint8))
     want = np.array([name in names for name in TRUTH_ROW_NAMES], dtype=np.uint8)
     got = truth_rows(*args, want)
     for j, name in enumerate(TRUTH_ROW_NAMES):
         if want[j] or name == "spin_rate_error":  # one subtraction: always computed
-            assert np.array_equal(got[:, j], full[:, j]), name
+            assert np.array_equal(got[j], full[j]), name
         else:  # skipped, or computed with a column of its group that was asked for
-            assert np.isnan(got[:, j]).all() or np.array_equal(got[:, j], full[:, j]), name
-    skipped = [name for j, name in enumerate(TRUTH_ROW_NAMES) if np.isnan(got[:, j]).all()]
+            assert np.isnan(got[j]).all() or np.array_equal(got[j], full[j]), name
+    skipped = [name for j, name in enumerate(TRUTH_ROW_NAMES) if np.isnan(got[j]).all()]
     assert len(skipped) >= len(TRUTH_ROW_NAMES) - 1 - 3 * max(1, len(names))
     if not names:
         assert skipped == [name for name in TRUTH_ROW_NAMES if name != "spin_rate_error"]
