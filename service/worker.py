@@ -15,7 +15,7 @@ from __future__ import annotations
 import logging
 import threading
 import time
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -251,7 +251,7 @@ def _claim_siblings(ctx: WorkerContext, claim: repository.Claim, scenario: Scena
     from engine.sim.setup import buffer_bytes
     from service.sweeps.batch import claim_siblings
 
-    # The batch holds every member's buffers twice (its own and the stacked copy).
+    # Each member counts twice: the loop's buffers and the telemetry copied out of them.
     budget = ctx.settings.sweep_batch_bytes - 2 * buffer_bytes(scenario)
     limit = ctx.settings.sweep_batch_members - 1
     if limit <= 0 or budget <= 0:
@@ -316,59 +316,66 @@ def process_run(ctx: WorkerContext, job: Job, group: Sequence[Job] = ()) -> str 
 def _run_claims(ctx: WorkerContext, work: list[tuple[repository.Claim, Scenario]]) -> list[str]:
     """Simulate the claimed runs (one, or many side by side) and store each outcome, in order.
 
-    Each run is stored by its own fenced transaction, while the leases of those still waiting are
-    renewed; a run that cannot be stored is released as lost (re-queued), the others still are.
+    Each run is stored by its own fenced transaction as soon as it finishes, while the others are
+    still simulated on the engine's threads and their leases renewed; a run that cannot be stored is
+    released as lost (re-queued), the others still are.
     """
     claims = [c for c, _ in work]
     scenarios = [s for _, s in work]
     # Members run together share one limit: the base once, plus their simulated time together.
     limit = time_limit_s(ctx.settings, sum(s.duration_s for s in scenarios))
     deadline = time.monotonic() + limit
+    outcomes: list[str] = []
     with LeaseKeeper(ctx, [(c.run_id, c.attempt) for c in claims], deadline=deadline) as keeper:
         try:
-            results = _simulate(scenarios, keeper)
+            for claim, result in zip(claims, _simulate(scenarios, keeper), strict=True):
+                if keeper.lost:
+                    break
+                keeper.release(claim.run_id)  # its own transaction decides from here
+                try:
+                    outcomes.append(_conclude(ctx, keeper, claim, result, limit))
+                except Exception as exc:
+                    log.exception("run %s attempt %d: outcome not stored", claim.run_id, claim.attempt)
+                    outcomes.append(_release_lost(ctx, claim, f"{type(exc).__name__}: {exc}"))
         except INFRA_ERRORS as exc:
             log.exception("run %s attempt %d: infrastructure error", keeper.run_id, keeper.attempt)
-            for claim in claims:
+            for claim in claims[len(outcomes) :]:
                 _lost(ctx, claim, f"{type(exc).__name__}: {exc}")
-            return ["lost"] * len(claims)
-        if keeper.lost:
-            return ["abandoned"] * len(claims)
-        outcomes = []
-        for claim, result in zip(claims, results, strict=True):
-            keeper.release(claim.run_id)  # its own transaction decides from here
-            try:
-                outcomes.append(_conclude(ctx, keeper, claim, result, limit))
-            except Exception as exc:
-                log.exception("run %s attempt %d: outcome not stored", claim.run_id, claim.attempt)
-                outcomes.append(_release_lost(ctx, claim, f"{type(exc).__name__}: {exc}"))
-        return outcomes
+            return outcomes + ["lost"] * (len(claims) - len(outcomes))
+        # A lease lost to another attempt: the rest are that attempt's now.
+        return outcomes + ["abandoned"] * (len(claims) - len(outcomes))
 
 
-def _simulate(scenarios: list[Scenario], keeper: LeaseKeeper) -> list[Any]:
-    """The engine's result per scenario, or the exception it raised for that scenario alone.
+def _simulate(scenarios: list[Scenario], keeper: LeaseKeeper) -> Iterator[Any]:
+    """The engine's result per scenario, in order as each finishes, or the exception it raised alone.
 
-    A batch that raises is run again member by member, so that only the member that raises fails
-    (as it would have alone). Infrastructure errors propagate.
+    A batch that raises is run on member by member from the member that raised, so that only a
+    member that raises fails (as it would have alone). Infrastructure errors propagate.
     """
-    from engine.sim.batch import simulate_many
+    from engine.sim.batch import simulate_each
     from engine.sim.run import simulate
 
     if len(scenarios) > 1:
+        done = 0
         try:
-            return simulate_many(scenarios, progress=keeper.set_progress, should_cancel=keeper.should_cancel)
+            for result in simulate_each(scenarios, progress=keeper.set_progress, should_cancel=keeper.should_cancel):
+                done += 1
+                yield result
+            return
         except INFRA_ERRORS:
             raise
         except Exception:
-            log.exception("run %s: a batch of %d members raised; running each alone", keeper.run_id, len(scenarios))
-            return [_simulate([s], keeper)[0] for s in scenarios]
+            log.exception("run %s: a batch of %d members raised; running the rest alone", keeper.run_id, len(scenarios))
+        for scenario in scenarios[done:]:
+            yield from _simulate([scenario], keeper)
+        return
     try:
-        return [simulate(scenarios[0], progress=keeper.set_progress, should_cancel=keeper.should_cancel)]
+        yield simulate(scenarios[0], progress=keeper.set_progress, should_cancel=keeper.should_cancel)
     except INFRA_ERRORS:
         raise
     except Exception as exc:
         log.exception("run %s: engine error", keeper.run_id)
-        return [exc]
+        yield exc
 
 
 def _release_lost(ctx: WorkerContext, claim: repository.Claim, reason: str) -> str:

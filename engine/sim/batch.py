@@ -9,7 +9,7 @@ simulating; each thread also keeps its member's touched output buffers for the n
 from __future__ import annotations
 
 import threading
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
@@ -20,6 +20,16 @@ from engine.sim.setup import ticks
 from schemas.scenario import Scenario
 
 _local = threading.local()  # per engine thread: the output buffers of its last member
+_pools_lock = threading.Lock()
+_pools: dict[int, ThreadPoolExecutor] = {}
+
+
+def _engine_pool(size: int) -> ThreadPoolExecutor:
+    """The process's ``size`` engine threads, kept from batch to batch (and their buffers with them)."""
+    with _pools_lock:
+        if size not in _pools:
+            _pools[size] = ThreadPoolExecutor(max_workers=size, thread_name_prefix=f"engine{size}")
+        return _pools[size]
 
 
 def _buffers() -> dict[str, np.ndarray]:
@@ -38,6 +48,27 @@ def simulate_many(
     threads: int | None = None,
 ) -> list[SimResult]:
     """Run every scenario; results in the same order, each identical to ``simulate`` alone.
+
+    See :func:`simulate_each` for the arguments.
+    """
+    results = simulate_each(
+        scenarios, progress=progress, should_cancel=should_cancel, chunk_ticks=chunk_ticks, threads=threads
+    )
+    return list(results)
+
+
+def simulate_each(
+    scenarios: Sequence[Scenario],
+    *,
+    progress: Callable[[float], None] | None = None,
+    should_cancel: Callable[[], bool] | None = None,
+    chunk_ticks: int = CHUNK_TICKS,
+    threads: int | None = None,
+) -> Iterator[SimResult]:
+    """Start every scenario on the engine threads; yields the results in order as they finish.
+
+    The caller can store a member while the others still run. A member that raises raises here, at
+    its place in the order (the members after it keep running and are discarded).
 
     ``threads``: members run at once (default: the engine's thread count). ``progress`` is the
     fraction of all members' ticks done, never decreasing. Once ``should_cancel()`` is True, the
@@ -74,9 +105,9 @@ def simulate_many(
         member_progress(1.0)
         return result
 
-    workers = max(1, min(n, threads or _threads()))
-    with ThreadPoolExecutor(max_workers=workers, thread_name_prefix="engine") as pool:
-        return list(pool.map(member, range(n)))
+    if n == 0:
+        return iter(())
+    return _engine_pool(max(1, threads or _threads())).map(member, range(n))
 
 
 def build_ticks(scenario: Scenario) -> int:

@@ -165,20 +165,24 @@ def test_siblings_are_claimed_while_their_own_buffers_fit_the_budget(db_url: str
 def test_a_batch_that_raises_is_rerun_member_by_member_and_only_the_bad_one_fails(
     db_url: str, monkeypatch: Any
 ) -> None:
+    """The batch yields its first member, then raises: that member is kept, the rest run alone."""
     import engine.sim.batch
     import engine.sim.run
 
-    def broken_batch(*_a: Any, **_k: Any) -> Any:
+    real = engine.sim.run.simulate
+    alone: list[float] = []
+
+    def broken_batch(scenarios: Any, **_k: Any) -> Any:
+        yield real(scenarios[0])
         raise RuntimeError("batch kernel broke")
 
-    real = engine.sim.run.simulate
-
     def one_bad(scenario: Any, **kwargs: Any) -> Any:
+        alone.append(scenario.duration_s)
         if scenario.duration_s == 4000.0:
             raise ValueError("this member cannot run")
         return real(scenario, **kwargs)
 
-    monkeypatch.setattr(engine.sim.batch, "simulate_many", broken_batch)
+    monkeypatch.setattr(engine.sim.batch, "simulate_each", broken_batch)
     monkeypatch.setattr(engine.sim.run, "simulate", one_bad)
     client, db, settings = _app(db_url)
     with client:
@@ -188,6 +192,7 @@ def test_a_batch_that_raises_is_rerun_member_by_member_and_only_the_bad_one_fail
         assert [m["state"] for m in members] == ["succeeded", "succeeded", "failed", "succeeded"]
         assert members[2]["error"]["type"].endswith("/engine-error")
         assert "ValueError: this member cannot run" in members[2]["error"]["detail"]
+        assert len(alone) == 3 and 4000.0 in alone  # the first member was not run again
     db.dispose()
 
 
