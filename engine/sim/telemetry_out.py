@@ -104,16 +104,18 @@ def channels_from_record(
 def events_from_record(ev: np.ndarray) -> list[dict[str, Any]]:
     """JSON-safe event dicts, in time order."""
     out: list[dict[str, Any]] = []
-    for row in ev[np.argsort(ev[:, L.EV_T], kind="stable")]:
+    # Python floats up front: indexing numpy rows element by element costs more than the dicts.
+    rows = ev[np.argsort(ev[:, L.EV_T], kind="stable")].tolist()
+    for row in rows:
         kind = int(row[L.EV_TYPE])
-        item: dict[str, Any] = {"t_s": round(float(row[L.EV_T]), 9), "type": L.EVENT_NAMES.get(kind, str(kind))}
+        item: dict[str, Any] = {"t_s": round(row[L.EV_T], 9), "type": L.EVENT_NAMES.get(kind, str(kind))}
         if kind == L.EV_PULSE:
             item["axis"] = AXES[int(row[L.EV_AXIS])]
             item["sign"] = int(row[L.EV_SIGN])
-            item["width_s"] = round(float(row[L.EV_VALUE]), 9)
+            item["width_s"] = round(row[L.EV_VALUE], 9)
         elif kind == L.EV_MODE:
             item["mode"] = MODE_NAMES[int(row[L.EV_VALUE])]
         elif kind == L.EV_OFFSET:
-            item["offset_deg"] = float(row[L.EV_VALUE]) / DEG
+            item["offset_deg"] = row[L.EV_VALUE] / DEG
         out.append(item)
     return out

@@ -16,6 +16,17 @@ from service.storage.telemetry import delete_telemetry, write_telemetry
 
 def json_safe(value: Any) -> Any:
     """A copy of ``value`` that JSON can encode strictly: numpy scalars unwrapped, NaN/inf -> None."""
+    kind = type(value)
+    # Exact types first: a run's metrics and events are thousands of plain floats, ints and dicts,
+    # and isinstance against the abstract Mapping costs several times more.
+    if kind is float:
+        return value if math.isfinite(value) else None
+    if kind is int or kind is str or kind is bool or value is None:
+        return value
+    if kind is dict:
+        return {str(k): json_safe(v) for k, v in value.items()}
+    if kind is list:
+        return [json_safe(v) for v in value]
     if isinstance(value, Mapping):
         return {str(k): json_safe(v) for k, v in value.items()}
     if isinstance(value, list | tuple):

@@ -201,8 +201,11 @@ def test_a_sweep_is_one_message_per_group_and_a_sigkilled_group_finishes_once(
 
     url = postgres_server.create()
     namespace = f"{redis_namespace}-groups"
-    # Long members have large event buffers (80 MB each): a budget that takes three of them.
-    env = _env(url, namespace, SPINAXIS_SWEEP_BATCH_MEMBERS="3", SPINAXIS_SWEEP_BATCH_BYTES=str(2**30))
+    # Long members have large event buffers (80 MB each): a budget that takes three of them. One
+    # engine thread a worker: a group's members run one after another, so the kill finds one mid-run.
+    env = _env(
+        url, namespace, SPINAXIS_SWEEP_BATCH_MEMBERS="3", SPINAXIS_SWEEP_BATCH_BYTES=str(2**30), NUMBA_NUM_THREADS="1"
+    )
     api_env = {k: v for k, v in env.items() if k.startswith("SPINAXIS_") and k != "SPINAXIS_DATABASE_URL"}
     sweep = {"name": "groups", **long_run(3.0e6), "grid": [{"path": "initial.roll_deg", "values": [0, 1, 2, 3, 4, 5]}]}
     db = Database(url)
@@ -226,8 +229,11 @@ def test_a_sweep_is_one_message_per_group_and_a_sigkilled_group_finishes_once(
 
             wait_for(lambda: sum(m["state"] == "running" for m in members()) == 6, timeout_s=120, interval_s=0.2)
             with db.read() as conn:
-                holders = conn.execute(sa.text("SELECT DISTINCT worker_id FROM runs WHERE sweep_id = :s"),
-                                       {"s": sweep_id}).scalars().all()  # fmt: skip
+                # The worker that claimed last is killed: its group has only just started (a worker
+                # stores each member as it finishes, so the first group may already be partly stored).
+                holders = conn.execute(sa.text(
+                    "SELECT worker_id FROM runs WHERE sweep_id = :s GROUP BY worker_id ORDER BY max(started_at) DESC"),
+                    {"s": sweep_id}).scalars().all()  # fmt: skip
                 assert len(holders) == 2  # a group on each worker
 
             def pid_of(worker_id: str) -> int | None:
@@ -246,9 +252,12 @@ def test_a_sweep_is_one_message_per_group_and_a_sigkilled_group_finishes_once(
                     "SELECT r.id, r.worker_id, r.attempt, (SELECT count(*) FROM run_metrics m WHERE m.run_id = r.id)"
                     " FROM runs r WHERE r.sweep_id = :s"), {"s": sweep_id}).all()  # fmt: skip
             assert all(n == 1 for *_, n in rows)  # each stored once
-            # The killed worker's three members were re-queued (attempt 2) and finished by the other.
-            assert sorted(a for _, _, a, _ in rows) == [1, 1, 1, 2, 2, 2]
-            assert {w for _, w, _, _ in rows} == {holders[1]}
+            # A member the killed worker finished before it died is stored (attempt 1); the rest of its
+            # group was re-queued (attempt 2) and finished by the other worker.
+            stored_first = [a for _, w, a, _ in rows if w == holders[0]]
+            assert all(a == 1 for a in stored_first) and len(stored_first) < 3
+            assert sorted(a for _, _, a, _ in rows) == [1] * (3 + len(stored_first)) + [2] * (3 - len(stored_first))
+            assert {w for _, w, a, _ in rows if a == 2} == {holders[1]}
     finally:
         for p in procs:
             _stop(p)
