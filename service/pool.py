@@ -40,6 +40,23 @@ SINGLE_THREAD_ENV = {
 }
 
 
+class StopFlag:
+    """A stop request shared with worker processes: one byte of shared memory, read without a lock.
+
+    A ``multiprocessing.Event`` takes a lock in ``is_set()``, which a worker checks between engine
+    chunks; a worker SIGKILLed while holding that lock blocks the parent's ``set()`` for ever.
+    """
+
+    def __init__(self, ctx: Any) -> None:
+        self._value = ctx.RawValue("b", 0)
+
+    def set(self) -> None:
+        self._value.value = 1
+
+    def is_set(self) -> bool:
+        return bool(self._value.value)
+
+
 def worker_process_main(settings: Settings, worker_id: str, doorbell: Any, stop_event: Any) -> None:
     """Entry point of a worker process (spawned: imports start here)."""
     os.environ.update(SINGLE_THREAD_ENV)
@@ -115,7 +132,7 @@ class WorkerPool:
         self.first_ready_timeout_s = first_ready_timeout_s
         self._ctx = mp.get_context("spawn")
         self.doorbell = self._ctx.Semaphore(0)
-        self.stop_event = self._ctx.Event()
+        self.stop_event = StopFlag(self._ctx)
         self.db = Database(settings.database_url, busy_timeout_ms=settings.sqlite_busy_timeout_ms)
         self.queue = LocalQueue(self.db, self.doorbell)
         self._slots: list[_Slot] = []

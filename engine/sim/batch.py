@@ -15,9 +15,13 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 
 from engine import jit
-from engine.sim.run import CHUNK_TICKS, SimResult, simulate
+from engine.sim.run import SimResult, simulate
 from engine.sim.setup import ticks
 from schemas.scenario import Scenario
+
+# Ticks between a member's progress and cancellation checks: a 200-minute member at 20 Hz in one
+# piece, at most about 0.2 s of loop (see engine.sim.run.CHUNK_TICKS).
+BATCH_CHUNK_TICKS = 1_000_000
 
 _local = threading.local()  # per engine thread: the output buffers of its last member
 _pools_lock = threading.Lock()
@@ -44,7 +48,7 @@ def simulate_many(
     *,
     progress: Callable[[float], None] | None = None,
     should_cancel: Callable[[], bool] | None = None,
-    chunk_ticks: int = CHUNK_TICKS,
+    chunk_ticks: int = BATCH_CHUNK_TICKS,
     threads: int | None = None,
 ) -> list[SimResult]:
     """Run every scenario; results in the same order, each identical to ``simulate`` alone.
@@ -62,7 +66,7 @@ def simulate_each(
     *,
     progress: Callable[[float], None] | None = None,
     should_cancel: Callable[[], bool] | None = None,
-    chunk_ticks: int = CHUNK_TICKS,
+    chunk_ticks: int = BATCH_CHUNK_TICKS,
     threads: int | None = None,
 ) -> Iterator[SimResult]:
     """Start every scenario on the engine threads; yields the results in order as they finish.

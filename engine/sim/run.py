@@ -21,8 +21,11 @@ from schemas.scenario import Scenario
 
 RunStatus = Literal["succeeded", "failed", "cancelled"]
 
-# Chunks of ticks between progress reports and cancellation checks: well under 0.1 s of wall time.
-CHUNK_TICKS = 20_000
+# Ticks between progress reports and cancellation checks: at most about 40 ms of loop (200 ns a
+# control tick), and few enough returns to Python: each waits for the GIL, which a worker's other
+# thread may hold for its 5 ms switch interval (at 20,000 ticks a 200-minute member's loop ran
+# 7.3 against 6.0 ms next to a thread storing results).
+CHUNK_TICKS = 200_000
 
 
 @dataclass

@@ -15,7 +15,7 @@ import sqlalchemy as sa
 
 from service.db import Database
 from service.models import run_attempts, run_metrics, telemetry_chunks, workers
-from service.pool import WorkerPool, worker_process_main
+from service.pool import StopFlag, WorkerPool, worker_process_main
 from service.settings import Settings
 from tests.service.conftest import SHORT, long_run, make_settings, wait_for
 
@@ -118,14 +118,14 @@ def _kill_check(settings: Settings, client: Any, run_id: str, samples: int) -> N
 
 def test_sigkill_a_worker_mid_run_and_the_run_finishes_once(pool_env: Any) -> None:
     settings, pool, client = pool_env
-    run_id = client.post("/v1/runs", json=long_run(1e6)).json()["id"]
+    run_id = client.post("/v1/runs", json=long_run(5e6)).json()["id"]  # seconds: the kill lands mid-run
     wait_for(lambda: _state(client, run_id)["progress"] > 0.2, timeout_s=30)
     holder = _state(client, run_id)
     pid = {s.worker_id: s.process.pid for s in pool._slots}[holder_worker(settings, run_id)]
     assert holder["attempt"] == 1
     os.kill(pid, signal.SIGKILL)
     wait_for(lambda: _state(client, run_id)["state"] == "succeeded", timeout_s=60, interval_s=0.05)
-    _kill_check(settings, client, run_id, 10001)
+    _kill_check(settings, client, run_id, 50001)
     wait_for(lambda: len(pool.processes()) == 2 and all(p.is_alive() for p in pool.processes()), timeout_s=30)
     assert pid not in {p.pid for p in pool.processes()}  # the dead worker was replaced
 
@@ -145,9 +145,9 @@ def test_a_dead_workers_run_is_requeued_when_its_lease_expires(databases: Any) -
     url = databases.new()
     settings = make_settings(url, lease_s=1.5, worker_warmup=False)
     ctx = mp.get_context("spawn")
-    stop = ctx.Event()
+    stop = StopFlag(ctx)
     client = _client(settings, None)
-    run_id = client.post("/v1/runs", json=long_run(1e6)).json()["id"]
+    run_id = client.post("/v1/runs", json=long_run(5e6)).json()["id"]
     first = ctx.Process(target=worker_process_main, args=(settings, "solo-1", None, stop))
     first.start()
     try:
@@ -160,7 +160,7 @@ def test_a_dead_workers_run_is_requeued_when_its_lease_expires(databases: Any) -
         wait_for(lambda: _state(client, run_id)["attempt"] == 2, timeout_s=30, interval_s=0.05)
         assert time.monotonic() - killed_at >= 1.0  # it waited for the lease to run out
         wait_for(lambda: _state(client, run_id)["state"] == "succeeded", timeout_s=60, interval_s=0.05)
-        _kill_check(settings, client, run_id, 10001)
+        _kill_check(settings, client, run_id, 50001)
     finally:
         stop.set()
         for p in (first, locals().get("second")):
@@ -212,3 +212,32 @@ def test_workers_stop_when_the_service_process_is_killed(databases: Any) -> None
     finally:
         if service.is_alive():
             service.kill()
+
+
+def _spin_until(flag: StopFlag) -> None:
+    while not flag.is_set():
+        pass
+
+
+def test_the_stop_flag_survives_a_worker_killed_while_reading_it() -> None:
+    """Children poll the flag in a tight loop; one is SIGKILLed mid-poll, yet set() returns at once
+    and the survivor sees it (a multiprocessing.Event's lock could be left held by the dead one)."""
+    ctx = mp.get_context("spawn")
+    flag = StopFlag(ctx)
+    victim = ctx.Process(target=_spin_until, args=(flag,))
+    survivor = ctx.Process(target=_spin_until, args=(flag,))
+    victim.start()
+    survivor.start()
+    try:
+        time.sleep(1.0)  # both spinning on the flag
+        os.kill(victim.pid, signal.SIGKILL)  # type: ignore[arg-type]
+        victim.join(5)
+        t0 = time.monotonic()
+        flag.set()
+        assert time.monotonic() - t0 < 0.1
+        survivor.join(10)
+        assert survivor.exitcode == 0 and flag.is_set()
+    finally:
+        for p in (victim, survivor):
+            if p.is_alive():
+                p.kill()
