@@ -30,7 +30,7 @@ from service.problems import run_error
 from service.queue import Job, JobQueue
 from service.runs import repository
 from service.settings import Settings
-from service.storage.results import write_results
+from service.storage.results import prepare_results, write_results
 
 log = logging.getLogger(__name__)
 
@@ -201,8 +201,13 @@ def _finish(ctx: WorkerContext, claim: repository.Claim, state: str, **kwargs: A
 def _store(ctx: WorkerContext, claim: repository.Claim, state: str, result: Any, error: dict[str, Any] | None) -> bool:
     """Results and final state in one transaction, or nothing (the attempt no longer holds the run)."""
     telemetry = checked_telemetry(result.telemetry) if result.telemetry else {}
-    events = list(result.events or [])
-    metrics = dict(result.metrics or {})
+    prepared = prepare_results(
+        claim.run_id,
+        telemetry=telemetry,
+        events=list(result.events or []),
+        metrics=dict(result.metrics or {}),
+        chunk_samples=ctx.settings.telemetry_chunk_samples,
+    )
 
     def go() -> bool:
         with ctx.db.write() as conn:
@@ -213,20 +218,12 @@ def _store(ctx: WorkerContext, claim: repository.Claim, state: str, result: Any,
                 state,
                 utcnow(),
                 error=error,
-                telemetry_samples=int(telemetry["t"].shape[0]) if telemetry else 0,
+                telemetry_samples=prepared.samples,
                 telemetry_channels=list(telemetry),
             )
             if not held:
                 return False  # nothing was written: the attempt no longer holds the run
-            write_results(
-                conn,
-                claim.run_id,
-                claim.attempt,
-                telemetry=telemetry,
-                events=events,
-                metrics=metrics,
-                chunk_samples=ctx.settings.telemetry_chunk_samples,
-            )
+            write_results(conn, claim.run_id, claim.attempt, prepared)
             return True
 
     return _with_retries(go, f"storing run {claim.run_id}")

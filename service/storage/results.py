@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -11,7 +12,7 @@ import sqlalchemy as sa
 from sqlalchemy.engine import Connection
 
 from service.models import run_events, run_metrics
-from service.storage.telemetry import delete_telemetry, write_telemetry
+from service.storage.telemetry import chunk_rows, delete_telemetry, write_telemetry
 
 
 def json_safe(value: Any) -> Any:
@@ -47,26 +48,34 @@ def delete_results(conn: Connection, run_id: str) -> None:
     conn.execute(run_events.delete().where(run_events.c.run_id == run_id))
 
 
-def write_results(
-    conn: Connection,
+@dataclass(frozen=True)
+class PreparedResults:
+    """A run's results as rows, made before the write transaction so that it holds the lock (SQLite's
+    one writer) only for the inserts."""
+
+    telemetry_rows: list[dict[str, object]]
+    samples: int
+    metrics: Any
+    event_rows: list[dict[str, Any]]
+
+
+def prepare_results(
     run_id: str,
-    attempt: int,
     *,
     telemetry: Mapping[str, np.ndarray],
     events: Sequence[Mapping[str, Any]],
     metrics: Mapping[str, Any],
     chunk_samples: int,
-) -> int:
-    """Replace the run's results inside the caller's transaction; returns the telemetry sample count."""
-    delete_results(conn, run_id)
-    samples = write_telemetry(conn, run_id, telemetry, chunk_samples) if "t" in telemetry else 0
-    conn.execute(run_metrics.insert(), {"run_id": run_id, "attempt": attempt, "metrics": json_safe(metrics)})
+) -> PreparedResults:
+    """Telemetry chunks, JSON-safe metrics and event rows (in time order) of one run."""
+    has_t = "t" in telemetry
+    rows = chunk_rows(run_id, telemetry, chunk_samples) if has_t else []
     ordered = sorted(enumerate(events), key=lambda item: (float(item[1].get("t_s", 0.0)), item[0]))
-    rows = []
+    event_rows = []
     for seq, (_, event) in enumerate(ordered):
         data = json_safe(event)
         t_s = data.get("t_s")
-        rows.append(
+        event_rows.append(
             {
                 "run_id": run_id,
                 "seq": seq,
@@ -75,9 +84,20 @@ def write_results(
                 "data": data,
             }
         )
+    samples = int(np.asarray(telemetry["t"]).shape[0]) if has_t else 0
+    return PreparedResults(rows, samples, json_safe(metrics), event_rows)
+
+
+def write_results(conn: Connection, run_id: str, attempt: int, prepared: PreparedResults) -> int:
+    """Replace the run's results inside the caller's transaction; returns the telemetry sample count."""
+    delete_results(conn, run_id)
+    if prepared.telemetry_rows:
+        write_telemetry(conn, prepared.telemetry_rows)
+    conn.execute(run_metrics.insert(), {"run_id": run_id, "attempt": attempt, "metrics": prepared.metrics})
+    rows = prepared.event_rows
     for start in range(0, len(rows), 1000):
         conn.execute(run_events.insert(), rows[start : start + 1000])
-    return samples
+    return prepared.samples
 
 
 def read_metrics(conn: Connection, run_id: str) -> dict[str, Any] | None:

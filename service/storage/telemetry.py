@@ -46,12 +46,10 @@ def chunk_rows(run_id: str, telemetry: Mapping[str, np.ndarray], chunk_samples: 
     return rows
 
 
-def write_telemetry(conn: Connection, run_id: str, telemetry: Mapping[str, np.ndarray], chunk_samples: int) -> int:
-    """Insert the run's telemetry (inside the caller's transaction); returns the number of samples."""
-    rows = chunk_rows(run_id, telemetry, chunk_samples)
+def write_telemetry(conn: Connection, rows: Sequence[Mapping[str, object]]) -> None:
+    """Insert chunk rows (:func:`chunk_rows`) inside the caller's transaction."""
     for start in range(0, len(rows), 500):
-        conn.execute(telemetry_chunks.insert(), rows[start : start + 500])
-    return int(np.asarray(telemetry["t"]).shape[0])
+        conn.execute(telemetry_chunks.insert(), list(rows[start : start + 500]))
 
 
 def delete_telemetry(conn: Connection, run_id: str) -> None:

@@ -180,8 +180,8 @@ def test_a_half_written_run_is_never_succeeded(client: Any, db: Database, settin
     real = results.write_telemetry
     calls = {"n": 0}
 
-    def fail_midway(conn: Any, run_id: str, telemetry: Any, chunk_samples: int) -> int:
-        real(conn, run_id, {k: telemetry[k] for k in list(telemetry)[:10]}, chunk_samples)  # some rows...
+    def fail_midway(conn: Any, rows: Any) -> None:
+        real(conn, rows[:10])  # some rows...
         calls["n"] += 1
         raise sa.exc.OperationalError("INSERT", {}, Exception("disk I/O error"))
 
