@@ -106,7 +106,8 @@ def simulate_each(
         result = simulate(
             scenario, progress=member_progress, should_cancel=cancel, chunk_ticks=chunk_ticks, buffers=_buffers()
         )
-        member_progress(1.0)
+        if result.status != "cancelled":
+            member_progress(1.0)
         return result
 
     if n == 0:
