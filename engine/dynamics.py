@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from engine.gravity_gradient import gg_torque
 from engine.jit import inline_kernel
 
 Inertia9 = tuple[float, float, float, float, float, float, float, float, float]
@@ -69,13 +70,7 @@ def state_derivative(
     s0 = c00 * n0 + c01 * n1 + c02 * n2
     s1 = c10 * n0 + c11 * n1 + c12 * n2
     s2 = c20 * n0 + c21 * n1 + c22 * n2
-    # Gravity gradient, Eq. A1: K s x (I s)
-    Is0 = I00 * s0 + I01 * s1 + I02 * s2
-    Is1 = I10 * s0 + I11 * s1 + I12 * s2
-    Is2 = I20 * s0 + I21 * s1 + I22 * s2
-    G0 = K * (s1 * Is2 - s2 * Is1)
-    G1 = K * (s2 * Is0 - s0 * Is2)
-    G2 = K * (s0 * Is1 - s1 * Is0)
+    G0, G1, G2 = gg_torque(K, I_B, s0, s1, s2)  # Eq. A1
     T0 = tx + G0
     T1 = ty + G1
     T2 = tz + G2

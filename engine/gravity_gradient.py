@@ -6,24 +6,35 @@ import math
 
 import numpy as np
 
-from engine.jit import kernel
+from engine.jit import inline_kernel, kernel
+
+
+@inline_kernel
+def gg_torque(
+    K: float, I_B: tuple[float, float, float, float, float, float, float, float, float], s0: float, s1: float, s2: float
+) -> tuple[float, float, float]:
+    """Eq. A1: K s x (I s) [N·m], the scalar form every caller inlines (the loop, the telemetry).
+
+    ``I_B`` is the row-major 9-tuple of the inertia tensor [kg·m²] and ``s`` the unit vector from the
+    Earth's centre in body axes (either sign: the torque is quadratic in s); K = 3 mu / r³ [rad/s²].
+    """
+    I00, I01, I02, I10, I11, I12, I20, I21, I22 = I_B
+    Is0 = I00 * s0 + I01 * s1 + I02 * s2
+    Is1 = I10 * s0 + I11 * s1 + I12 * s2
+    Is2 = I20 * s0 + I21 * s1 + I22 * s2
+    return K * (s1 * Is2 - s2 * Is1), K * (s2 * Is0 - s0 * Is2), K * (s0 * Is1 - s1 * Is0)
 
 
 @kernel
 def gg_torque_B(K: float, I_B: np.ndarray, nadir_B: np.ndarray) -> np.ndarray:
-    """Gravity-gradient torque [N·m] in body axes for a full inertia tensor ``I_B`` [kg·m²].
-
-    Eq. A1: T = (3 g0 / S_M³) S_M x (I . S_M) = K s x (I s) with s the unit vector from the Earth's
-    centre (either sign: the torque is quadratic in s) and K = 3 mu / r³ [rad/s²].
-    """
-    s0, s1, s2 = nadir_B[0], nadir_B[1], nadir_B[2]
-    Is0 = I_B[0, 0] * s0 + I_B[0, 1] * s1 + I_B[0, 2] * s2
-    Is1 = I_B[1, 0] * s0 + I_B[1, 1] * s1 + I_B[1, 2] * s2
-    Is2 = I_B[2, 0] * s0 + I_B[2, 1] * s1 + I_B[2, 2] * s2
+    """Gravity-gradient torque [N·m] in body axes for a full inertia tensor ``I_B`` [kg·m²] (Eq. A1,
+    :func:`gg_torque`): T = (3 g0 / S_M³) S_M x (I . S_M) = K s x (I s)."""
+    I9 = (I_B[0, 0], I_B[0, 1], I_B[0, 2], I_B[1, 0], I_B[1, 1], I_B[1, 2], I_B[2, 0], I_B[2, 1], I_B[2, 2])
+    t0, t1, t2 = gg_torque(K, I9, nadir_B[0], nadir_B[1], nadir_B[2])
     out = np.empty(3)
-    out[0] = K * (s1 * Is2 - s2 * Is1)
-    out[1] = K * (s2 * Is0 - s0 * Is2)
-    out[2] = K * (s0 * Is1 - s1 * Is0)
+    out[0] = t0
+    out[1] = t1
+    out[2] = t2
     return out
 
 

@@ -7,6 +7,7 @@ import math
 import numpy as np
 
 from engine.dynamics import dcm_BI
+from engine.gravity_gradient import gg_torque
 from engine.integrators import (
     ORB_ALPHA0,
     ORB_BETA0,
@@ -169,6 +170,7 @@ def truth_rows(
     cg, sg = math.cos(orb[ORB_GAMMA]), math.sin(orb[ORB_GAMMA])
     cx, sx = orb[ORB_COS_XI], orb[ORB_SIN_XI]
     K, R, Rb = orb[ORB_K], orb[ORB_RADIUS], orb[ORB_R_BODY]
+    I9 = (I_B[0, 0], I_B[0, 1], I_B[0, 2], I_B[1, 0], I_B[1, 1], I_B[1, 2], I_B[2, 0], I_B[2, 1], I_B[2, 2])
     for r in range(n):
         c00, c01, c02, c10, c11, c12, c20, c21, c22 = dcm_BI(X[0, r], X[1, r], X[2, r], X[3, r])
         th = orb[ORB_THETA0] + orb[ORB_THETA_RATE] * t[r]
@@ -205,12 +207,10 @@ def truth_rows(
                 n0 = c00 * r0 + c01 * r1 + c02 * r2
                 n1 = c10 * r0 + c11 * r1 + c12 * r2
                 n2 = c20 * r0 + c21 * r1 + c22 * r2
-                i0 = I_B[0, 0] * n0 + I_B[0, 1] * n1 + I_B[0, 2] * n2
-                i1 = I_B[1, 0] * n0 + I_B[1, 1] * n1 + I_B[1, 2] * n2
-                i2 = I_B[2, 0] * n0 + I_B[2, 1] * n1 + I_B[2, 2] * n2
-                out[7, r] = K * (n1 * i2 - n2 * i1)  # Eq. A1
-                out[8, r] = K * (n2 * i0 - n0 * i2)
-                out[9, r] = K * (n0 * i1 - n1 * i0)
+                g0, g1, g2 = gg_torque(K, I9, n0, n1, n2)  # Eq. A1
+                out[7, r] = g0
+                out[8, r] = g1
+                out[9, r] = g2
             d = r0 * z0 + r1 * z1 + r2 * z2
             out[13, r] = 1.0 if (d < 0.0 and R * R * (1.0 - d * d) < Rb * Rb) else 0.0
         if momentum:
