@@ -23,24 +23,24 @@ MODE_NAMES = ("free", "acquisition", "celestial_scan", "offset_scan")
 _SCALE = {"deg": 1.0 / DEG, "deg_s": 1.0 / DEG, "pct": 100.0}
 
 
-# REC rows behind each channel read straight from the record; every other channel is computed from
-# the state rows (truth_rows) or is the time.
+# The REC row of each channel read straight from the record (the loop writes it, this module reads
+# it); every other channel is computed from the state rows (truth_rows) or is the time.
 _STATE_ROWS = tuple(range(L.REC_X, L.REC_X + 7))
-_REC_ROWS: dict[str, tuple[int, ...]] = {
-    "mode": (L.REC_MODE,),
-    "mu_x": (L.REC_MU_X,),
-    "mu_y": (L.REC_MU_Y,),
-    "sun_valid": (L.REC_SUN_VALID,),
-    **{f"gyro_{axis}": (L.REC_GYRO + j,) for j, axis in enumerate(AXES)},
-    **{f"thr_{axis}": (L.REC_THR + j,) for j, axis in enumerate(AXES)},
-    "err_x": (L.REC_ERR_X,),
-    "err_y": (L.REC_ERR_Y,),
-    "psi1": (L.REC_PSI1,),
-    "ref_error": (L.REC_REF_ERR,),
-    "impulse": (L.REC_IMPULSE,),
-    "propellant": (L.REC_PROP,),
-    "in_eclipse": (L.REC_ECLIPSE,),
-    "control_active": (L.REC_ACTIVE,),
+_REC_ROW: dict[str, int] = {
+    "mode": L.REC_MODE,
+    "mu_x": L.REC_MU_X,
+    "mu_y": L.REC_MU_Y,
+    "sun_valid": L.REC_SUN_VALID,
+    **{f"gyro_{axis}": L.REC_GYRO + j for j, axis in enumerate(AXES)},
+    **{f"thr_{axis}": L.REC_THR + j for j, axis in enumerate(AXES)},
+    "err_x": L.REC_ERR_X,
+    "err_y": L.REC_ERR_Y,
+    "psi1": L.REC_PSI1,
+    "ref_error": L.REC_REF_ERR,
+    "impulse": L.REC_IMPULSE,
+    "propellant": L.REC_PROP,
+    "in_eclipse": L.REC_ECLIPSE,
+    "control_active": L.REC_ACTIVE,
 }
 
 
@@ -51,7 +51,7 @@ def record_mask(names: Collection[str] | None) -> int:
     mask = 1 << L.REC_T
     for name in names:
         if name != "t":
-            for row in _REC_ROWS.get(name, _STATE_ROWS):
+            for row in (_REC_ROW[name],) if name in _REC_ROW else _STATE_ROWS:
                 mask |= 1 << row
     return mask
 
@@ -68,7 +68,7 @@ def channels_from_record(
     X = rec[L.REC_X : L.REC_X + 7]
     si: dict[str, np.ndarray] = {"t": t}
     rows = jit.AOT.truth_rows if jit.AOT is not None else truth_rows
-    # in_eclipse is the loop's own record (below), not recomputed here.
+    # in_eclipse is the loop's own record (_REC_ROW), not recomputed here.
     want = np.array(
         [name != "in_eclipse" and (names is None or name in names) for name in TRUTH_ROW_NAMES], dtype=np.uint8
     )
@@ -76,21 +76,7 @@ def channels_from_record(
     si.update({name: truth[j] for j, name in enumerate(TRUTH_ROW_NAMES) if want[j]})
     for j, name in enumerate(("q0", "q1", "q2", "q3", "omega_x", "omega_y", "omega_z")):
         si[name] = X[j]
-    si["mode"] = rec[L.REC_MODE]
-    si["mu_x"] = rec[L.REC_MU_X]
-    si["mu_y"] = rec[L.REC_MU_Y]
-    si["sun_valid"] = rec[L.REC_SUN_VALID]
-    for j, axis in enumerate(AXES):
-        si[f"gyro_{axis}"] = rec[L.REC_GYRO + j]
-        si[f"thr_{axis}"] = rec[L.REC_THR + j]
-    si["err_x"] = rec[L.REC_ERR_X]
-    si["err_y"] = rec[L.REC_ERR_Y]
-    si["psi1"] = rec[L.REC_PSI1]
-    si["ref_error"] = rec[L.REC_REF_ERR]
-    si["impulse"] = rec[L.REC_IMPULSE]
-    si["propellant"] = rec[L.REC_PROP]
-    si["in_eclipse"] = rec[L.REC_ECLIPSE]
-    si["control_active"] = rec[L.REC_ACTIVE]
+    si.update({name: rec[row] for name, row in _REC_ROW.items()})
     out = {}
     for ch in CHANNELS:
         if names is not None and ch.name not in names:
