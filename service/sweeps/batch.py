@@ -50,8 +50,8 @@ def claim_siblings(
 ) -> list[repository.Claim]:
     """Claim up to ``limit`` queued members of the sweep of ``run_id`` (none if it is not a member).
 
-    Members are taken in order while their engine buffers, twice over (each member's own and the
-    batch's stacked copy), fit in ``budget_bytes``: the members of one sweep may differ in duration
+    Members are taken in order while their engine buffers, twice over (the loop's buffers and the
+    telemetry copied out of them), fit in ``budget_bytes``: the members of one sweep may differ in duration
     and sampling.
     """
     if limit <= 0:
