@@ -7,6 +7,7 @@ threads' time, ns per member-step (wall x threads / (members x steps)), peak RSS
 must be set before numba starts, so each count runs in its own process.
 
     python benchmarks/scale_engine.py --members 1000 --threads 1,2
+    python benchmarks/scale_engine.py --members 1000 --threads 2 --noise   # noisy sensors
 """
 
 from __future__ import annotations
@@ -23,13 +24,13 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parent.parent
 
 
-def _one(members: int, channels: str) -> dict[str, float]:
+def _one(members: int, channels: str, noise: bool) -> dict[str, float]:
     from benchmarks.scale_montecarlo import sweep_body
     from engine.sim.batch import simulate_many
     from engine.sweeps import base_scenario, expand
     from schemas.sweeps import SweepCreate
 
-    request = SweepCreate.model_validate(sweep_body(members, None, channels or None))
+    request = SweepCreate.model_validate(sweep_body(members, None, channels or None, noise))
     scenarios = [m.scenario for m in expand(request, base_scenario(request)) if m.scenario is not None]
     simulate_many(scenarios[:2])  # compile / load the cached kernels outside the timing
     t0 = time.perf_counter()
@@ -59,15 +60,17 @@ def main() -> None:
     parser.add_argument("--members", type=int, default=1000)
     parser.add_argument("--threads", default="1,2", help="comma-separated numba thread counts")
     parser.add_argument("--channels", default=MC_CHANNELS, help="recorded channels, comma-separated ('' = all 39)")
+    parser.add_argument("--noise", action="store_true", help="noisy sun sensors and gyros (scale_montecarlo.NOISE)")
     parser.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.child:
-        print(json.dumps(_one(args.members, args.channels)), flush=True)
+        print(json.dumps({**_one(args.members, args.channels, args.noise), "noise": args.noise}), flush=True)
         return
     for n in [int(t) for t in args.threads.split(",")]:
         env = {**os.environ, "NUMBA_NUM_THREADS": str(n)}
         cmd = [sys.executable, "-m", "benchmarks.scale_engine", "--child", "--members", str(args.members)]
-        subprocess.run([*cmd, "--channels", args.channels], cwd=REPO, env=env, check=True)
+        subprocess.run([*cmd, "--channels", args.channels, *(["--noise"] if args.noise else [])], cwd=REPO, env=env,
+                       check=True)  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -9,6 +9,7 @@ polled until every member finished. Reported: wall time, ns per member-step (wal
     python benchmarks/scale_montecarlo.py --members 1000 --workers 2 --database postgres
     python benchmarks/scale_montecarlo.py --members 200 --sample-interval-s 10   # lighter telemetry
     python benchmarks/scale_montecarlo.py --members 200 --channels ''            # all 39 channels
+    python benchmarks/scale_montecarlo.py --members 1000 --workers 2 --noise     # noisy sensors
 """
 
 from __future__ import annotations
@@ -34,9 +35,19 @@ PG_ADMIN = os.environ.get("SPINAXIS_TEST_PG_ADMIN", "postgresql://postgres@127.0
 # What a Monte Carlo of the control system is judged on (Figs. 5-8): 7 channels of 39.
 MC_CHANNELS = "t,ref_error,delta_x,delta_y,spin_rate_error,thr_x,thr_y"
 
+# --noise: every sensor noisy (each member draws its own noise from its own seed).
+NOISE = {
+    "sensors.fine_sun.noise_deg": 0.01,
+    "sensors.coarse_sun.noise_deg": 0.5,
+    "sensors.gyros.noise_deg_s": 1e-4,
+    "sensors.gyros.drift_deg_s_per_sqrt_s": 1e-6,
+}
 
-def sweep_body(members: int, sample_interval_s: float | None, channels: str | None = None) -> dict[str, Any]:
-    overrides: dict[str, Any] = {}
+
+def sweep_body(
+    members: int, sample_interval_s: float | None, channels: str | None = None, noise: bool = False
+) -> dict[str, Any]:
+    overrides: dict[str, Any] = dict(NOISE) if noise else {}
     if sample_interval_s is not None:
         overrides["telemetry.sample_interval_s"] = sample_interval_s
     if channels:
@@ -129,7 +140,13 @@ def _descendants(pid: int) -> list[int]:
 
 
 def run_once(
-    workers: int, members: int, kind: str, sample_interval_s: float | None, channels: str | None, queue: str = "local"
+    workers: int,
+    members: int,
+    kind: str,
+    sample_interval_s: float | None,
+    channels: str | None,
+    queue: str = "local",
+    noise: bool = False,
 ) -> dict[str, Any]:
     with tempfile.TemporaryDirectory(prefix="spinaxis-scale-") as tmpdir:
         tmp = Path(tmpdir)
@@ -166,7 +183,7 @@ def run_once(
                 while client.get("/readyz").json()["checks"]["workers"]["alive"] < workers:
                     time.sleep(0.2)
             t0 = time.perf_counter()
-            response = client.post("/v1/sweeps", json=sweep_body(members, sample_interval_s, channels))
+            response = client.post("/v1/sweeps", json=sweep_body(members, sample_interval_s, channels, noise))
             assert response.status_code == 202, response.text
             submit_s = time.perf_counter() - t0
             location = response.headers["Location"]
@@ -211,6 +228,7 @@ def run_once(
         "members": members,
         "database": kind,
         "queue": queue,
+        "noise": noise,
         "state": doc["state"],
         "completed": doc["completed"],
         "failed": doc["failed"],
@@ -240,9 +258,12 @@ def main() -> None:
     )
     parser.add_argument("--sample-interval-s", type=float, default=None, help="override the preset's 1 s")
     parser.add_argument("--channels", default=MC_CHANNELS, help="recorded channels, comma-separated ('' = all 39)")
+    parser.add_argument("--noise", action="store_true", help="noisy sun sensors and gyros (NOISE)")
     args = parser.parse_args()
     for n in [int(w) for w in args.workers.split(",")]:
-        result = run_once(n, args.members, args.database, args.sample_interval_s, args.channels or None, args.queue)
+        result = run_once(
+            n, args.members, args.database, args.sample_interval_s, args.channels or None, args.queue, args.noise
+        )
         result["channels"] = len(args.channels.split(",")) if args.channels else 39
         print(json.dumps(result), flush=True)
 

@@ -79,6 +79,7 @@ from engine.sim.layout import (
     P_TC,
     PI_COARSE_TICKS,
     PI_K_TOTAL,
+    PI_NOISE,
     PI_REC_MASK,
     PI_SAMPLE_TICKS,
     REC_ACTIVE,
@@ -100,6 +101,7 @@ from engine.sim.layout import (
     REC_THR,
     REC_X,
 )
+from engine.sim.noise import tick_normals
 from engine.sim.sensors import sense
 from engine.sim.state import (
     C_CMD,
@@ -252,8 +254,8 @@ def run_chunk(
     eph: np.ndarray,
     I_B: Inertia9,
     Iinv_B: Inertia9,
-    noise: np.ndarray,
-    noise_k0: int,
+    NK: np.ndarray,
+    Z: np.ndarray,
     k_stop: int,
     REC: np.ndarray,
     EV: np.ndarray,
@@ -261,13 +263,14 @@ def run_chunk(
 ) -> int:
     """Advance the run from tick ``C[C_K]`` to ``k_stop`` (at most the run's last tick); returns the status.
 
-    ``noise`` rows are unit normals per tick from ``noise_k0`` (one row of zeros when noise-free).
+    ``NK``: the noise's round keys (engine.sim.noise.round_keys); ``Z``: the NZ_WIDTH unit normals of
+    the tick being processed, drawn here at each tick visited when ``PI[PI_NOISE]`` (zeros otherwise).
     """
     Tc = P[P_TC]
     coarse = PI[PI_COARSE_TICKS]
     sample_ticks = PI[PI_SAMPLE_TICKS]
     rec_rows = PI[PI_REC_MASK]
-    noisy = noise.shape[0] > 1
+    noisy = PI[PI_NOISE] == 1
     rot_coarse = half_step_rotation(coarse * Tc, orb)
     rot_fine = half_step_rotation(Tc, orb)
     cos_g, sin_g = math.cos(orb[ORB_GAMMA]), math.sin(orb[ORB_GAMMA])
@@ -300,8 +303,9 @@ def run_chunk(
         S[S_ECL] = 1.0 if eclipse else 0.0
         S[S_SHADOW] = sh
         S[S_SHADOW_T] = t
-        row = noise[k - noise_k0] if noisy else noise[0]
-        meas = sense(x, s0, s1, s2, eclipse, t - t_prev if k > 0 else 0.0, P, row, S)
+        if noisy:
+            tick_normals(k, NK, Z)
+        meas = sense(x, s0, s1, s2, eclipse, t - t_prev if k > 0 else 0.0, P, Z, S)
         # 2. commands due, then the flight software
         while C[C_CMD] < CMD.shape[0] and CMD[C[C_CMD], CMD_TICK] <= k:
             cmd = CMD[C[C_CMD]]

@@ -11,10 +11,9 @@ import numpy as np
 
 from engine import jit
 from engine.integrators import STATUS_DIVERGED, STATUS_NONFINITE, STATUS_OK
-from engine.sim import layout as L
 from engine.sim.loop import run_chunk
 from engine.sim.metrics import computed_channels, summary_metrics
-from engine.sim.setup import RunArrays, build, noise_block
+from engine.sim.setup import RunArrays, build
 from engine.sim.state import C_EV_DROPPED, C_K, C_N_EV, C_N_IV, C_N_REC
 from engine.sim.telemetry_out import channels_from_record, events_from_record
 from schemas.scenario import Scenario
@@ -44,16 +43,11 @@ class SimResult:
 
 def advance(run: RunArrays, k_stop: int) -> int:
     """Run the compiled loop from the current tick to ``k_stop``; returns the loop status."""
-    k0 = int(run.C[C_K])
-    if run.noisy:
-        noise = noise_block(run.scenario, k0, k_stop)
-    else:
-        noise = np.zeros((1, L.NZ_WIDTH))
     loop = jit.AOT.run_chunk if jit.AOT is not None else run_chunk
     return int(
         loop(
             run.S, run.F, run.A, run.C, run.P, run.PI, run.LAW, run.CMD, run.orb, run.eph,
-            run.I9, run.Iinv9, noise, k0, k_stop, run.REC, run.EV, run.IV,
+            run.I9, run.Iinv9, run.NK, run.Z, k_stop, run.REC, run.EV, run.IV,
         )
     )  # fmt: skip
 

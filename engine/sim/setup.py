@@ -34,6 +34,7 @@ from engine.sim.fsw import (
     enter_mode,
 )
 from engine.sim.metrics import computed_channels
+from engine.sim.noise import round_keys
 from engine.sim.state import C_SIZE, S_GBIAS, S_SIZE, S_SUN_K, S_TRIG_K, S_X
 from engine.sim.telemetry_out import record_mask
 from engine.units import DEG, RPM_RAD_S
@@ -64,6 +65,8 @@ class RunArrays:
     REC: np.ndarray
     EV: np.ndarray
     IV: np.ndarray
+    NK: np.ndarray  # uint64 round keys of the sensor noise (engine.sim.noise)
+    Z: np.ndarray  # the unit normals of the tick being processed (zeros when noise-free)
     tick_s: float
     k_total: int
     noisy: bool
@@ -270,7 +273,8 @@ def build(scenario: Scenario) -> RunArrays:
     return RunArrays(
         scenario=scenario, orbit=orbit, I_B=I_B, I9=inertia9(I_B), Iinv9=inertia9(np.linalg.inv(I_B)),
         orb=orbit_vector(orbit), eph=eph, P=P, PI=PI, LAW=LAW, CMD=CMD, S=S, F=F, A=A, C=C,
-        REC=REC, EV=EV, IV=IV, tick_s=tick_s, k_total=k_total, noisy=noisy, spin_ref_rad_s=spin_ref,
+        REC=REC, EV=EV, IV=IV, NK=round_keys(scenario.seed), Z=np.zeros(L.NZ_WIDTH), tick_s=tick_s, k_total=k_total,
+        noisy=noisy, spin_ref_rad_s=spin_ref,
     )  # fmt: skip
 
 
@@ -302,21 +306,3 @@ def command_table(scenario: Scenario, tick_s: float) -> np.ndarray:
     if not rows:
         return np.zeros((0, L.CMD_WIDTH))
     return np.array(rows)
-
-
-def noise_block(scenario: Scenario, k0: int, k1: int) -> np.ndarray:
-    """Unit normals for ticks k0..k1 inclusive, ``[k1 - k0 + 1, NZ_WIDTH]``.
-
-    Counter-based (Philox advanced to the tick), so a tick's noise does not depend on how the run
-    is chunked; Box-Muller from exactly two uniforms per normal.
-    """
-    n = k1 - k0 + 1
-    width = 4 * ((L.NZ_WIDTH + 3) // 4)  # Philox4x64: one counter step yields four doubles
-    bits = np.random.Philox(key=scenario.seed)
-    bits.advance(k0 * width // 4)
-    u = np.random.Generator(bits).random((n, width))
-    u1 = 1.0 - u[:, 0::2]  # (0, 1]
-    u2 = u[:, 1::2]
-    r = np.sqrt(-2.0 * np.log(u1))
-    z = np.concatenate([r * np.cos(2.0 * np.pi * u2), r * np.sin(2.0 * np.pi * u2)], axis=1)
-    return np.ascontiguousarray(z[:, : L.NZ_WIDTH])
