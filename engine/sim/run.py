@@ -11,6 +11,7 @@ import numpy as np
 
 from engine import jit
 from engine.integrators import STATUS_DIVERGED, STATUS_NONFINITE, STATUS_OK
+from engine.sim import layout as L
 from engine.sim.loop import run_chunk
 from engine.sim.metrics import computed_channels, summary_metrics
 from engine.sim.setup import RunArrays, build
@@ -76,6 +77,10 @@ def simulate(
             if spare is not None and spare.shape == getattr(run, name).shape:
                 setattr(run, name, spare)
     step = chunk_ticks or (CHUNK_TICKS if (progress or should_cancel) else run.k_total)
+    # A chunk never ends inside a coasting step (the loop would shorten that step): a run's results
+    # do not depend on how it is chunked, alone, in a batch or in a worker.
+    coarse = int(run.PI[L.PI_COARSE_TICKS])
+    step = max(coarse, step - step % coarse)
     status = STATUS_OK
     loop_s = 0.0
     while int(run.C[C_K]) < run.k_total:

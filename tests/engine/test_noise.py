@@ -16,8 +16,10 @@ import numpy as np
 import pytest
 from scipy import stats
 
+from engine.presets import resolve
 from engine.sim.layout import NZ_WIDTH
 from engine.sim.noise import BLOCKS_PER_TICK, philox_block, round_keys, tick_normals
+from engine.sim.run import simulate
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 SEEDS = (0, 1, 2026, 123456789, 2**63 - 1)
@@ -102,3 +104,34 @@ def test_plain_python_kernels_draw_the_same_bits() -> None:
         tick_normals(k, round_keys(2026), Z)
         expected.append(" ".join(float(v).hex() for v in Z))
     assert proc.stdout.split("\n")[:3] == expected
+
+
+@pytest.mark.parametrize(("step_s", "sample_s"), [(0.5, 1.0), (0.3, 0.6)])
+def test_noisy_run_does_not_depend_on_chunks(step_s: float, sample_s: float) -> None:
+    """Chunks of any size (the service's, a batch's, one odd size) give the same run, bit for bit.
+
+    With ``step_s`` 0.3 s a coasting step is 6 ticks, which divides neither chunk size.
+    """
+    scenario = resolve(
+        "celestial-scan",
+        {
+            "duration_s": 2400.0,
+            "step_s": step_s,
+            "telemetry.sample_interval_s": sample_s,
+            "seed": 11,
+            "sensors.gyros.noise_deg_s": 2e-3,
+            "sensors.gyros.drift_deg_s_per_sqrt_s": 1e-5,
+            "sensors.fine_sun.noise_deg": 0.01,
+            "sensors.coarse_sun.noise_deg": 0.5,
+        },
+    )
+    whole = simulate(scenario)
+    quiet = simulate(scenario.model_copy(update={"sensors": resolve("celestial-scan", {}).sensors}))
+    assert whole.status == "succeeded"
+    for chunk_ticks in (7_777, 20_000):
+        chunked = simulate(scenario, chunk_ticks=chunk_ticks)
+        for name, values in whole.telemetry.items():
+            np.testing.assert_array_equal(values, chunked.telemetry[name], err_msg=f"{name}, chunks of {chunk_ticks}")
+        assert whole.events == chunked.events
+    # The noise reaches the measurements: the gyro rates differ from the noise-free run's.
+    assert np.abs(whole.telemetry["gyro_x"] - quiet.telemetry["gyro_x"]).max() > 1e-4
