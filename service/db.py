@@ -36,9 +36,14 @@ def is_sqlite(url: str | sa.URL) -> bool:
     return sa.make_url(url).get_backend_name() == "sqlite"
 
 
+# One encoder for every JSON value written: json.dumps builds a new encoder on each call that passes
+# an option, which was a third of the time of storing a run's events.
+_STRICT_ENCODER = json.JSONEncoder(allow_nan=False)
+
+
 def _strict_json(value: Any) -> str:
     """JSON columns never hold NaN or Infinity (they are served as stored, and JSON has neither)."""
-    return json.dumps(value, allow_nan=False)
+    return _STRICT_ENCODER.encode(value)
 
 
 def create_db_engine(url: str, *, busy_timeout_ms: int = 10_000) -> Engine:
