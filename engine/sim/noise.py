@@ -6,9 +6,9 @@ chunked nor on which ticks the loop visits: tick k takes the three Philox4x64-10
 that is twelve uniforms ``(u >> 11) 2^-53`` as ``Generator.random`` makes them, and Box-Muller turns
 each pair (u1, u2) into r cos(2 pi u2) and r sin(2 pi u2), r = sqrt(-2 ln(1 - u1)).
 
-The loop visits one tick in six of a 200-minute celestial-scan run (24,000 coasting steps of ten
-ticks, 16,000 control ticks): drawing every tick's noise up front with NumPy cost ten times the
-loop itself.
+The loop visits about one tick in six of a 200-minute celestial-scan run (22,400 coasting steps of
+ten ticks and 16,000 control ticks, of 240,000): drawing every tick's noise up front with NumPy
+cost ten times the loop itself.
 """
 
 from __future__ import annotations

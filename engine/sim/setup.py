@@ -69,7 +69,6 @@ class RunArrays:
     Z: np.ndarray  # the unit normals of the tick being processed (zeros when noise-free)
     tick_s: float
     k_total: int
-    noisy: bool
     spin_ref_rad_s: float
 
 
@@ -274,7 +273,7 @@ def build(scenario: Scenario) -> RunArrays:
         scenario=scenario, orbit=orbit, I_B=I_B, I9=inertia9(I_B), Iinv9=inertia9(np.linalg.inv(I_B)),
         orb=orbit_vector(orbit), eph=eph, P=P, PI=PI, LAW=LAW, CMD=CMD, S=S, F=F, A=A, C=C,
         REC=REC, EV=EV, IV=IV, NK=round_keys(scenario.seed), Z=np.zeros(L.NZ_WIDTH), tick_s=tick_s, k_total=k_total,
-        noisy=noisy, spin_ref_rad_s=spin_ref,
+        spin_ref_rad_s=spin_ref,
     )  # fmt: skip
 
 
