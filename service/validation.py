@@ -102,6 +102,8 @@ def paths_in_message(model: type[BaseModel], loc: Loc, message: str) -> list[Loc
 
 # Depth of a too-deeply nested value's path kept in its error.
 MAX_REPORTED_DEPTH = 8
+# pydantic's error types for a value nested too deeply (before 2.14, and since).
+_TOO_DEEP = frozenset({"recursion_loop", "recursion_depth_exceeded"})
 
 
 def issues_from_pydantic(
@@ -116,8 +118,10 @@ def issues_from_pydantic(
         loc: Loc = tuple(err.get("loc", ()))
         msg = str(err.get("msg", ""))
         kind = str(err.get("type", ""))
-        if kind == "recursion_loop":
-            # pydantic's message speaks of a cyclic reference and its loc runs hundreds deep.
+        if kind in _TOO_DEEP:
+            # pydantic's message speaks of a cyclic reference and its loc runs hundreds deep; its
+            # type changed name in 2.14: the API keeps one.
+            kind = "recursion_loop"
             msg, loc = f"nested too deeply (path cut at {MAX_REPORTED_DEPTH} levels)", loc[:MAX_REPORTED_DEPTH]
         elif kind == "value_error":
             msg = msg.removeprefix("Value error, ")
