@@ -72,7 +72,8 @@ def simulate_each(
     """Start every scenario on the engine threads; yields the results in order as they finish.
 
     The caller can store a member while the others still run. A member that raises raises here, at
-    its place in the order (the members after it keep running and are discarded).
+    its place in the order: the members not started by then are cancelled, those running finish and
+    are discarded.
 
     ``threads``: members run at once (default: the engine's thread count). ``progress`` is the
     fraction of all members' ticks done, never decreasing. Once ``should_cancel()`` is True, the
