@@ -128,7 +128,8 @@ def summary_metrics(run: RunArrays, tel: dict[str, np.ndarray], IV: np.ndarray) 
     mean_w = float(np.mean(w_open)) if w_open.size else math.nan
     spin_var = float(np.max(np.abs(w_open - mean_w)) / abs(mean_w) * 100.0) if w_open.size and mean_w else math.nan
     # The momentum that precesses is that of the uncontrolled spin, not a tumbling start's.
-    H0 = float(np.mean(np.linalg.norm(H[open_mask], axis=1))) if open_mask.any() else math.nan
+    hx, hy, hz = tel["h_x"][open_mask], tel["h_y"][open_mask], tel["h_z"][open_mask]
+    H0 = float(np.mean(np.sqrt(hx * hx + hy * hy + hz * hz))) if hx.size else math.nan
     Ts0 = secular_torque_nm(run, 0.0)
     A = run.A
     metrics: dict[str, Any] = {
@@ -168,8 +169,9 @@ def control_intervals(run: RunArrays, t: np.ndarray, ref_err: np.ndarray, IV: np
         start = float(row[L.IV_START])
         end = float(row[L.IV_END])
         complete = math.isfinite(end)
-        window = (t > prev_end) & (t <= start)
-        before = float(np.max(ref_err[window])) if window.any() else float(np.interp(start, t, ref_err))
+        # The samples in (prev_end, start]: t is increasing.
+        lo, hi = np.searchsorted(t, prev_end, side="right"), np.searchsorted(t, start, side="right")
+        before = float(np.max(ref_err[lo:hi])) if hi > lo else float(np.interp(start, t, ref_err))
         item: dict[str, Any] = {
             "start_s": _r(start),
             "end_s": _r(end) if complete else None,
