@@ -17,9 +17,10 @@ import pytest
 from scipy import stats
 
 from engine.presets import resolve
+from engine.sim.batch import BATCH_CHUNK_TICKS
 from engine.sim.layout import NZ_WIDTH
 from engine.sim.noise import BLOCKS_PER_TICK, philox_block, round_keys, tick_normals
-from engine.sim.run import simulate
+from engine.sim.run import CHUNK_TICKS, simulate
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 SEEDS = (0, 1, 2026, 123456789, 2**63 - 1)
@@ -108,30 +109,34 @@ def test_plain_python_kernels_draw_the_same_bits() -> None:
 
 @pytest.mark.parametrize(("step_s", "sample_s"), [(0.5, 1.0), (0.3, 0.6)])
 def test_noisy_run_does_not_depend_on_chunks(step_s: float, sample_s: float) -> None:
-    """Chunks of any size (the service's, a batch's, one odd size) give the same run, bit for bit.
+    """A run alone in a worker (progress reported, chunks of CHUNK_TICKS), in a batch (one chunk
+    under BATCH_CHUNK_TICKS) and in chunks of an odd size is the same run, bit for bit.
 
-    With ``step_s`` 0.3 s a coasting step is 6 ticks, which divides neither chunk size.
+    With ``step_s`` 0.3 s a coasting step is 6 ticks, which divides no chunk size here.
     """
     scenario = resolve(
         "celestial-scan",
         {
-            "duration_s": 2400.0,
+            "duration_s": 10_800.0,  # 216,000 ticks: past one worker chunk
             "step_s": step_s,
             "telemetry.sample_interval_s": sample_s,
             "seed": 11,
-            "sensors.gyros.noise_deg_s": 2e-3,
-            "sensors.gyros.drift_deg_s_per_sqrt_s": 1e-5,
+            "sensors.gyros.noise_deg_s": 1e-4,
+            "sensors.gyros.drift_deg_s_per_sqrt_s": 1e-6,
             "sensors.fine_sun.noise_deg": 0.01,
             "sensors.coarse_sun.noise_deg": 0.5,
         },
     )
-    whole = simulate(scenario)
-    quiet = simulate(scenario.model_copy(update={"sensors": resolve("celestial-scan", {}).sensors}))
-    assert whole.status == "succeeded"
-    for chunk_ticks in (7_777, 20_000):
-        chunked = simulate(scenario, chunk_ticks=chunk_ticks)
-        for name, values in whole.telemetry.items():
-            np.testing.assert_array_equal(values, chunked.telemetry[name], err_msg=f"{name}, chunks of {chunk_ticks}")
-        assert whole.events == chunked.events
+    assert CHUNK_TICKS < round(scenario.duration_s / scenario.control.control_period_s) < BATCH_CHUNK_TICKS
+    in_batch = simulate(scenario, chunk_ticks=BATCH_CHUNK_TICKS)
+    assert in_batch.status == "succeeded"
+    for label, run in (
+        ("alone in a worker", simulate(scenario, progress=lambda fraction: None)),
+        ("chunks of 7,777 ticks", simulate(scenario, chunk_ticks=7_777)),
+    ):
+        for name, values in in_batch.telemetry.items():
+            np.testing.assert_array_equal(values, run.telemetry[name], err_msg=f"{name}, {label}")
+        assert in_batch.events == run.events, label
     # The noise reaches the measurements: the gyro rates differ from the noise-free run's.
-    assert np.abs(whole.telemetry["gyro_x"] - quiet.telemetry["gyro_x"]).max() > 1e-4
+    quiet = simulate(scenario.model_copy(update={"sensors": resolve("celestial-scan", {}).sensors}))
+    assert np.abs(in_batch.telemetry["gyro_x"] - quiet.telemetry["gyro_x"]).max() > 1e-4
