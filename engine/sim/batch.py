@@ -84,6 +84,7 @@ def simulate_each(
     weights = [float(max(1, build_ticks(s))) for s in scenarios]
     total = sum(weights)
     done = [0.0] * n
+    done_total = [0.0]  # sum(done), kept as it changes: a batch reports progress per member chunk
     lock = threading.Lock()
     cancelled = threading.Event()
 
@@ -96,8 +97,10 @@ def simulate_each(
             if progress is None:
                 return
             with lock:
-                done[i] = max(done[i], fraction * weights[i])
-                progress(sum(done) / total)
+                step = max(0.0, fraction * weights[i] - done[i])
+                done[i] += step
+                done_total[0] += step
+                progress(min(1.0, done_total[0] / total))
 
         def cancel() -> bool:
             if not cancelled.is_set() and should_cancel is not None and should_cancel():
