@@ -22,6 +22,7 @@ import math
 import numpy as np
 
 from engine.jit import inline_kernel, loop_kernel
+from engine.series import asin_small, cos_sinc_sq
 from engine.sim.layout import (
     CMD_A,
     CMD_GAINS,
@@ -120,14 +121,9 @@ def quat_propagate(
     q0: float, q1: float, q2: float, q3: float, w0: float, w1: float, w2: float, dt: float
 ) -> tuple[float, float, float, float]:
     """q_BI advanced by a constant body rate over dt: q (x) [cos(|w|dt/2), w_hat sin(|w|dt/2)]."""
-    wn = math.sqrt(w0 * w0 + w1 * w1 + w2 * w2)
-    ang = 0.5 * wn * dt
-    if wn > 0.0:
-        c = math.cos(ang)
-        sfac = math.sin(ang) / wn
-    else:
-        c = 1.0
-        sfac = 0.5 * dt
+    # half the rotation angle is |w| dt / 2: q_dot = 1/2 q (x) w
+    c, sinc = cos_sinc_sq(0.25 * (w0 * w0 + w1 * w1 + w2 * w2) * dt * dt)
+    sfac = 0.5 * dt * sinc  # sin(|w| dt / 2) / |w|
     p0, p1, p2, p3 = c, w0 * sfac, w1 * sfac, w2 * sfac
     r0 = q0 * p0 - q1 * p1 - q2 * p2 - q3 * p3
     r1 = q0 * p1 + q1 * p0 + q2 * p3 - q3 * p2
@@ -294,22 +290,22 @@ def fsw_step(
     pos_ok = False
     if mode == MODE_OFFSET:
         r0, r1, r2 = body_from_inertial(F, F[F_REF], F[F_REF + 1], F[F_REF + 2])
-        ex = math.asin(max(-1.0, min(1.0, r1)))  # fictitious sun on the reference axis (Eq. 19)
-        ey = -math.asin(max(-1.0, min(1.0, r0)))
+        ex = asin_small(max(-1.0, min(1.0, r1)))  # fictitious sun on the reference axis (Eq. 19)
+        ey = -asin_small(max(-1.0, min(1.0, r0)))
         pos_ok = True
     elif mode == MODE_ACQ:
         if coarse_ok:
             total = math.acos(max(-1.0, min(1.0, cs2)))
             if fine_ok and total < P[P_HANDOVER]:
-                ex = math.asin(mu_x)
-                ey = -math.asin(mu_y)
+                ex = asin_small(mu_x)
+                ey = -asin_small(mu_y)
             else:
                 ex = math.atan2(cs1, cs2)
                 ey = -math.atan2(cs0, cs2)
             pos_ok = True
     elif fine_ok:
-        ex = math.asin(mu_x)
-        ey = -math.asin(mu_y)
+        ex = asin_small(mu_x)
+        ey = -asin_small(mu_y)
         pos_ok = True
 
     # Mode sequencing.

@@ -37,6 +37,7 @@ from engine.integrators import (
     rk4_step,
 )
 from engine.jit import inline_kernel, loop_kernel
+from engine.series import ASIN_SERIES_MAX, asin_small
 from engine.sim.actuators import (
     A_IMP_AXIS,
     A_IMPULSE,
@@ -204,7 +205,13 @@ def record(
         if int(F[F_MODE]) == MODE_OFFSET:
             r0, r1, r2 = F[F_REF], F[F_REF + 1], F[F_REF + 2]
         c0, c1, c2 = zb1 * r2 - zb2 * r1, zb2 * r0 - zb0 * r2, zb0 * r1 - zb1 * r0
-        REC[REC_REF_ERR, r] = math.atan2(math.sqrt(c0 * c0 + c1 * c1 + c2 * c2), zb0 * r0 + zb1 * r1 + zb2 * r2)
+        sin_err = math.sqrt(c0 * c0 + c1 * c1 + c2 * c2)
+        cos_err = zb0 * r0 + zb1 * r1 + zb2 * r2
+        # atan2(s, c) = asin(s / sqrt(s² + c²)) (|z x r|² + (z . r)² = |z|² |r|²): below 7 deg the
+        # series, without a call; the norm cancels as in atan2 (r drifts from unit by ~1e-14).
+        sin_unit = sin_err / math.sqrt(sin_err * sin_err + cos_err * cos_err)
+        small = cos_err > 0.0 and sin_unit <= ASIN_SERIES_MAX
+        REC[REC_REF_ERR, r] = asin_small(sin_unit) if small else math.atan2(sin_err, cos_err)
     C[C_N_REC] = r + 1
 
 

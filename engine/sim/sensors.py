@@ -18,6 +18,7 @@ import math
 import numpy as np
 
 from engine.jit import inline_kernel
+from engine.series import asin_small, sin_small
 from engine.sim.layout import (
     NZ_COARSE,
     NZ_DRIFT,
@@ -85,11 +86,11 @@ def fine_sun_sensor(
         return 0.0, 0.0, 0.0
     if P[P_FINE_NOISE] == 0.0 and P[P_FINE_BIAS_X] == 0.0 and P[P_FINE_BIAS_Y] == 0.0 and P[P_FINE_QUANT] == 0.0:
         return sb1, sb0, 1.0  # ideal sensor: the error stages are the identity
-    dx = math.asin(max(-1.0, min(1.0, sb1)))  # Eq. 15: mu_x = y_b . z_i = sin(delta_x)
-    dy = -math.asin(max(-1.0, min(1.0, sb0)))  # mu_y = x_b . z_i = -sin(delta_y)
+    dx = asin_small(max(-1.0, min(1.0, sb1)))  # Eq. 15: mu_x = y_b . z_i = sin(delta_x)
+    dy = -asin_small(max(-1.0, min(1.0, sb0)))  # mu_y = x_b . z_i = -sin(delta_y)
     dx = stage_quantize(stage_error(dx, P[P_FINE_BIAS_X], P[P_FINE_NOISE], nx), P[P_FINE_QUANT])
     dy = stage_quantize(stage_error(dy, P[P_FINE_BIAS_Y], P[P_FINE_NOISE], ny), P[P_FINE_QUANT])
-    return math.sin(dx), -math.sin(dy), 1.0
+    return sin_small(dx), -sin_small(dy), 1.0
 
 
 @inline_kernel
