@@ -17,6 +17,7 @@ from service.pagination import PageTokens
 from service.queue import JobQueue
 from service.runs.fastread import RunReader
 from service.settings import Settings
+from service.sweeps.metrics_cache import SweepMetricsCache
 
 
 @dataclass
@@ -28,6 +29,7 @@ class AppState:
     _tokens: PageTokens | None = field(default=None, repr=False)
     _reader: RunReader | None = field(default=None, repr=False)
     _auth: Authenticator | None = field(default=None, repr=False)
+    _sweep_metrics: SweepMetricsCache | None = field(default=None, repr=False)
     _lock: threading.Lock = field(default_factory=threading.Lock, repr=False)
 
     @property
@@ -41,6 +43,13 @@ class AppState:
         if self._reader is None:
             self._reader = RunReader(self.db.engine)
         return self._reader
+
+    @property
+    def sweep_metrics(self) -> SweepMetricsCache:
+        with self._lock:
+            if self._sweep_metrics is None:
+                self._sweep_metrics = SweepMetricsCache()
+            return self._sweep_metrics
 
     @property
     def authenticator(self) -> Authenticator:

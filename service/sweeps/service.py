@@ -7,6 +7,7 @@ from the stored metrics of the members that succeeded (engine.sweeps.aggregate, 
 
 from __future__ import annotations
 
+import copy
 import csv
 import io
 import json
@@ -18,7 +19,7 @@ import sqlalchemy as sa
 from pydantic import ValidationError
 from sqlalchemy.engine import RowMapping
 
-from engine.sweeps import aggregate, base_scenario, check_paths, expand, member_count, scalar_metrics
+from engine.sweeps import aggregate, base_scenario, check_paths, expand, member_count
 from schemas.overrides import OverrideError
 from schemas.scenario import Scenario
 from schemas.sweeps import SweepCreate
@@ -26,7 +27,7 @@ from service.auth import Principal
 from service.db import utcnow
 from service.deps import AppState
 from service.ids import is_sweep_id, new_run_id, new_sweep_id
-from service.models import run_metrics, runs, sweeps
+from service.models import runs, sweeps
 from service.problems import ProblemError, run_error, validation_problem
 from service.queue import Job, enqueue_groups
 from service.runs.service import check_queue_room
@@ -181,13 +182,8 @@ def with_p90(stats: dict[str, dict[str, float]], rows: list[dict[str, float]]) -
     return stats
 
 
-def _metric_rows(conn: Any, sweep_id: str) -> list[tuple[int, dict[str, float]]]:
-    result = conn.execute(
-        sa.select(runs.c.member_index, run_metrics.c.metrics)
-        .join(run_metrics, run_metrics.c.run_id == runs.c.id)
-        .where(runs.c.sweep_id == sweep_id, runs.c.state == "succeeded")
-    ).all()
-    return [(int(i), scalar_metrics(dict(m or {}))) for i, m in result]
+def _aggregates(values: list[dict[str, float]]) -> dict[str, dict[str, float]]:
+    return with_p90(aggregate(values), values)
 
 
 def sweep_document(
@@ -201,7 +197,7 @@ def sweep_document(
                 sa.select(runs.c.state, sa.func.count()).where(runs.c.sweep_id == sweep_id).group_by(runs.c.state)
             ).all()
         }
-        metrics = _metric_rows(conn, sweep_id) if with_aggregates else []
+        aggregates = state.sweep_metrics.summary(conn, sweep_id, _aggregates) if with_aggregates else None
     count = int(row["count"])
     finished = sum(counts.get(s, 0) for s in ("succeeded", "failed", "cancelled"))
     doc: dict[str, Any] = {
@@ -226,8 +222,7 @@ def sweep_document(
         },  # fmt: skip
     }
     if with_aggregates:
-        values = [m for _, m in metrics]
-        doc["aggregates"] = with_p90(aggregate(values), values)
+        doc["aggregates"] = copy.deepcopy(aggregates)  # the kept summary is shared between requests
     return doc
 
 
@@ -271,7 +266,7 @@ def runs_csv(state: AppState, principal: Principal, sweep_id: str) -> Iterator[s
             .where(runs.c.sweep_id == sweep_id)
             .order_by(runs.c.member_index)
         ).all()
-        metrics = dict(_metric_rows(conn, sweep_id))
+        metrics = dict(state.sweep_metrics.rows(conn, sweep_id))
     params = sorted({k for m in members for k in (m.member_params or {})})
     names = sorted({k for m in metrics.values() for k in m})
     buf = io.StringIO()

@@ -171,3 +171,24 @@ def test_bad_sweeps_are_refused_naming_the_field(client: Any) -> None:
     assert_problem(client.post("/v1/sweeps", json=too_long), 422, "limit-exceeded")
     assert_problem(client.get("/v1/sweeps/nope"), 404, "not-found")
     assert client.get("/v1/sweeps").json() == {"sweeps": []}
+
+
+def test_aggregates_follow_members_as_they_finish_and_when_one_is_deleted(client: Any, run_inline: Any) -> None:
+    """The kept metrics (service/sweeps/metrics_cache.py) never serve a stale summary."""
+    sweep = client.post("/v1/sweeps", json=GRID).json()
+    url = f"/v1/sweeps/{sweep['id']}"
+    assert client.get(url).json()["aggregates"] == {}  # kept while nothing has finished
+    _drain(client, run_inline, sweep["id"])
+
+    def succeeded() -> list[dict[str, str]]:
+        rows = csv.DictReader(io.StringIO(client.get(f"{url}/runs.csv").text))
+        return [r for r in rows if r["state"] == "succeeded"]
+
+    whole = client.get(url).json()["aggregates"]["spin_rate_mean_rpm"]
+    values = [float(r["spin_rate_mean_rpm"]) for r in succeeded()]
+    assert whole["count"] == 4.0 and whole["min"] == min(values) and whole["max"] == max(values)
+    assert client.get(url).json()["aggregates"]["spin_rate_mean_rpm"] == whole  # kept, and the same
+    assert client.delete(f"/v1/runs/{succeeded()[0]['run_id']}").status_code == 204
+    after = client.get(url).json()["aggregates"]["spin_rate_mean_rpm"]
+    left = [float(r["spin_rate_mean_rpm"]) for r in succeeded()]
+    assert after["count"] == 3.0 == len(left) and after["min"] == min(left) and after["max"] == max(left)
