@@ -27,7 +27,7 @@ from starlette.types import ASGIApp, Receive, Scope, Send
 from service.db import Database, utcnow
 from service.ids import new_key_id
 from service.models import api_keys
-from service.problems import ProblemError, database_problem, problem_response
+from service.problems import ProblemError, database_problem, problem_response, schema_problem
 
 log = logging.getLogger(__name__)
 KEY_PREFIX = "sk_"
@@ -264,7 +264,7 @@ class AuthMiddleware:
         except Exception as exc:
             # Outside the routes, so the app's handlers never see it: answer the same 503 they
             # would for a database that is locked or unreachable, rather than a bare 500.
-            unavailable = database_problem(exc)
+            unavailable = database_problem(exc) or schema_problem(exc, self.authenticator.engine)
             if unavailable is None:
                 raise
             log.warning("database unavailable while checking the API key on %s: %s", scope["path"], exc)

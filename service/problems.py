@@ -182,6 +182,36 @@ def database_problem(exc: BaseException) -> ProblemError | None:
     )
 
 
+_MISSING_TABLE = ("no such table", "undefinedtable", "does not exist")
+
+
+def schema_problem(exc: BaseException, engine: Any) -> ProblemError | None:
+    """The 503 ``not-ready`` for a database the migrations have not brought to this code's schema.
+
+    Only for a missing table, and only when the database's revision is not this code's head (at
+    the head, a missing table is a bug: None, and the caller answers 500).
+    """
+    from service.db import current_revision, head_revision
+
+    orig = getattr(exc, "orig", None) or exc
+    text = f"{type(orig).__name__} {orig}".lower()
+    if not any(sign in text for sign in _MISSING_TABLE):
+        return None
+    try:
+        with engine.connect() as conn:
+            current = current_revision(conn)
+        head = head_revision()
+    except Exception:  # noqa: BLE001 - the original error is what the caller reports
+        return None
+    if current == head:
+        return None
+    return ProblemError(
+        "not-ready",
+        f"the database is at schema revision {current or 'none (never migrated)'} and this server needs "
+        f"{head}: run `spinaxis db upgrade` on it (`spinaxis serve` migrates before it starts)",
+    )
+
+
 _HTTP_SLUGS = {404: "not-found", 405: "method-not-allowed", 413: "request-too-large", 415: "unsupported-media-type"}
 
 
@@ -220,6 +250,10 @@ def install_problem_handlers(app: FastAPI) -> None:
         # the handlers by class), so a database failure there is a 503 as well.
         if database_problem(exc) is not None:
             return await on_database(request, exc)
+        unmigrated = schema_problem(exc, request.app.state.spinaxis.db.engine)
+        if unmigrated is not None:
+            log.error("%s %s: %s", request.method, request.url.path, unmigrated.detail)
+            return problem_response(unmigrated, request)
         log.exception("unhandled error on %s %s", request.method, request.url.path, exc_info=exc)
         return problem_response(ProblemError("internal-error", "unexpected error; see the service log"), request)
 
@@ -234,12 +268,12 @@ def install_problem_handlers(app: FastAPI) -> None:
 def problem_openapi(*statuses: int, database: bool = True) -> dict[int | str, dict[str, Any]]:
     """OpenAPI ``responses`` entries documenting problem answers.
 
-    ``database``: also 503 ``database-unavailable``, which any operation that touches the database
-    may answer.
+    ``database``: also 503 ``database-unavailable`` and ``not-ready`` (a database not migrated to
+    this code's schema), which any operation that touches the database may answer.
     """
     documented = [(status, [t for t in _TYPES if t.status == status]) for status in statuses]
     if database and 503 not in statuses:
-        documented.append((503, [PROBLEM_TYPES["database-unavailable"]]))
+        documented.append((503, [PROBLEM_TYPES["database-unavailable"], PROBLEM_TYPES["not-ready"]]))
     out: dict[int | str, dict[str, Any]] = {}
     for status, kinds in documented:
         out[status] = {

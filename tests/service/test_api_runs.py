@@ -267,6 +267,21 @@ def test_readiness_fails_on_an_unmigrated_database(databases: Any, settings: Any
     assert body["checks"]["database"]["ok"] is False
 
 
+def test_an_unmigrated_database_answers_503_naming_the_migration_not_500(databases: Any, settings: Any) -> None:
+    from fastapi.testclient import TestClient
+
+    from service.app import create_app
+    from service.db import head_revision, upgrade
+
+    url = databases.new(migrated=False)
+    http = TestClient(create_app(settings.model_copy(update={"database_url": url}), require_workers=False))
+    for response in (http.get("/v1/runs"), http.post("/v1/runs", json={"preset": "gg-free-spin"})):
+        body = assert_problem(response, 503, "not-ready")
+        assert "spinaxis db upgrade" in body["detail"] and head_revision() in body["detail"]
+    upgrade(url)
+    assert http.get("/v1/runs").status_code == 200
+
+
 def test_openapi_documents_the_api(client: Any) -> None:
     doc = client.get("/v1/openapi.json").json()
     paths = doc["paths"]
