@@ -22,7 +22,7 @@ from engine.integrators import (
     ORB_THETA0,
     ORB_THETA_RATE,
 )
-from engine.jit import inline_kernel, kernel
+from engine.jit import kernel
 
 
 def dcm_from_quat_batch(q: np.ndarray) -> np.ndarray:
@@ -136,12 +136,6 @@ TRUTH_ROW_NAMES = (
 )  # fmt: skip
 
 
-@inline_kernel
-def _put(out: np.ndarray, slot: np.ndarray, j: int, r: int, value: float) -> None:
-    if slot[j] >= 0:
-        out[slot[j], r] = value
-
-
 @kernel
 def truth_rows(
     t: np.ndarray,
@@ -149,27 +143,28 @@ def truth_rows(
     orb: np.ndarray,
     I_B: np.ndarray,
     spin_ref_rad_s: float,
-    slot: np.ndarray,
+    want: np.ndarray,
     scale: np.ndarray,
     out: np.ndarray,
 ) -> None:
-    """truth_channels computed sample by sample in one compiled pass, into the rows of ``out[:, n]``.
+    """truth_channels computed sample by sample in one compiled pass, into ``out[len(TRUTH_ROW_NAMES), n]``.
 
     ``X`` is ``[7, n]``, the state one component per row (the loop's record layout).
 
     The same formulas as :func:`truth_channels` (the reference, tests/engine/test_truth_rows.py),
     without its n x 3 x 3 temporaries: a tenth of the post-run time of a 12001-sample run.
-    Column j of TRUTH_ROW_NAMES goes to row ``slot[j]`` of ``out`` (-1: not computed), in SI (rad)
-    times ``scale[j]`` (the catalog unit). A run that records a few channels skips most of the
-    trigonometry and allocates only the rows it keeps.
+    ``want[j]`` (0 or 1) asks for column j, written in SI (rad) times ``scale[j]`` (the catalog unit);
+    the other rows of ``out`` are not touched (a run that records a few channels skips most of the
+    trigonometry, and never first-touches the memory of the rest). Columns of one group (the angles,
+    delta_x and delta_y, the torque, the momentum) are written together.
     """
     n = t.shape[0]
-    angles = slot[0] >= 0 or slot[1] >= 0 or slot[2] >= 0
-    delta = slot[3] >= 0 or slot[4] >= 0
-    sun_err = slot[5] >= 0
-    torque = slot[7] >= 0 or slot[8] >= 0 or slot[9] >= 0
-    momentum = slot[10] >= 0 or slot[11] >= 0 or slot[12] >= 0
-    eclipse = slot[13] >= 0
+    angles = want[0] or want[1] or want[2]
+    delta = want[3] or want[4]
+    sun_err = want[5]
+    torque = want[7] or want[8] or want[9]
+    momentum = want[10] or want[11] or want[12]
+    eclipse = want[13]
     nadir = torque or eclipse
     cg, sg = math.cos(orb[ORB_GAMMA]), math.sin(orb[ORB_GAMMA])
     cx, sx = orb[ORB_COS_XI], orb[ORB_SIN_XI]
@@ -193,17 +188,17 @@ def truth_rows(
             b21 = c20 * y0 + c21 * y1 + c22 * y2
             b22 = c20 * z0 + c21 * z1 + c22 * z2
             if angles:
-                _put(out, slot, 0, r, math.atan2(b20, b22) * scale[0])  # inverse of Eq. 2
-                _put(out, slot, 1, r, math.asin(min(1.0, max(-1.0, -b21))) * scale[1])
-                _put(out, slot, 2, r, math.atan2(b01, b11) * scale[2])
+                out[0, r] = math.atan2(b20, b22) * scale[0]  # inverse of Eq. 2
+                out[1, r] = math.asin(min(1.0, max(-1.0, -b21))) * scale[1]
+                out[2, r] = math.atan2(b01, b11) * scale[2]
             if delta:
-                _put(out, slot, 3, r, math.asin(min(1.0, max(-1.0, b12))) * scale[3])  # Eq. 15
-                _put(out, slot, 4, r, -math.asin(min(1.0, max(-1.0, b02))) * scale[4])
+                out[3, r] = math.asin(min(1.0, max(-1.0, b12))) * scale[3]  # Eq. 15
+                out[4, r] = -math.asin(min(1.0, max(-1.0, b02))) * scale[4]
             if sun_err:
-                _put(out, slot, 5, r, math.atan2(math.hypot(b20, b21), b22) * scale[5])
+                out[5, r] = math.atan2(math.hypot(b20, b21), b22) * scale[5]
         w0, w1, w2 = X[4, r], X[5, r], X[6, r]
-        if slot[6] >= 0:
-            _put(out, slot, 6, r, (w2 - spin_ref_rad_s) / spin_ref_rad_s * scale[6])
+        if want[6]:
+            out[6, r] = (w2 - spin_ref_rad_s) / spin_ref_rad_s * scale[6]
         if nadir:
             a = orb[ORB_ALPHA0] + orb[ORB_N] * t[r]
             b = orb[ORB_BETA0] + orb[ORB_BETA_RATE] * t[r]
@@ -214,16 +209,16 @@ def truth_rows(
                 n1 = c10 * r0 + c11 * r1 + c12 * r2
                 n2 = c20 * r0 + c21 * r1 + c22 * r2
                 g0, g1, g2 = gg_torque(K, I9, n0, n1, n2)  # Eq. A1
-                _put(out, slot, 7, r, g0 * scale[7])
-                _put(out, slot, 8, r, g1 * scale[8])
-                _put(out, slot, 9, r, g2 * scale[9])
+                out[7, r] = g0 * scale[7]
+                out[8, r] = g1 * scale[8]
+                out[9, r] = g2 * scale[9]
             d = r0 * z0 + r1 * z1 + r2 * z2
             if eclipse:
-                _put(out, slot, 13, r, (1.0 if (d < 0.0 and R * R * (1.0 - d * d) < Rb * Rb) else 0.0) * scale[13])
+                out[13, r] = (1.0 if (d < 0.0 and R * R * (1.0 - d * d) < Rb * Rb) else 0.0) * scale[13]
         if momentum:
             h0 = I_B[0, 0] * w0 + I_B[0, 1] * w1 + I_B[0, 2] * w2
             h1 = I_B[1, 0] * w0 + I_B[1, 1] * w1 + I_B[1, 2] * w2
             h2 = I_B[2, 0] * w0 + I_B[2, 1] * w1 + I_B[2, 2] * w2
-            _put(out, slot, 10, r, (c00 * h0 + c10 * h1 + c20 * h2) * scale[10])  # H_I = C_BI^T (I_B w)
-            _put(out, slot, 11, r, (c01 * h0 + c11 * h1 + c21 * h2) * scale[11])
-            _put(out, slot, 12, r, (c02 * h0 + c12 * h1 + c22 * h2) * scale[12])
+            out[10, r] = (c00 * h0 + c10 * h1 + c20 * h2) * scale[10]  # H_I = C_BI^T (I_B w)
+            out[11, r] = (c01 * h0 + c11 * h1 + c21 * h2) * scale[11]
+            out[12, r] = (c02 * h0 + c12 * h1 + c22 * h2) * scale[12]

@@ -77,19 +77,19 @@ def channels_from_record(
     unit = {ch.name: ch.unit for ch in wanted}
     X = rec[L.REC_X : L.REC_X + 7]
     # in_eclipse is the loop's own record (_REC_ROW), not recomputed here.
-    computed = [name for name in TRUTH_ROW_NAMES if name != "in_eclipse" and name in unit]
-    slot = np.full(len(TRUTH_ROW_NAMES), -1, dtype=np.int64)
-    truth = np.empty((len(computed), rec.shape[1]))  # one row per channel computed: each is a view of it
-    if computed:
-        for row, name in enumerate(computed):
-            slot[_TRUTH_COL[name]] = row
+    want = np.array([name != "in_eclipse" and name in unit for name in TRUTH_ROW_NAMES], dtype=np.uint8)
+    truth = None
+    if want.any():
         scale = np.array([_SCALE.get(unit.get(name, ""), 1.0) for name in TRUTH_ROW_NAMES])
+        # Only the rows asked for are written (and their memory touched); each channel is a view of one.
+        truth = np.empty((len(TRUTH_ROW_NAMES), rec.shape[1]))
         rows = jit.AOT.truth_rows if jit.AOT is not None else truth_rows
-        rows(rec[L.REC_T], X, run.orb, np.ascontiguousarray(run.I_B), float(run.spin_ref_rad_s), slot, scale, truth)
+        rows(rec[L.REC_T], X, run.orb, np.ascontiguousarray(run.I_B), float(run.spin_ref_rad_s), want, scale, truth)
     out = {}
     for ch in wanted:
-        if ch.name in computed:
-            out[ch.name] = truth[slot[_TRUTH_COL[ch.name]]]
+        if ch.name in _TRUTH_COL and want[_TRUTH_COL[ch.name]]:
+            assert truth is not None
+            out[ch.name] = truth[_TRUTH_COL[ch.name]]
             continue
         values = rec[_SOURCE_ROW[ch.name]]
         scale_or_none = _SCALE.get(ch.unit)

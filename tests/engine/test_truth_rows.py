@@ -23,26 +23,10 @@ def recorded():
 
 
 def _rows(run, t, X, want, scale=None) -> np.ndarray:
-    """[len(TRUTH_ROW_NAMES), n]: column j in row j when want[j], the other rows left at 7.0."""
-    out = np.full((len(TRUTH_ROW_NAMES) + 1, t.size), 7.0)  # a sentinel; the extra row is never a slot
-    slot = np.where(np.asarray(want) > 0, np.arange(len(TRUTH_ROW_NAMES)), -1).astype(np.int64)
+    out = np.full((len(TRUTH_ROW_NAMES), t.size), 7.0)  # a sentinel: rows not asked for keep it
     scale = np.ones(len(TRUTH_ROW_NAMES)) if scale is None else scale
-    truth_rows(t, X, run.orb, np.ascontiguousarray(run.I_B), run.spin_ref_rad_s, slot, scale, out)
-    assert np.all(out[-1] == 7.0)
-    return out[:-1]
-
-
-def test_truth_rows_write_each_column_to_its_slot(recorded) -> None:
-    run, t, X = recorded
-    full = _rows(run, t, X, np.ones(len(TRUTH_ROW_NAMES), dtype=np.uint8))
-    names = ("h_z", "delta_y", "theta")
-    slot = np.full(len(TRUTH_ROW_NAMES), -1, dtype=np.int64)
-    for row, name in enumerate(names):
-        slot[TRUTH_ROW_NAMES.index(name)] = row
-    out = np.empty((len(names), t.size))
-    truth_rows(t, X, run.orb, np.ascontiguousarray(run.I_B), run.spin_ref_rad_s, slot, np.ones(14), out)
-    for row, name in enumerate(names):
-        assert np.array_equal(out[row], full[TRUTH_ROW_NAMES.index(name)]), name
+    truth_rows(t, X, run.orb, np.ascontiguousarray(run.I_B), run.spin_ref_rad_s, want, scale, out)
+    return out
 
 
 def test_truth_rows_equal_the_numpy_reference(recorded) -> None:
@@ -74,8 +58,11 @@ def test_truth_rows_compute_only_the_columns_asked_for(recorded, names) -> None:
     full = _rows(run, t, X, np.ones(len(TRUTH_ROW_NAMES), dtype=np.uint8))
     want = np.array([name in names for name in TRUTH_ROW_NAMES], dtype=np.uint8)
     got = _rows(run, t, X, want)
+    groups = [("theta", "phi", "psi"), ("delta_x", "delta_y"), ("torque_gg_x", "torque_gg_y", "torque_gg_z")]
+    groups.append(("h_x", "h_y", "h_z"))
     for j, name in enumerate(TRUTH_ROW_NAMES):
-        if name in names:
+        group = next((g for g in groups if name in g), (name,))
+        if any(member in names for member in group):  # asked for, or written with its group
             assert np.array_equal(got[j], full[j]), name
-        else:  # not written
+        else:  # never touched
             assert np.all(got[j] == 7.0), name
