@@ -138,34 +138,35 @@ TRUTH_ROW_NAMES = (
 
 @kernel
 def truth_rows(
-    t: np.ndarray,
-    X: np.ndarray,
-    orb: np.ndarray,
-    I_B: np.ndarray,
-    spin_ref_rad_s: float,
-    want: np.ndarray,
-    scale: np.ndarray,
-    out: np.ndarray,
-) -> None:
-    """truth_channels computed sample by sample in one compiled pass, into ``out[len(TRUTH_ROW_NAMES), n]``.
+    t: np.ndarray, X: np.ndarray, orb: np.ndarray, I_B: np.ndarray, spin_ref_rad_s: float, want: np.ndarray
+) -> np.ndarray:
+    """``[len(TRUTH_ROW_NAMES), n]``: truth_channels computed sample by sample in one compiled pass (SI, rad).
 
     ``X`` is ``[7, n]``, the state one component per row (the loop's record layout).
 
     The same formulas as :func:`truth_channels` (the reference, tests/engine/test_truth_rows.py),
     without its n x 3 x 3 temporaries: a tenth of the post-run time of a 12001-sample run.
-    ``want[j]`` (0 or 1) asks for column j, written in SI (rad) times ``scale[j]`` (the catalog unit);
-    the other rows of ``out`` are not touched (a run that records a few channels skips most of the
-    trigonometry, and never first-touches the memory of the rest). Columns of one group (the angles,
-    delta_x and delta_y, the torque, the momentum) are written together.
+    ``want[j]`` (0 or 1) asks for column j; the others are NaN and cost nothing (a run that records
+    a few channels skips most of the trigonometry).
     """
     n = t.shape[0]
+    out = np.empty((14, n))
     angles = want[0] or want[1] or want[2]
-    delta = want[3] or want[4]
-    sun_err = want[5]
+    sun = want[3] or want[4] or want[5]
     torque = want[7] or want[8] or want[9]
     momentum = want[10] or want[11] or want[12]
-    eclipse = want[13]
-    nadir = torque or eclipse
+    nadir = torque or want[13]
+    # Columns not computed are NaN; each group is written whole when any of its columns is asked for.
+    if not angles:
+        out[0:3] = np.nan
+    if not sun:
+        out[3:6] = np.nan
+    if not torque:
+        out[7:10] = np.nan
+    if not momentum:
+        out[10:13] = np.nan
+    if not nadir:
+        out[13] = np.nan
     cg, sg = math.cos(orb[ORB_GAMMA]), math.sin(orb[ORB_GAMMA])
     cx, sx = orb[ORB_COS_XI], orb[ORB_SIN_XI]
     K, R, Rb = orb[ORB_K], orb[ORB_RADIUS], orb[ORB_R_BODY]
@@ -178,7 +179,7 @@ def truth_rows(
         x0, x1, x2 = -sg, -cg, 0.0
         y0, y1, y2 = ct * cg, -ct * sg, -st
         z0, z1, z2 = st * cg, -st * sg, ct
-        if angles or delta or sun_err:
+        if angles or sun:
             # [b_jk] = C_BI C_iI^T (Eq. 1): row j of C_BI against row k of C_iI
             b01 = c00 * y0 + c01 * y1 + c02 * y2
             b02 = c00 * z0 + c01 * z1 + c02 * z2
@@ -188,17 +189,15 @@ def truth_rows(
             b21 = c20 * y0 + c21 * y1 + c22 * y2
             b22 = c20 * z0 + c21 * z1 + c22 * z2
             if angles:
-                out[0, r] = math.atan2(b20, b22) * scale[0]  # inverse of Eq. 2
-                out[1, r] = math.asin(min(1.0, max(-1.0, -b21))) * scale[1]
-                out[2, r] = math.atan2(b01, b11) * scale[2]
-            if delta:
-                out[3, r] = math.asin(min(1.0, max(-1.0, b12))) * scale[3]  # Eq. 15
-                out[4, r] = -math.asin(min(1.0, max(-1.0, b02))) * scale[4]
-            if sun_err:
-                out[5, r] = math.atan2(math.hypot(b20, b21), b22) * scale[5]
+                out[0, r] = math.atan2(b20, b22)  # inverse of Eq. 2
+                out[1, r] = math.asin(min(1.0, max(-1.0, -b21)))
+                out[2, r] = math.atan2(b01, b11)
+            if sun:
+                out[3, r] = math.asin(min(1.0, max(-1.0, b12)))  # Eq. 15
+                out[4, r] = -math.asin(min(1.0, max(-1.0, b02)))
+                out[5, r] = math.atan2(math.hypot(b20, b21), b22)
         w0, w1, w2 = X[4, r], X[5, r], X[6, r]
-        if want[6]:
-            out[6, r] = (w2 - spin_ref_rad_s) / spin_ref_rad_s * scale[6]
+        out[6, r] = (w2 - spin_ref_rad_s) / spin_ref_rad_s
         if nadir:
             a = orb[ORB_ALPHA0] + orb[ORB_N] * t[r]
             b = orb[ORB_BETA0] + orb[ORB_BETA_RATE] * t[r]
@@ -209,16 +208,16 @@ def truth_rows(
                 n1 = c10 * r0 + c11 * r1 + c12 * r2
                 n2 = c20 * r0 + c21 * r1 + c22 * r2
                 g0, g1, g2 = gg_torque(K, I9, n0, n1, n2)  # Eq. A1
-                out[7, r] = g0 * scale[7]
-                out[8, r] = g1 * scale[8]
-                out[9, r] = g2 * scale[9]
+                out[7, r] = g0
+                out[8, r] = g1
+                out[9, r] = g2
             d = r0 * z0 + r1 * z1 + r2 * z2
-            if eclipse:
-                out[13, r] = (1.0 if (d < 0.0 and R * R * (1.0 - d * d) < Rb * Rb) else 0.0) * scale[13]
+            out[13, r] = 1.0 if (d < 0.0 and R * R * (1.0 - d * d) < Rb * Rb) else 0.0
         if momentum:
             h0 = I_B[0, 0] * w0 + I_B[0, 1] * w1 + I_B[0, 2] * w2
             h1 = I_B[1, 0] * w0 + I_B[1, 1] * w1 + I_B[1, 2] * w2
             h2 = I_B[2, 0] * w0 + I_B[2, 1] * w1 + I_B[2, 2] * w2
-            out[10, r] = (c00 * h0 + c10 * h1 + c20 * h2) * scale[10]  # H_I = C_BI^T (I_B w)
-            out[11, r] = (c01 * h0 + c11 * h1 + c21 * h2) * scale[11]
-            out[12, r] = (c02 * h0 + c12 * h1 + c22 * h2) * scale[12]
+            out[10, r] = c00 * h0 + c10 * h1 + c20 * h2  # H_I = C_BI^T (I_B w)
+            out[11, r] = c01 * h0 + c11 * h1 + c21 * h2
+            out[12, r] = c02 * h0 + c12 * h1 + c22 * h2
+    return out

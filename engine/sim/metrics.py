@@ -94,35 +94,22 @@ def open_stretches(t: np.ndarray, open_mask: np.ndarray) -> list[tuple[int, int]
     return [(int(i), int(j)) for i, j in zip(starts[keep], ends[keep], strict=True)]
 
 
-def precession_rate(t: np.ndarray, H_ends: np.ndarray, stretches: list[tuple[int, int]]) -> float | None:
-    """Duration-weighted drift rate of the angular-momentum direction [deg/hr].
-
-    ``H_ends`` is ``[2 len(stretches), 3]``: H at the first and last sample of each stretch, in order.
-    """
+def precession_rate(t: np.ndarray, H: np.ndarray, stretches: list[tuple[int, int]]) -> float | None:
+    """Duration-weighted drift rate of the angular-momentum direction [deg/hr]."""
     total_angle = 0.0
     total_time = 0.0
-    for k, (i0, i1) in enumerate(stretches):
-        a, b = H_ends[2 * k], H_ends[2 * k + 1]
+    for i0, i1 in stretches:
+        a, b = H[i0], H[i1]
         c = float(np.dot(a, b) / (np.linalg.norm(a) * np.linalg.norm(b)))
         total_angle += math.degrees(math.acos(max(-1.0, min(1.0, c))))
         total_time += float(t[i1] - t[i0])
     return total_angle / (total_time / 3600.0) if total_time > 0 else None
 
 
-# The telemetry channels summary_metrics reads (computed even when a run records fewer); it computes
-# the momentum and the Sun error itself, at the samples it needs (the record rows of the state are
-# always written).
-METRIC_CHANNELS = frozenset(("t", "mode", "control_active", "ref_error", "omega_z", "in_eclipse"))
-
-
-def _truth_at(run: RunArrays, rec: np.ndarray, names: Collection[str]) -> dict[str, np.ndarray]:
-    """Truth channels ``names`` at the samples (columns) of ``rec``, as the telemetry would give them.
-
-    ``rec`` needs only the time and state rows (``REC[: REC_X + 7]``): a subset of samples is a copy.
-    """
-    from engine.sim.telemetry_out import channels_from_record
-
-    return channels_from_record(rec, run, names)
+# The telemetry channels summary_metrics reads (computed even when a run records fewer).
+METRIC_CHANNELS = frozenset(
+    ("t", "mode", "control_active", "ref_error", "omega_z", "h_x", "h_y", "h_z", "error", "in_eclipse")
+)
 
 
 def computed_channels(channels: Collection[str] | None) -> frozenset[str] | None:
@@ -130,40 +117,32 @@ def computed_channels(channels: Collection[str] | None) -> frozenset[str] | None
     return None if channels is None else METRIC_CHANNELS.union(channels)
 
 
-def summary_metrics(run: RunArrays, tel: dict[str, np.ndarray], IV: np.ndarray, rec: np.ndarray) -> dict[str, Any]:
-    """The metrics of a run from its METRIC_CHANNELS ``tel``, its intervals and its record ``rec``."""
+def summary_metrics(run: RunArrays, tel: dict[str, np.ndarray], IV: np.ndarray) -> dict[str, Any]:
     t = tel["t"]
     ref_err = tel["ref_error"]
     wz = tel["omega_z"]
     open_mask = uncontrolled_mask(tel, IV)
+    H = np.stack([tel["h_x"], tel["h_y"], tel["h_z"]], axis=1)
     stretches = open_stretches(t, open_mask)
     w_open = wz[open_mask]
     mean_w = float(np.mean(w_open)) if w_open.size else math.nan
     spin_var = float(np.max(np.abs(w_open - mean_w)) / abs(mean_w) * 100.0) if w_open.size and mean_w else math.nan
     # The momentum that precesses is that of the uncontrolled spin, not a tumbling start's.
-    state = rec[: L.REC_X + 7]  # the time and state rows: truth channels at chosen samples
-    h = _truth_at(run, state, ("h_x", "h_y", "h_z"))
-    hx, hy, hz = h["h_x"][open_mask], h["h_y"][open_mask], h["h_z"][open_mask]
-    at = np.array([i for stretch in stretches for i in stretch], dtype=np.int64)  # each stretch's ends
-    H_ends = np.stack([h["h_x"][at], h["h_y"][at], h["h_z"][at]], axis=1)
-    # The Sun error: up to the sample after acquisition when the run has one (acquisition_time), and last.
-    in_acq = np.nonzero(tel["mode"] == 1)[0]
-    err_acq = _truth_at(run, state[:, : in_acq[-1] + 2], ("error",))["error"] if in_acq.size else None
-    err_last = _truth_at(run, state[:, -1:], ("error",))["error"] if len(t) else None
+    hx, hy, hz = tel["h_x"][open_mask], tel["h_y"][open_mask], tel["h_z"][open_mask]
     H0 = float(np.mean(np.sqrt(hx * hx + hy * hy + hz * hz))) if hx.size else math.nan
     Ts0 = secular_torque_nm(run, 0.0)
     A = run.A
     metrics: dict[str, Any] = {
         "duration_s": _r(run.scenario.duration_s),
         "samples": int(len(t)),
-        "acquisition_time_s": acquisition_time(t, err_acq, tel["mode"]) if err_acq is not None else None,
+        "acquisition_time_s": acquisition_time(t, tel["error"], tel["mode"]),
         "final_pointing_error_deg": _r(ref_err[-1]) if len(t) else None,
         "max_pointing_error_deg": _r(np.max(ref_err)) if len(t) else None,
-        "final_sun_error_deg": _r(err_last[0]) if err_last is not None else None,
+        "final_sun_error_deg": _r(tel["error"][-1]) if len(t) else None,
         "spin_rate_mean_rpm": _r(mean_w / 6.0, 9),  # deg/s -> rpm, loops open
         "spin_rate_reference_rpm": _r(run.spin_ref_rad_s * 60.0 / (2.0 * math.pi), 9),
         "spin_rate_variation_pct": _r(spin_var),
-        "precession_rate_deg_per_hr": _r(precession_rate(t, H_ends, stretches) or math.nan),
+        "precession_rate_deg_per_hr": _r(precession_rate(t, H, stretches) or math.nan),
         "predicted_precession_rate_deg_per_hr": _r(math.degrees(Ts0 / H0) * 3600.0) if H0 else None,
         "secular_torque_nm": _r(Ts0, 9),
         "propellant_kg": _r(A[A_PROP], 9),

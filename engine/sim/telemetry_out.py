@@ -44,15 +44,6 @@ _REC_ROW: dict[str, int] = {
 }
 
 
-# Where every other channel comes from: its column of truth_rows, or its REC row.
-_TRUTH_COL = {name: j for j, name in enumerate(TRUTH_ROW_NAMES)}
-_SOURCE_ROW: dict[str, int] = {
-    "t": L.REC_T,
-    **{name: L.REC_X + j for j, name in enumerate(("q0", "q1", "q2", "q3", "omega_x", "omega_y", "omega_z"))},
-    **_REC_ROW,
-}
-
-
 def record_mask(names: Collection[str] | None) -> int:
     """Bit mask of the REC rows the loop must write for the channels ``names`` (None: every row)."""
     if names is None:
@@ -73,27 +64,26 @@ def channels_from_record(
     ``rec`` is the loop's ``REC[:, :samples]`` (one row per recorded column), written at least in the
     rows of ``record_mask(names)``; the arrays returned are new, never views of it.
     """
-    wanted = [ch for ch in CHANNELS if names is None or ch.name in names]
-    unit = {ch.name: ch.unit for ch in wanted}
+    t = rec[L.REC_T]
     X = rec[L.REC_X : L.REC_X + 7]
+    si: dict[str, np.ndarray] = {"t": t}
+    rows = jit.AOT.truth_rows if jit.AOT is not None else truth_rows
     # in_eclipse is the loop's own record (_REC_ROW), not recomputed here.
-    want = np.array([name != "in_eclipse" and name in unit for name in TRUTH_ROW_NAMES], dtype=np.uint8)
-    truth = None
-    if want.any():
-        scale = np.array([_SCALE.get(unit.get(name, ""), 1.0) for name in TRUTH_ROW_NAMES])
-        # Only the rows asked for are written (and their memory touched); each channel is a view of one.
-        truth = np.empty((len(TRUTH_ROW_NAMES), rec.shape[1]))
-        rows = jit.AOT.truth_rows if jit.AOT is not None else truth_rows
-        rows(rec[L.REC_T], X, run.orb, np.ascontiguousarray(run.I_B), float(run.spin_ref_rad_s), want, scale, truth)
+    want = np.array(
+        [name != "in_eclipse" and (names is None or name in names) for name in TRUTH_ROW_NAMES], dtype=np.uint8
+    )
+    truth = rows(t, X, run.orb, np.ascontiguousarray(run.I_B), float(run.spin_ref_rad_s), want)
+    si.update({name: truth[j] for j, name in enumerate(TRUTH_ROW_NAMES) if want[j]})
+    for j, name in enumerate(("q0", "q1", "q2", "q3", "omega_x", "omega_y", "omega_z")):
+        si[name] = X[j]
+    si.update({name: rec[row] for name, row in _REC_ROW.items()})
     out = {}
-    for ch in wanted:
-        if ch.name in _TRUTH_COL and want[_TRUTH_COL[ch.name]]:
-            assert truth is not None
-            out[ch.name] = truth[_TRUTH_COL[ch.name]]
+    for ch in CHANNELS:
+        if names is not None and ch.name not in names:
             continue
-        values = rec[_SOURCE_ROW[ch.name]]
-        scale_or_none = _SCALE.get(ch.unit)
-        out[ch.name] = values * scale_or_none if scale_or_none is not None else values.copy()
+        values = np.asarray(si[ch.name], dtype=np.float64)
+        scale = _SCALE.get(ch.unit)
+        out[ch.name] = values * scale if scale is not None else values.copy()
     return out
 
 

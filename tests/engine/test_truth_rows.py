@@ -22,17 +22,12 @@ def recorded():
     return run, rec[layout.REC_T], rec[layout.REC_X : layout.REC_X + 7]
 
 
-def _rows(run, t, X, want, scale=None) -> np.ndarray:
-    out = np.full((len(TRUTH_ROW_NAMES), t.size), 7.0)  # a sentinel: rows not asked for keep it
-    scale = np.ones(len(TRUTH_ROW_NAMES)) if scale is None else scale
-    truth_rows(t, X, run.orb, np.ascontiguousarray(run.I_B), run.spin_ref_rad_s, want, scale, out)
-    return out
-
-
 def test_truth_rows_equal_the_numpy_reference(recorded) -> None:
     run, t, X = recorded
     ref = truth_channels(t, np.ascontiguousarray(X.T), run.orb, run.I_B, run.spin_ref_rad_s)
-    got = _rows(run, t, X, np.ones(len(TRUTH_ROW_NAMES), dtype=np.uint8))
+    every = np.ones(len(TRUTH_ROW_NAMES), dtype=np.uint8)
+    got = truth_rows(t, X, run.orb, np.ascontiguousarray(run.I_B), run.spin_ref_rad_s, every)
+    assert got.shape == (len(TRUTH_ROW_NAMES), t.size)
     for j, name in enumerate(TRUTH_ROW_NAMES):
         scale = max(1.0, float(np.abs(ref[name]).max()))
         np.testing.assert_allclose(got[j], ref[name], rtol=0, atol=1e-13 * scale, err_msg=name)
@@ -41,28 +36,19 @@ def test_truth_rows_equal_the_numpy_reference(recorded) -> None:
     assert np.abs(ref["torque_gg_x"]).max() > 0 and np.abs(ref["h_y"]).max() > 0
 
 
-def test_truth_rows_scale_each_column_as_numpy_would(recorded) -> None:
-    run, t, X = recorded
-    every = np.ones(len(TRUTH_ROW_NAMES), dtype=np.uint8)
-    scale = np.linspace(0.5, 60.0, len(TRUTH_ROW_NAMES))
-    si, scaled = _rows(run, t, X, every), _rows(run, t, X, every, scale)
-    for j, name in enumerate(TRUTH_ROW_NAMES):
-        assert np.array_equal(scaled[j], si[j] * scale[j]), name
-
-
-@pytest.mark.parametrize(
-    "names", [("delta_x",), ("error",), ("h_y", "in_eclipse"), ("torque_gg_z", "psi", "spin_rate_error"), ()]
-)
+@pytest.mark.parametrize("names", [("delta_x",), ("h_y", "in_eclipse"), ("torque_gg_z", "psi", "spin_rate_error"), ()])
 def test_truth_rows_compute_only_the_columns_asked_for(recorded, names) -> None:
     run, t, X = recorded
-    full = _rows(run, t, X, np.ones(len(TRUTH_ROW_NAMES), dtype=np.uint8))
+    args = (t, X, run.orb, np.ascontiguousarray(run.I_B), run.spin_ref_rad_s)
+    full = truth_rows(*args, np.ones(len(TRUTH_ROW_NAMES), dtype=np.uint8))
     want = np.array([name in names for name in TRUTH_ROW_NAMES], dtype=np.uint8)
-    got = _rows(run, t, X, want)
-    groups = [("theta", "phi", "psi"), ("delta_x", "delta_y"), ("torque_gg_x", "torque_gg_y", "torque_gg_z")]
-    groups.append(("h_x", "h_y", "h_z"))
+    got = truth_rows(*args, want)
     for j, name in enumerate(TRUTH_ROW_NAMES):
-        group = next((g for g in groups if name in g), (name,))
-        if any(member in names for member in group):  # asked for, or written with its group
+        if want[j] or name == "spin_rate_error":  # one subtraction: always computed
             assert np.array_equal(got[j], full[j]), name
-        else:  # never touched
-            assert np.all(got[j] == 7.0), name
+        else:  # skipped, or computed with a column of its group that was asked for
+            assert np.isnan(got[j]).all() or np.array_equal(got[j], full[j]), name
+    skipped = [name for j, name in enumerate(TRUTH_ROW_NAMES) if np.isnan(got[j]).all()]
+    assert len(skipped) >= len(TRUTH_ROW_NAMES) - 1 - 3 * max(1, len(names))
+    if not names:
+        assert skipped == [name for name in TRUTH_ROW_NAMES if name != "spin_rate_error"]
