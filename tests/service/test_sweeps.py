@@ -192,3 +192,16 @@ def test_aggregates_follow_members_as_they_finish_and_when_one_is_deleted(client
     after = client.get(url).json()["aggregates"]["spin_rate_mean_rpm"]
     left = [float(r["spin_rate_mean_rpm"]) for r in succeeded()]
     assert after["count"] == 3.0 == len(left) and after["min"] == min(left) and after["max"] == max(left)
+
+
+def test_the_kept_metrics_are_bounded_in_members_and_a_dropped_sweep_reads_again(client: Any, run_inline: Any) -> None:
+    cache = client.app.state.spinaxis.sweep_metrics
+    first, second = (client.post("/v1/sweeps", json=GRID).json()["id"] for _ in range(2))
+    for sweep_id in (first, second):
+        _drain(client, run_inline, sweep_id)
+    before = client.get(f"/v1/sweeps/{first}").json()["aggregates"]
+    cache.max_members = 4  # one 4-member sweep
+    assert client.get(f"/v1/sweeps/{second}").json()["aggregates"]["spin_rate_mean_rpm"]["count"] == 4.0
+    assert list(cache._sweeps) == [second]  # the first was dropped
+    assert client.get(f"/v1/sweeps/{first}").json()["aggregates"] == before
+    assert list(cache._sweeps) == [first]
