@@ -152,7 +152,8 @@ def truth_rows(
     n = t.shape[0]
     out = np.empty((14, n))
     angles = want[0] or want[1] or want[2]
-    sun = want[3] or want[4] or want[5]
+    sun = want[3] or want[4]
+    sun_err = want[5]  # its own group: an atan2 and a hypot a sample
     torque = want[7] or want[8] or want[9]
     momentum = want[10] or want[11] or want[12]
     nadir = torque or want[13]
@@ -160,7 +161,9 @@ def truth_rows(
     if not angles:
         out[0:3] = np.nan
     if not sun:
-        out[3:6] = np.nan
+        out[3:5] = np.nan
+    if not sun_err:
+        out[5] = np.nan
     if not torque:
         out[7:10] = np.nan
     if not momentum:
@@ -179,7 +182,7 @@ def truth_rows(
         x0, x1, x2 = -sg, -cg, 0.0
         y0, y1, y2 = ct * cg, -ct * sg, -st
         z0, z1, z2 = st * cg, -st * sg, ct
-        if angles or sun:
+        if angles or sun or sun_err:
             # [b_jk] = C_BI C_iI^T (Eq. 1): row j of C_BI against row k of C_iI
             b01 = c00 * y0 + c01 * y1 + c02 * y2
             b02 = c00 * z0 + c01 * z1 + c02 * z2
@@ -195,6 +198,7 @@ def truth_rows(
             if sun:
                 out[3, r] = math.asin(min(1.0, max(-1.0, b12)))  # Eq. 15
                 out[4, r] = -math.asin(min(1.0, max(-1.0, b02)))
+            if sun_err:
                 out[5, r] = math.atan2(math.hypot(b20, b21), b22)
         w0, w1, w2 = X[4, r], X[5, r], X[6, r]
         out[6, r] = (w2 - spin_ref_rad_s) / spin_ref_rad_s

@@ -106,10 +106,26 @@ def precession_rate(t: np.ndarray, H: np.ndarray, stretches: list[tuple[int, int
     return total_angle / (total_time / 3600.0) if total_time > 0 else None
 
 
-# The telemetry channels summary_metrics reads (computed even when a run records fewer).
-METRIC_CHANNELS = frozenset(
-    ("t", "mode", "control_active", "ref_error", "omega_z", "h_x", "h_y", "h_z", "error", "in_eclipse")
-)
+# The telemetry channels summary_metrics reads (computed even when a run records fewer). The Sun
+# error it computes itself, only where it needs it (an atan2 and a hypot a sample otherwise).
+METRIC_CHANNELS = frozenset(("t", "mode", "control_active", "ref_error", "omega_z", "h_x", "h_y", "h_z", "in_eclipse"))
+
+
+def sun_error_deg(run: RunArrays, tel: dict[str, np.ndarray], rec: np.ndarray) -> tuple[np.ndarray, float | None]:
+    """The Sun error [deg] up to the sample after acquisition (empty without Mode 1), and at the last sample.
+
+    Its telemetry channel when the run kept it, else computed from the record (views of its columns).
+    """
+    if "error" in tel:
+        err = tel["error"]
+        in_acq = np.nonzero(tel["mode"] == 1)[0]
+        return err[: in_acq[-1] + 2] if in_acq.size else err[:0], float(err[-1]) if len(err) else None
+    from engine.sim.telemetry_out import channels_from_record
+
+    in_acq = np.nonzero(tel["mode"] == 1)[0]
+    acq = channels_from_record(rec[:, : in_acq[-1] + 2], run, ("error",))["error"] if in_acq.size else None
+    last = channels_from_record(rec[:, -1:], run, ("error",))["error"] if rec.shape[1] else None
+    return (acq if acq is not None else np.empty(0)), (float(last[0]) if last is not None else None)
 
 
 def computed_channels(channels: Collection[str] | None) -> frozenset[str] | None:
@@ -117,8 +133,10 @@ def computed_channels(channels: Collection[str] | None) -> frozenset[str] | None
     return None if channels is None else METRIC_CHANNELS.union(channels)
 
 
-def summary_metrics(run: RunArrays, tel: dict[str, np.ndarray], IV: np.ndarray) -> dict[str, Any]:
+def summary_metrics(run: RunArrays, tel: dict[str, np.ndarray], IV: np.ndarray, rec: np.ndarray) -> dict[str, Any]:
+    """The metrics of a run from its METRIC_CHANNELS ``tel``, its intervals and its record ``rec``."""
     t = tel["t"]
+    err_acq, err_last = sun_error_deg(run, tel, rec)
     ref_err = tel["ref_error"]
     wz = tel["omega_z"]
     open_mask = uncontrolled_mask(tel, IV)
@@ -135,10 +153,10 @@ def summary_metrics(run: RunArrays, tel: dict[str, np.ndarray], IV: np.ndarray) 
     metrics: dict[str, Any] = {
         "duration_s": _r(run.scenario.duration_s),
         "samples": int(len(t)),
-        "acquisition_time_s": acquisition_time(t, tel["error"], tel["mode"]),
+        "acquisition_time_s": acquisition_time(t, err_acq, tel["mode"]),
         "final_pointing_error_deg": _r(ref_err[-1]) if len(t) else None,
         "max_pointing_error_deg": _r(np.max(ref_err)) if len(t) else None,
-        "final_sun_error_deg": _r(tel["error"][-1]) if len(t) else None,
+        "final_sun_error_deg": _r(err_last) if err_last is not None else None,
         "spin_rate_mean_rpm": _r(mean_w / 6.0, 9),  # deg/s -> rpm, loops open
         "spin_rate_reference_rpm": _r(run.spin_ref_rad_s * 60.0 / (2.0 * math.pi), 9),
         "spin_rate_variation_pct": _r(spin_var),

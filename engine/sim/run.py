@@ -108,7 +108,7 @@ def collect(run: RunArrays, status: int, wall0: float, loop_s: float) -> SimResu
     telemetry = channels_from_record(rec, run, computed_channels(channels))
     events = events_from_record(run.EV[: int(run.C[C_N_EV])])
     n_iv = min(int(run.C[C_N_IV]), run.IV.shape[0])
-    metrics = summary_metrics(run, telemetry, run.IV[:n_iv])
+    metrics = summary_metrics(run, telemetry, run.IV[:n_iv], rec)
     metrics["events_dropped"] = int(run.C[C_EV_DROPPED])
     metrics["loop_wall_s"] = round(loop_s, 6)
     if channels is not None:

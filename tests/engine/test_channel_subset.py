@@ -54,3 +54,14 @@ def test_the_loop_writes_only_the_record_rows_of_the_channels_computed() -> None
             assert np.all(rec[j] == 7.0), j
     assert record_mask(None) == layout.REC_ALL
     assert record_mask(METRIC_CHANNELS) & ~mask == 0
+
+
+def test_a_channel_subset_keeps_the_acquisition_metrics() -> None:
+    """The Sun error behind acquisition_time_s and final_sun_error_deg, computed where the run kept no channel of it."""
+    full = simulate(resolve("sun-acquisition"))
+    few = simulate(resolve("sun-acquisition", {"telemetry.channels": ["t", "q0"]}))
+    assert "error" not in few.telemetry and full.metrics["acquisition_time_s"] is not None
+    drop = {"loop_wall_s"}
+    assert {k: v for k, v in few.metrics.items() if k not in drop} == {
+        k: v for k, v in full.metrics.items() if k not in drop
+    }
