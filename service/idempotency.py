@@ -35,7 +35,8 @@ from service.problems import ProblemError
 log = logging.getLogger(__name__)
 
 HEADER = "Idempotency-Key"
-_KEY_RE = re.compile(r"^[\x21-\x7e](?:[\x20-\x7e]{0,253}[\x21-\x7e])?$")
+IDEMPOTENCY_KEY_PATTERN = r"^[\x21-\x7e](?:[\x20-\x7e]{0,253}[\x21-\x7e])?$"
+_KEY_RE = re.compile(IDEMPOTENCY_KEY_PATTERN)
 _c = idempotency_keys.c
 
 

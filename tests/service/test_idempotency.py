@@ -157,3 +157,23 @@ def test_a_late_release_never_frees_a_key_a_retry_took_over(db: Database) -> Non
     with db.read() as conn:
         rows = conn.execute(sa.select(idempotency_keys.c.state).where(scope.where())).all()
     assert [r.state for r in rows] == ["in_flight"]  # still the retry's
+
+
+def test_the_openapi_bounds_of_the_key_are_the_ones_the_service_enforces(client) -> None:
+    """A generated client validating against the document accepts exactly the keys the API accepts."""
+    import re
+
+    from service.idempotency import check_key
+    from service.problems import ProblemError
+
+    params = client.get("/v1/openapi.json").json()["paths"]["/v1/runs"]["post"]["parameters"]
+    schema = next(p for p in params if p["name"] == "Idempotency-Key")["schema"]
+    pattern = re.compile(schema["pattern"])
+    for key in ["a", "x" * 255, "x" * 256, " a", "a ", "a b", "é", "k\t", "9f1c-uuid", "", "~" * 2]:
+        documented = schema["minLength"] <= len(key) <= schema["maxLength"] and pattern.search(key) is not None
+        try:
+            check_key(key)
+            accepted = True
+        except ProblemError:
+            accepted = False
+        assert documented == accepted, key
