@@ -116,16 +116,16 @@ def sun_error_deg(run: RunArrays, tel: dict[str, np.ndarray], rec: np.ndarray) -
 
     Its telemetry channel when the run kept it, else computed from the record (views of its columns).
     """
-    if "error" in tel:
-        err = tel["error"]
-        in_acq = np.nonzero(tel["mode"] == 1)[0]
-        return err[: in_acq[-1] + 2] if in_acq.size else err[:0], float(err[-1]) if len(err) else None
     from engine.sim.telemetry_out import channels_from_record
 
     in_acq = np.nonzero(tel["mode"] == 1)[0]
-    acq = channels_from_record(rec[:, : in_acq[-1] + 2], run, ("error",))["error"] if in_acq.size else None
+    end = in_acq[-1] + 2 if in_acq.size else 0
+    if "error" in tel:
+        err = tel["error"]
+        return err[:end], float(err[-1]) if len(err) else None
+    acq = channels_from_record(rec[:, :end], run, ("error",))["error"] if end else np.empty(0)
     last = channels_from_record(rec[:, -1:], run, ("error",))["error"] if rec.shape[1] else None
-    return (acq if acq is not None else np.empty(0)), (float(last[0]) if last is not None else None)
+    return acq, float(last[0]) if last is not None else None
 
 
 def computed_channels(channels: Collection[str] | None) -> frozenset[str] | None:
