@@ -145,17 +145,33 @@ def scalar_metrics(metrics: dict[str, Any]) -> dict[str, float]:
     return out
 
 
-def aggregate(rows: list[dict[str, float]]) -> dict[str, dict[str, float]]:
-    """count, min, p5, p50, p95, max and mean of every metric over the members that have it."""
+def aggregate(
+    rows: list[dict[str, float]], percentiles: tuple[int, ...] = PERCENTILES
+) -> dict[str, dict[str, float]]:
+    """count, min, max, mean and the ``percentiles`` (p5, p50, p95) of every metric over the members that have it.
+
+    The members are laid out as one matrix, metric by member, filled a block of members with the
+    same metric names at a time: the statistics of each metric are those of the 1-D array of its
+    values in member order, as numpy computes them.
+    """
     names = sorted({k for row in rows for k in row})
+    col = {name: j for j, name in enumerate(names)}
+    values = np.zeros((len(names), len(rows)))
+    present = np.zeros((len(names), len(rows)), dtype=bool)
+    groups: dict[tuple[str, ...], list[int]] = {}
+    for i, row in enumerate(rows):
+        groups.setdefault(tuple(row), []).append(i)
+    for keys, members in groups.items():
+        at = np.ix_([col[k] for k in keys], members)
+        values[at] = np.array([list(rows[i].values()) for i in members], dtype=float).reshape(len(members), -1).T
+        present[at] = True
     out: dict[str, dict[str, float]] = {}
-    for name in names:
-        values = np.array([row[name] for row in rows if name in row], dtype=float)
-        if values.size == 0:
+    for j, name in enumerate(names):
+        v = values[j, present[j]]
+        if v.size == 0:
             continue
-        stats = {"count": float(values.size), "min": float(values.min()), "max": float(values.max())}
-        stats["mean"] = float(values.mean())
-        for p, v in zip(PERCENTILES, np.percentile(values, PERCENTILES), strict=True):
-            stats[f"p{p}"] = float(v)
+        stats = {"count": float(v.size), "min": float(v.min()), "max": float(v.max()), "mean": float(v.mean())}
+        for p, q in zip(percentiles, np.percentile(v, percentiles), strict=True):
+            stats[f"p{p}"] = float(q)
         out[name] = stats
     return out

@@ -14,7 +14,6 @@ import json
 from collections.abc import Iterator
 from typing import Any
 
-import numpy as np
 import sqlalchemy as sa
 from pydantic import ValidationError
 from sqlalchemy.engine import RowMapping
@@ -175,15 +174,8 @@ def sweep_state(count: int, counts: dict[str, int], cancel_requested: bool) -> s
     return "succeeded"
 
 
-def with_p90(stats: dict[str, dict[str, float]], rows: list[dict[str, float]]) -> dict[str, dict[str, float]]:
-    for name, s in stats.items():
-        values = np.array([r[name] for r in rows if name in r], dtype=float)
-        s["p90"] = float(np.percentile(values, 90))
-    return stats
-
-
 def _aggregates(values: list[dict[str, float]]) -> dict[str, dict[str, float]]:
-    return with_p90(aggregate(values), values)
+    return aggregate(values, percentiles=(5, 50, 90, 95))
 
 
 def sweep_document(

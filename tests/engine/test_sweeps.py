@@ -103,3 +103,38 @@ def test_aggregate_matches_numpy():
     assert agg["pulses.x"]["mean"] == pytest.approx(np.mean(np.arange(101) % 3), abs=1e-12)
     assert agg["b"]["count"] == 1.0
     assert "skip" not in agg and "flag" not in agg
+
+
+def _aggregate_one_metric_at_a_time(rows: list[dict[str, float]], percentiles: tuple[int, ...]) -> dict:
+    """The reference: each metric's values gathered member by member, as the statistics are defined."""
+    out = {}
+    for name in sorted({k for row in rows for k in row}):
+        values = np.array([row[name] for row in rows if name in row], dtype=float)
+        stats = {"count": float(values.size), "min": float(values.min()), "max": float(values.max())}
+        stats["mean"] = float(values.mean())
+        for p in percentiles:
+            stats[f"p{p}"] = float(np.percentile(values, p))
+        out[name] = stats
+    return out
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_aggregate_equals_the_metric_by_metric_reference_bit_for_bit(seed: int) -> None:
+    """Members with different metric sets (and in different key orders), ints, a NaN, one member, none."""
+    rng = np.random.default_rng(seed)
+    names = [f"m{j}" for j in range(12)]
+    rows: list[dict[str, float]] = []
+    for _ in range(int(rng.integers(1, 400))):
+        keep = [n for n in names if rng.random() < 0.8]
+        rng.shuffle(keep)
+        rows.append({n: float(rng.normal(0, 10.0 ** rng.integers(-3, 4))) if rng.random() < 0.9 else int(rng.integers(9))
+                     for n in keep})  # fmt: skip
+    rows[0]["m3"] = float("nan")
+    for case in (rows, rows[:1], [{}], []):
+        for percentiles in ((5, 50, 95), (5, 50, 90, 95)):
+            got = aggregate(case, percentiles=percentiles)
+            want = _aggregate_one_metric_at_a_time(case, percentiles)
+            assert got.keys() == want.keys()
+            for name in want:  # == on floats, NaN equal to NaN
+                assert np.array_equal(list(got[name].values()), list(want[name].values()), equal_nan=True), name
+                assert list(got[name]) == list(want[name])
