@@ -145,9 +145,7 @@ def scalar_metrics(metrics: dict[str, Any]) -> dict[str, float]:
     return out
 
 
-def aggregate(
-    rows: list[dict[str, float]], percentiles: tuple[int, ...] = PERCENTILES
-) -> dict[str, dict[str, float]]:
+def aggregate(rows: list[dict[str, float]], percentiles: tuple[int, ...] = PERCENTILES) -> dict[str, dict[str, float]]:
     """count, min, max, mean and the ``percentiles`` (p5, p50, p95) of every metric over the members that have it.
 
     The members are laid out as one matrix, metric by member, filled a block of members with the

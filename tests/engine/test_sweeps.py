@@ -127,8 +127,8 @@ def test_aggregate_equals_the_metric_by_metric_reference_bit_for_bit(seed: int) 
     for _ in range(int(rng.integers(1, 400))):
         keep = [n for n in names if rng.random() < 0.8]
         rng.shuffle(keep)
-        rows.append({n: float(rng.normal(0, 10.0 ** rng.integers(-3, 4))) if rng.random() < 0.9 else int(rng.integers(9))
-                     for n in keep})  # fmt: skip
+        scale = 10.0 ** rng.integers(-3, 4)
+        rows.append({n: float(rng.normal(0, scale)) if rng.random() < 0.9 else int(rng.integers(9)) for n in keep})
     rows[0]["m3"] = float("nan")
     for case in (rows, rows[:1], [{}], []):
         for percentiles in ((5, 50, 95), (5, 50, 90, 95)):
