@@ -1,8 +1,9 @@
 """Sweep operations: create (every member a queued run row, in one transaction, then enqueued), read, cancel.
 
 Each member is a ``runs`` row with ``sweep_id``, ``member_index``, ``member_params`` and its own fully
-resolved scenario (seed included), so it re-runs bit for bit on its own. Aggregates are computed
-from the stored metrics of the members that succeeded (engine.sweeps.aggregate, plus p90).
+resolved scenario (seed included), so it re-runs bit for bit on its own. Aggregates (count, min, max,
+mean, p5, p50, p90, p95: engine.sweeps.aggregate) are computed from the stored metrics of the
+members that succeeded, kept between requests by service/sweeps/metrics_cache.py.
 """
 
 from __future__ import annotations
