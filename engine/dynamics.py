@@ -92,6 +92,86 @@ def state_derivative(
     return dq0, dq1, dq2, dq3, dw0, dw1, dw2, G0, G1, G2
 
 
+@inline_kernel
+def rotate_to_body(
+    q0: float, q1: float, q2: float, q3: float, v0: float, v1: float, v2: float
+) -> tuple[float, float, float]:
+    """C_BI(q) v for a unit q_BI [same unit as v]: v - q0 t + u x t with u = (q1, q2, q3), t = 2 u x v.
+
+    18 operations against 30 through :func:`dcm_BI`. Off the unit sphere (an RK4 stage) the two forms
+    differ, but both agree on it, so RK4 on either right-hand side converges to the same motion.
+    """
+    t0 = 2.0 * (q2 * v2 - q3 * v1)
+    t1 = 2.0 * (q3 * v0 - q1 * v2)
+    t2 = 2.0 * (q1 * v1 - q2 * v0)
+    return (
+        v0 - q0 * t0 + (q2 * t2 - q3 * t1),
+        v1 - q0 * t1 + (q3 * t0 - q1 * t2),
+        v2 - q0 * t2 + (q1 * t1 - q2 * t0),
+    )
+
+
+@inline_kernel
+def rotate_to_inertial(
+    q0: float, q1: float, q2: float, q3: float, v0: float, v1: float, v2: float
+) -> tuple[float, float, float]:
+    """C_IB(q) v, the transpose of :func:`rotate_to_body`: v + q0 t + u x t, t = 2 u x v."""
+    t0 = 2.0 * (q2 * v2 - q3 * v1)
+    t1 = 2.0 * (q3 * v0 - q1 * v2)
+    t2 = 2.0 * (q1 * v1 - q2 * v0)
+    return (
+        v0 + q0 * t0 + (q2 * t2 - q3 * t1),
+        v1 + q0 * t1 + (q3 * t0 - q1 * t2),
+        v2 + q0 * t2 + (q1 * t1 - q2 * t0),
+    )
+
+
+Principal3 = tuple[float, float, float]
+
+
+@inline_kernel
+def principal_coefficients(Ixx: float, Iyy: float, Izz: float) -> Principal3:
+    """((Izz - Iyy) / Ixx, (Ixx - Izz) / Iyy, (Iyy - Ixx) / Izz) [-]: Eq. 6 and Eq. A8 divided through."""
+    return (Izz - Iyy) / Ixx, (Ixx - Izz) / Iyy, (Iyy - Ixx) / Izz
+
+
+@inline_kernel
+def state_derivative_principal(
+    q0: float,
+    q1: float,
+    q2: float,
+    q3: float,
+    w0: float,
+    w1: float,
+    w2: float,
+    n0: float,
+    n1: float,
+    n2: float,
+    K: float,
+    coef: Principal3,
+    e0: float,
+    e1: float,
+    e2: float,
+) -> tuple[float, float, float, float, float, float, float]:
+    """:func:`state_derivative` for principal body axes, without the torque: Eq. 6 with Eq. A8.
+
+    Ixx wx_dot = (Iyy - Izz) wy wz + K (Izz - Iyy) B C + Tx (cyclic), with (A, B, C) the nadir in
+    body axes, so wx_dot = c_x (K B C - wy wz) + Tx / Ixx; ``coef`` is
+    :func:`principal_coefficients` and ``e`` = T / I [rad/s²] for every other torque, held.
+    """
+    s0, s1, s2 = rotate_to_body(q0, q1, q2, q3, n0, n1, n2)
+    h0, h1, h2 = 0.5 * w0, 0.5 * w1, 0.5 * w2
+    return (
+        -(q1 * h0 + q2 * h1 + q3 * h2),
+        q0 * h0 - q3 * h1 + q2 * h2,
+        q3 * h0 + q0 * h1 - q1 * h2,
+        q1 * h1 + q0 * h2 - q2 * h0,
+        coef[0] * (K * s1 * s2 - w1 * w2) + e0,
+        coef[1] * (K * s2 * s0 - w2 * w0) + e1,
+        coef[2] * (K * s0 * s1 - w0 * w1) + e2,
+    )
+
+
 def state_derivative_array(
     x: np.ndarray, nadir_I: np.ndarray, K: float, I_B: np.ndarray, torque_B: np.ndarray
 ) -> np.ndarray:

@@ -9,7 +9,13 @@ import math
 
 import numpy as np
 
-from engine.dynamics import Inertia9, state_derivative
+from engine.dynamics import (
+    Inertia9,
+    Principal3,
+    rotate_to_inertial,
+    state_derivative,
+    state_derivative_principal,
+)
 from engine.jit import inline_kernel, loop_kernel
 
 # Layout of the orbit parameter vector handed to the compiled loop (SI, rad).
@@ -77,18 +83,58 @@ def rotate(c: float, s: float, cd: float, sd: float) -> tuple[float, float]:
 State7 = tuple[float, float, float, float, float, float, float]
 Trig4 = tuple[float, float, float, float]
 Vec3 = tuple[float, float, float]
+Quat4 = tuple[float, float, float, float]
 
 
 @inline_kernel
-def to_inertial(
-    q0: float, q1: float, q2: float, q3: float, v0: float, v1: float, v2: float
-) -> tuple[float, float, float]:
-    """C_IB v: a body-axis vector written in frame I (transpose of the DCM of q_BI)."""
+def stage_nadirs(
+    trig0: Trig4, rot: Trig4, orb: np.ndarray
+) -> tuple[float, float, float, float, float, float, float, float, float, Trig4]:
+    """The nadir in frame I at an RK4 step's start, middle and end, and the orbit trig at its end."""
+    ca, sa, cb, sb = trig0
+    cda, sda, cdb, sdb = rot
+    na0, na1, na2 = nadir_from_trig(ca, sa, cb, sb, orb)
+    ca, sa = rotate(ca, sa, cda, sda)
+    cb, sb = rotate(cb, sb, cdb, sdb)
+    nb0, nb1, nb2 = nadir_from_trig(ca, sa, cb, sb, orb)
+    ca, sa = rotate(ca, sa, cda, sda)
+    cb, sb = rotate(cb, sb, cdb, sdb)
+    nc0, nc1, nc2 = nadir_from_trig(ca, sa, cb, sb, orb)
+    return na0, na1, na2, nb0, nb1, nb2, nc0, nc1, nc2, (ca, sa, cb, sb)
+
+
+@inline_kernel
+def impulse_quadrature(
+    qa: Quat4, va: Vec3, qb: Quat4, vb: Vec3, qc: Quat4, vc: Vec3, qd: Quat4, vd: Vec3, s: float
+) -> Vec3:
+    """RK4's quadrature of a body torque written in frame I [N·m·s]: stage attitudes q, stage
+    torques v [N·m] in body axes, s = h / 6 [s]."""
+    a = rotate_to_inertial(qa[0], qa[1], qa[2], qa[3], va[0], va[1], va[2])
+    b = rotate_to_inertial(qb[0], qb[1], qb[2], qb[3], vb[0], vb[1], vb[2])
+    c = rotate_to_inertial(qc[0], qc[1], qc[2], qc[3], vc[0], vc[1], vc[2])
+    d = rotate_to_inertial(qd[0], qd[1], qd[2], qd[3], vd[0], vd[1], vd[2])
     return (
-        (q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3) * v0 + 2.0 * (q1 * q2 - q0 * q3) * v1 + 2.0 * (q1 * q3 + q0 * q2) * v2,
-        2.0 * (q1 * q2 + q0 * q3) * v0 + (q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3) * v1 + 2.0 * (q2 * q3 - q0 * q1) * v2,
-        2.0 * (q1 * q3 - q0 * q2) * v0 + 2.0 * (q2 * q3 + q0 * q1) * v1 + (q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3) * v2,
+        s * (a[0] + 2.0 * b[0] + 2.0 * c[0] + d[0]),
+        s * (a[1] + 2.0 * b[1] + 2.0 * c[1] + d[1]),
+        s * (a[2] + 2.0 * b[2] + 2.0 * c[2] + d[2]),
     )
+
+
+@inline_kernel
+def rk4_combine(x: State7, a: State7, b: State7, c: State7, d: State7, s: float) -> State7:
+    """x + s (a + 2 b + 2 c + d), s = h / 6, quaternion renormalised (the 42/Basilisk post-step
+    fix-up: RK4 does not preserve |q| = 1)."""
+    q0 = x[0] + s * (a[0] + 2.0 * b[0] + 2.0 * c[0] + d[0])
+    q1 = x[1] + s * (a[1] + 2.0 * b[1] + 2.0 * c[1] + d[1])
+    q2 = x[2] + s * (a[2] + 2.0 * b[2] + 2.0 * c[2] + d[2])
+    q3 = x[3] + s * (a[3] + 2.0 * b[3] + 2.0 * c[3] + d[3])
+    nq = 1.0 / math.sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
+    return (
+        q0 * nq, q1 * nq, q2 * nq, q3 * nq,
+        x[4] + s * (a[4] + 2.0 * b[4] + 2.0 * c[4] + d[4]),
+        x[5] + s * (a[5] + 2.0 * b[5] + 2.0 * c[5] + d[5]),
+        x[6] + s * (a[6] + 2.0 * b[6] + 2.0 * c[6] + d[6]),
+    )  # fmt: skip
 
 
 @inline_kernel
@@ -114,68 +160,94 @@ def rk4_step(
     quadrature (as if H were integrated as extra states); zeros otherwise.
     """
     K = orb[ORB_K]
-    ca, sa, cb, sb = trig0
-    cda, sda, cdb, sdb = rot
-    na0, na1, na2 = nadir_from_trig(ca, sa, cb, sb, orb)
-    ca, sa = rotate(ca, sa, cda, sda)
-    cb, sb = rotate(cb, sb, cdb, sdb)
-    nb0, nb1, nb2 = nadir_from_trig(ca, sa, cb, sb, orb)
-    ca, sa = rotate(ca, sa, cda, sda)
-    cb, sb = rotate(cb, sb, cdb, sdb)
-    nc0, nc1, nc2 = nadir_from_trig(ca, sa, cb, sb, orb)
+    na0, na1, na2, nb0, nb1, nb2, nc0, nc1, nc2, trig1 = stage_nadirs(trig0, rot, orb)
     q0, q1, q2, q3, w0, w1, w2 = x
     a0, a1, a2, a3, a4, a5, a6, ag0, ag1, ag2 = state_derivative(
         q0, q1, q2, q3, w0, w1, w2, na0, na1, na2, K, I_B, Iinv_B, tx, ty, tz
     )
     g = 0.5 * h
-    p0, p1, p2, p3 = q0 + g * a0, q1 + g * a1, q2 + g * a2, q3 + g * a3
+    qb = (q0 + g * a0, q1 + g * a1, q2 + g * a2, q3 + g * a3)
     b0, b1, b2, b3, b4, b5, b6, bg0, bg1, bg2 = state_derivative(
-        p0, p1, p2, p3, w0 + g * a4, w1 + g * a5, w2 + g * a6, nb0, nb1, nb2, K, I_B, Iinv_B, tx, ty, tz
+        qb[0], qb[1], qb[2], qb[3], w0 + g * a4, w1 + g * a5, w2 + g * a6, nb0, nb1, nb2, K, I_B, Iinv_B, tx, ty, tz
     )
-    r0, r1, r2, r3 = q0 + g * b0, q1 + g * b1, q2 + g * b2, q3 + g * b3
+    qc = (q0 + g * b0, q1 + g * b1, q2 + g * b2, q3 + g * b3)
     c0, c1, c2, c3, c4, c5, c6, cg0, cg1, cg2 = state_derivative(
-        r0, r1, r2, r3, w0 + g * b4, w1 + g * b5, w2 + g * b6, nb0, nb1, nb2, K, I_B, Iinv_B, tx, ty, tz
+        qc[0], qc[1], qc[2], qc[3], w0 + g * b4, w1 + g * b5, w2 + g * b6, nb0, nb1, nb2, K, I_B, Iinv_B, tx, ty, tz
     )
-    u0, u1, u2, u3 = q0 + h * c0, q1 + h * c1, q2 + h * c2, q3 + h * c3
+    qd = (q0 + h * c0, q1 + h * c1, q2 + h * c2, q3 + h * c3)
     d0, d1, d2, d3, d4, d5, d6, dg0, dg1, dg2 = state_derivative(
-        u0, u1, u2, u3, w0 + h * c4, w1 + h * c5, w2 + h * c6, nc0, nc1, nc2, K, I_B, Iinv_B, tx, ty, tz
+        qd[0], qd[1], qd[2], qd[3], w0 + h * c4, w1 + h * c5, w2 + h * c6, nc0, nc1, nc2, K, I_B, Iinv_B, tx, ty, tz
     )
     s = h / 6.0
+    qa = (q0, q1, q2, q3)
     hg = (0.0, 0.0, 0.0)
     ht = (0.0, 0.0, 0.0)
     if impulses:
-        ga = to_inertial(q0, q1, q2, q3, ag0, ag1, ag2)
-        gb = to_inertial(p0, p1, p2, p3, bg0, bg1, bg2)
-        gc = to_inertial(r0, r1, r2, r3, cg0, cg1, cg2)
-        gd = to_inertial(u0, u1, u2, u3, dg0, dg1, dg2)
-        hg = (
-            s * (ga[0] + 2.0 * gb[0] + 2.0 * gc[0] + gd[0]),
-            s * (ga[1] + 2.0 * gb[1] + 2.0 * gc[1] + gd[1]),
-            s * (ga[2] + 2.0 * gb[2] + 2.0 * gc[2] + gd[2]),
-        )
+        hg = impulse_quadrature(qa, (ag0, ag1, ag2), qb, (bg0, bg1, bg2), qc, (cg0, cg1, cg2), qd, (dg0, dg1, dg2), s)
         if tx != 0.0 or ty != 0.0 or tz != 0.0:
-            ta = to_inertial(q0, q1, q2, q3, tx, ty, tz)
-            tb = to_inertial(p0, p1, p2, p3, tx, ty, tz)
-            tc = to_inertial(r0, r1, r2, r3, tx, ty, tz)
-            td = to_inertial(u0, u1, u2, u3, tx, ty, tz)
-            ht = (
-                s * (ta[0] + 2.0 * tb[0] + 2.0 * tc[0] + td[0]),
-                s * (ta[1] + 2.0 * tb[1] + 2.0 * tc[1] + td[1]),
-                s * (ta[2] + 2.0 * tb[2] + 2.0 * tc[2] + td[2]),
-            )
-    q0 += s * (a0 + 2.0 * b0 + 2.0 * c0 + d0)
-    q1 += s * (a1 + 2.0 * b1 + 2.0 * c1 + d1)
-    q2 += s * (a2 + 2.0 * b2 + 2.0 * c2 + d2)
-    q3 += s * (a3 + 2.0 * b3 + 2.0 * c3 + d3)
-    # Renormalise: RK4 does not preserve |q| = 1 (the 42/Basilisk post-step fix-up).
-    nq = 1.0 / math.sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
-    xn = (
-        q0 * nq, q1 * nq, q2 * nq, q3 * nq,
-        w0 + s * (a4 + 2.0 * b4 + 2.0 * c4 + d4),
-        w1 + s * (a5 + 2.0 * b5 + 2.0 * c5 + d5),
-        w2 + s * (a6 + 2.0 * b6 + 2.0 * c6 + d6),
+            t = (tx, ty, tz)
+            ht = impulse_quadrature(qa, t, qb, t, qc, t, qd, t, s)
+    xn = rk4_combine(
+        x, (a0, a1, a2, a3, a4, a5, a6), (b0, b1, b2, b3, b4, b5, b6), (c0, c1, c2, c3, c4, c5, c6),
+        (d0, d1, d2, d3, d4, d5, d6), s,
     )  # fmt: skip
-    return xn, (ca, sa, cb, sb), hg, ht
+    return xn, trig1, hg, ht
+
+
+@inline_kernel
+def momentum_I(x: State7, I_diag: Principal3) -> Vec3:
+    """Inertial angular momentum C_IB (I w) [N·m·s] for principal axes (Eq. 5's H)."""
+    return rotate_to_inertial(x[0], x[1], x[2], x[3], I_diag[0] * x[4], I_diag[1] * x[5], I_diag[2] * x[6])
+
+
+@inline_kernel
+def rk4_step_principal(
+    x: State7,
+    h: float,
+    trig0: Trig4,
+    rot: Trig4,
+    orb: np.ndarray,
+    I_diag: Principal3,
+    coef: Principal3,
+    H0: Vec3,
+    tx: float,
+    ty: float,
+    tz: float,
+) -> tuple[State7, Trig4, Vec3, Vec3, Vec3]:
+    """:func:`rk4_step` for principal body axes (Eq. 6 with Eq. A8), impulses always reported.
+
+    ``coef`` is engine.dynamics.principal_coefficients and ``H0`` the :func:`momentum_I` of ``x``.
+    The gravity-gradient impulse is not a quadrature: it is what Eq. 5 leaves of the momentum change,
+    H(x_end) - H0 minus the other torque's impulse (the RK4 quadrature, as in :func:`rk4_step`).
+    Returns the new state, the step-end orbit trig, the two impulses [N·m·s] and H(x_end).
+    """
+    K = orb[ORB_K]
+    e0, e1, e2 = tx / I_diag[0], ty / I_diag[1], tz / I_diag[2]
+    na0, na1, na2, nb0, nb1, nb2, nc0, nc1, nc2, trig1 = stage_nadirs(trig0, rot, orb)
+    q0, q1, q2, q3, w0, w1, w2 = x
+    a = state_derivative_principal(q0, q1, q2, q3, w0, w1, w2, na0, na1, na2, K, coef, e0, e1, e2)
+    g = 0.5 * h
+    qb = (q0 + g * a[0], q1 + g * a[1], q2 + g * a[2], q3 + g * a[3])
+    b = state_derivative_principal(
+        qb[0], qb[1], qb[2], qb[3], w0 + g * a[4], w1 + g * a[5], w2 + g * a[6], nb0, nb1, nb2, K, coef, e0, e1, e2
+    )
+    qc = (q0 + g * b[0], q1 + g * b[1], q2 + g * b[2], q3 + g * b[3])
+    c = state_derivative_principal(
+        qc[0], qc[1], qc[2], qc[3], w0 + g * b[4], w1 + g * b[5], w2 + g * b[6], nb0, nb1, nb2, K, coef, e0, e1, e2
+    )
+    qd = (q0 + h * c[0], q1 + h * c[1], q2 + h * c[2], q3 + h * c[3])
+    d = state_derivative_principal(
+        qd[0], qd[1], qd[2], qd[3], w0 + h * c[4], w1 + h * c[5], w2 + h * c[6], nc0, nc1, nc2, K, coef, e0, e1, e2
+    )
+    s = h / 6.0
+    ht = (0.0, 0.0, 0.0)
+    if tx != 0.0 or ty != 0.0 or tz != 0.0:
+        t = (tx, ty, tz)
+        ht = impulse_quadrature((q0, q1, q2, q3), t, qb, t, qc, t, qd, t, s)
+    xn = rk4_combine(x, a, b, c, d, s)
+    H1 = momentum_I(xn, I_diag)
+    hg = (H1[0] - H0[0] - ht[0], H1[1] - H0[1] - ht[1], H1[2] - H0[2] - ht[2])
+    return xn, trig1, hg, ht, H1
 
 
 @inline_kernel

@@ -20,7 +20,7 @@ import math
 
 import numpy as np
 
-from engine.dynamics import Inertia9
+from engine.dynamics import Inertia9, principal_coefficients
 from engine.integrators import (
     ORB_GAMMA,
     ORB_R_BODY,
@@ -31,10 +31,12 @@ from engine.integrators import (
     STATUS_OK,
     check_state,
     half_step_rotation,
+    momentum_I,
     nadir_from_trig,
     nadir_I,
     orbit_trig,
     rk4_step,
+    rk4_step_principal,
 )
 from engine.jit import inline_kernel, loop_kernel
 from engine.series import ASIN_SERIES_MAX, asin_small
@@ -284,6 +286,12 @@ def run_chunk(
     cos_sun_c, sin_sun_c = math.cos(orb[ORB_THETA_RATE] * coarse * Tc), math.sin(orb[ORB_THETA_RATE] * coarse * Tc)
     cos_sun_f, sin_sun_f = math.cos(orb[ORB_THETA_RATE] * Tc), math.sin(orb[ORB_THETA_RATE] * Tc)
     k_total = PI[PI_K_TOTAL]
+    # Principal body axes (no products of inertia, as the paper's vehicle) take Eq. 6 with Eq. A8:
+    # half the arithmetic of the full tensor's step.
+    principal = I_B[1] == 0.0 and I_B[2] == 0.0 and I_B[5] == 0.0
+    I_diag = (I_B[0], I_B[4], I_B[8])
+    coef = principal_coefficients(I_B[0], I_B[4], I_B[8])
+    H = momentum_I((S[S_X], S[S_X + 1], S[S_X + 2], S[S_X + 3], S[S_X + 4], S[S_X + 5], S[S_X + 6]), I_diag)
     k = C[C_K]
     while True:
         if k >= k_stop and k < k_total:
@@ -360,7 +368,10 @@ def run_chunk(
                 else:
                     trig = orbit_trig(t + t_seg, orb)
                 rot = rot_fine if hs == Tc else half_step_rotation(hs, orb)
-                x, trig, hg, ht = rk4_step(x, hs, trig, rot, orb, I_B, Iinv_B, tx, ty, tz, True)
+                if principal:
+                    x, trig, hg, ht, H = rk4_step_principal(x, hs, trig, rot, orb, I_diag, coef, H, tx, ty, tz)
+                else:
+                    x, trig, hg, ht = rk4_step(x, hs, trig, rot, orb, I_B, Iinv_B, tx, ty, tz, True)
                 for j in range(3):
                     S[S_HGG + j] += hg[j]
                     S[S_HTHR + j] += ht[j]
@@ -377,7 +388,10 @@ def run_chunk(
             else:
                 trig = orbit_trig(t, orb)
             rot = rot_coarse if nt == coarse else half_step_rotation(h, orb)
-            x, trig, hg, _ = rk4_step(x, h, trig, rot, orb, I_B, Iinv_B, 0.0, 0.0, 0.0, True)
+            if principal:
+                x, trig, hg, _, H = rk4_step_principal(x, h, trig, rot, orb, I_diag, coef, H, 0.0, 0.0, 0.0)
+            else:
+                x, trig, hg, _ = rk4_step(x, h, trig, rot, orb, I_B, Iinv_B, 0.0, 0.0, 0.0, True)
             for j in range(3):
                 S[S_HGG + j] += hg[j]
             if (k + nt) % (REANCHOR_STEPS * coarse) != 0:

@@ -23,9 +23,13 @@ from scipy.integrate import solve_ivp
 from engine.dynamics import (
     angular_momentum_I,
     inertia9,
+    principal_coefficients,
+    rotate_to_body,
+    rotate_to_inertial,
     rotational_energy,
     state_derivative,
     state_derivative_array,
+    state_derivative_principal,
 )
 from engine.frames import dcm_from_euler_pry, dcm_from_quat, euler_pry_from_dcm, quat_from_dcm
 from engine.units import slug_ft2_to_kg_m2
@@ -122,6 +126,40 @@ def test_state_derivative_matches_independent_model_full_tensor() -> None:
         scale = (np.abs(np.linalg.inv(I_FULL)) @ (np.abs(torque) + np.abs(gg) + np.abs(np.cross(w, I_FULL @ w)))).max()
         assert np.abs(got[4:7] - x_dot[4:7]).max() < 1e-12 * scale
         assert np.abs(got[7:10] - gg).max() < 1e-12 * max(1e-30, float(np.abs(gg).max()))
+
+
+def test_quaternion_rotations_match_the_hamilton_model() -> None:
+    """rotate_to_body is q* ⊗ v ⊗ q and rotate_to_inertial its inverse, for unit q (1e-15 of |v|)."""
+    rng = np.random.default_rng(RNG_SEED + 5)
+    for _ in range(200):
+        q = rng.standard_normal(4)
+        q /= np.linalg.norm(q)
+        v = rng.standard_normal(3) * rng.uniform(1e-3, 1e3)
+        body = np.array(rotate_to_body(*q, *v))
+        assert np.abs(body - _to_body(q, v)).max() < 1e-15 * 4.0 * float(np.linalg.norm(v))
+        back = np.array(rotate_to_inertial(*q, *body))
+        assert np.abs(back - v).max() < 1e-15 * 8.0 * float(np.linalg.norm(v))
+
+
+def test_principal_derivative_matches_independent_model() -> None:
+    """Eq. 6 with Eq. A8 (state_derivative_principal) equals the np.cross / solve model for a diagonal
+    tensor, torque included (1e-12 of the largest term), over 200 random states at unit q."""
+    rng = np.random.default_rng(RNG_SEED + 6)
+    for _ in range(200):
+        x, n, K, torque = _random_case(rng)
+        I_diag = rng.uniform(1e3, 1e5, 3)
+        I_B = np.diag(I_diag)
+        coef = principal_coefficients(*I_diag)
+        e = torque / I_diag
+        got = np.array(state_derivative_principal(*x, *n, K, coef, *e))
+        x_dot, gg = _reference_derivative(x, n, K, I_B, torque)
+        assert np.abs(got[:4] - x_dot[:4]).max() < 1e-15 + 1e-13 * np.abs(x_dot[:4]).max()
+        w = x[4:7]
+        scale = ((np.abs(torque) + np.abs(gg) + np.abs(np.cross(w, I_B @ w))) / I_diag).max()
+        assert np.abs(got[4:7] - x_dot[4:7]).max() < 1e-12 * scale
+        # and the full-tensor kernel agrees on the same principal body
+        full = _engine(x, n, K, I_B, torque)[:7]
+        assert np.abs(got[4:7] - full[4:7]).max() < 1e-12 * scale
 
 
 def test_state_derivative_array_matches_scalar_form() -> None:

@@ -6,10 +6,13 @@ d/dt H = T (Eq. 5) in the inertial frame I, so at every telemetry sample
 
     H(t) - H(0) = (gravity-gradient angular impulse)(t) + (thruster angular impulse)(t)
 
-with both impulses accumulated by the loop in frame I (REC_HGG_I, REC_HTHR_I) by the same RK4
-quadrature as the state. H comes from the recorded state (telemetry h_x/y/z, catalog unit N·m·s),
-so the identity checks the integrator, the thruster windows (split at valve closings) and the frame
-transformation together; it must hold to round-off, asserted as 1e-9 of |H|.
+with both impulses accumulated by the loop in frame I (REC_HGG_I, REC_HTHR_I). For a non-principal
+vehicle both are RK4 quadratures, as the state: H comes from the recorded state (telemetry h_x/y/z,
+catalog unit N·m·s), so the identity checks the integrator, the thruster windows (split at valve
+closings) and the frame transformation together. For principal axes the loop takes the
+gravity-gradient impulse as the momentum change less the thrusters' (engine.integrators.
+rk4_step_principal), so there it checks the bookkeeping: the record, the telemetry's H, the frames.
+It must hold to round-off, asserted as 1e-9 of |H|.
 
 The per-axis scalar impulse (sum of |torque| x on-time, metrics ``impulse_nms``) must equal the sum
 over logged pulse events of width x torque, and the propellant the flow formula over the same widths.

@@ -7,7 +7,9 @@ Truth:
 * scipy ``solve_ivp(DOP853, rtol=1e-12, atol=1e-14)`` on a right-hand side written here with numpy
   (Hamilton product, np.cross, np.linalg.solve), the nadir from the same CircularOrbit;
 * the orbit angles' cos/sin evaluated directly;
-* the inertial momentum balance ΔH_I = ∫ torque_I dt against the step impulses rk4_step reports.
+* the inertial momentum balance ΔH_I = ∫ torque_I dt against the step impulses rk4_step reports;
+* for principal axes, rk4_step_principal (Eq. 6 with Eq. A8) against the same truths, and its
+  gravity-gradient impulse (a momentum difference) against rk4_step's quadrature.
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from engine.dynamics import angular_momentum_I, inertia9, rotational_energy
+from engine.dynamics import angular_momentum_I, inertia9, principal_coefficients, rotational_energy
 from engine.integrators import (
     ORB_K,
     REANCHOR_STEPS,
@@ -27,9 +29,11 @@ from engine.integrators import (
     STATUS_OK,
     check_state,
     half_step_rotation,
+    momentum_I,
     orbit_trig,
     propagate,
     rk4_step,
+    rk4_step_principal,
 )
 from engine.orbit import CircularOrbit, rhat_I
 from engine.presets import resolve
@@ -269,3 +273,98 @@ def test_simulate_reports_divergence_as_a_failed_run() -> None:
     assert result.error is not None
     assert result.error["type"] == "numerical-divergence"
     assert result.error["t_s"] == pytest.approx(0.5, abs=1e-9)
+
+
+# --- principal axes: Eq. 6 with Eq. A8 -------------------------------------------------------------------
+
+
+def _propagate_principal(
+    x0: np.ndarray, orb: np.ndarray, I_B: np.ndarray, h: float, n_steps: int,
+    torque: tuple[float, float, float] = (0.0, 0.0, 0.0), every: int | None = None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # fmt: skip
+    """(states every ``every`` steps, Σ gravity-gradient impulse, Σ other impulse) by rk4_step_principal."""
+    I_diag = tuple(float(v) for v in np.diag(I_B))
+    coef = principal_coefficients(*I_diag)
+    rot = half_step_rotation(h, orb)
+    x = tuple(float(v) for v in x0)
+    H = momentum_I(x, I_diag)
+    hg_sum, ht_sum = np.zeros(3), np.zeros(3)
+    every = every or n_steps
+    out = [np.array(x)]
+    for k in range(n_steps):
+        x, _, hg, ht, H = rk4_step_principal(x, h, orbit_trig(k * h, orb), rot, orb, I_diag, coef, H, *torque)
+        hg_sum += hg
+        ht_sum += ht
+        if (k + 1) % every == 0:
+            out.append(np.array(x))
+    return np.array(out), hg_sum, ht_sum
+
+
+def test_principal_step_is_fourth_order_and_agrees_with_dop853(gg_free_spin) -> None:
+    """rk4_step_principal on gg-free-spin: errors at h = 16, 8, 4 s against 0.5 s over 960 s fall by 16
+    (within [12, 20]); over 2000 s at 0.5 s it is within 1e-10 (q) and 1e-13 rad/s (w) of DOP853.
+
+    Measured ratios 16.08 and 16.05; against DOP853 5.0e-12 (q) and 7.8e-15 rad/s (w), as rk4_step.
+    """
+    run = gg_free_spin
+    x0 = initial_state(run.scenario, run.orbit)
+
+    def final(h: float, T: float = 960.0) -> np.ndarray:
+        return _propagate_principal(x0, run.orb, run.I_B, h, round(T / h))[0][-1]
+
+    ref = final(0.5)
+    errors = [float(np.abs(final(h) - ref).max()) for h in (16.0, 8.0, 4.0)]
+    assert 12.0 <= errors[0] / errors[1] <= 20.0
+    assert 12.0 <= errors[1] / errors[2] <= 20.0
+    T = 2000.0
+    ts = np.arange(0.0, T + 1.0, 10.0)
+    sol = solve_ivp(_oracle_rhs(run.orbit, run.I_B), (0.0, T), x0, method="DOP853", rtol=1e-12, atol=1e-14, t_eval=ts)
+    assert sol.success
+    out = _propagate_principal(x0, run.orb, run.I_B, 0.5, round(T / 0.5), every=20)[0]
+    assert np.abs(out[:, :4] - sol.y[:4].T).max() < 1e-10
+    assert np.abs(out[:, 4:7] - sol.y[4:7].T).max() < 1e-13
+
+
+@pytest.mark.parametrize("torque", [(0.0, 0.0, 0.0), (0.2, -0.1, 0.05)])
+def test_principal_impulses_agree_with_the_quadrature(gg_free_spin, torque) -> None:
+    """Over 600 s at 0.5 s, the gravity-gradient impulse rk4_step_principal reports (momentum change
+    minus the other torque's impulse) and the other impulse agree with rk4_step's RK4 quadratures
+    within 1e-9 of |ΔH| (measured: gravity gradient 3.8e-11 without torque and 7.1e-10 with it,
+    RK4's own error, see test_step_impulses_close_the_inertial_momentum_balance; the other impulse
+    1.6e-11), and the final states within 1e-12 (measured 1.0e-13 and 5.6e-13).
+    """
+    run = gg_free_spin
+    h, n = 0.5, 1200
+    x0 = initial_state(run.scenario, run.orbit)
+    states, hg_p, ht_p = _propagate_principal(x0, run.orb, run.I_B, h, n, torque)
+    rot = half_step_rotation(h, run.orb)
+    x = tuple(float(v) for v in x0)
+    hg_g, ht_g = np.zeros(3), np.zeros(3)
+    for k in range(n):
+        x, _, hg, ht = rk4_step(x, h, orbit_trig(k * h, run.orb), rot, run.orb, run.I9, run.Iinv9, *torque, True)
+        hg_g += hg
+        ht_g += ht
+    dH = float(np.linalg.norm(angular_momentum_I(np.array(x), run.I_B) - angular_momentum_I(x0, run.I_B)))
+    assert dH > 1.0  # [N·m·s] the impulses are not trivially zero
+    assert np.abs(hg_p - hg_g).max() < 1e-9 * dH
+    assert np.abs(ht_p - ht_g).max() < 1e-9 * dH
+    assert np.abs(states[-1] - np.array(x)).max() < 1e-12
+
+
+@pytest.mark.parametrize("preset", ["celestial-scan", "mission"])
+def test_loop_principal_path_matches_the_full_tensor_path(preset: str) -> None:
+    """The loop takes rk4_step_principal when the products of inertia are zero. With a product of
+    1e-30 kg·m² (no physical change: 1e-35 of the moments) it takes the full-tensor rk4_step instead:
+    the two runs log the same events at the same times, fire the same pulses, and differ in the
+    telemetry by RK4's own error (measured: q0 4.8e-11 and 5.0e-11, delta_x 1.2e-9 and 4.9e-9 deg).
+    """
+    a = simulate(resolve(preset))
+    b = simulate(resolve(preset, {"spacecraft.products_kg_m2": [1e-30, 0.0, 0.0]}))
+    assert a.status == b.status == "succeeded"
+    assert [(e["type"], e["t_s"]) for e in a.events] == [(e["type"], e["t_s"]) for e in b.events]
+    assert a.metrics["pulses"] == b.metrics["pulses"]
+    assert np.abs(a.telemetry["q0"] - b.telemetry["q0"]).max() < 1e-9
+    assert np.abs(a.telemetry["delta_x"] - b.telemetry["delta_x"]).max() < 1e-7
+    assert np.abs(a.telemetry["h_z"] - b.telemetry["h_z"]).max() < 1e-10 * np.abs(a.telemetry["h_z"]).max()
+    for ia, ib in zip(a.metrics["control_intervals"], b.metrics["control_intervals"], strict=True):
+        assert ia["gg_impulse_nms"] == pytest.approx(ib["gg_impulse_nms"], rel=1e-9)

@@ -18,8 +18,8 @@ import numpy as np
 import pytest
 
 import engine.jit
-from engine.dynamics import inertia9, state_derivative
-from engine.integrators import half_step_rotation, orbit_trig, rk4_step
+from engine.dynamics import inertia9, principal_coefficients, state_derivative
+from engine.integrators import half_step_rotation, momentum_I, orbit_trig, rk4_step, rk4_step_principal
 from engine.presets import resolve
 from engine.sim.run import simulate
 from engine.sim.setup import build, initial_state
@@ -151,7 +151,7 @@ def _assert_nested_close(a, b, path: str = "metrics") -> None:
 
 @pytest.mark.skipif(not engine.jit.JIT_ENABLED, reason="the kernels are plain Python in this process")
 def test_kernels_agree_with_their_python_source() -> None:
-    """state_derivative and rk4_step compiled vs .py_func on random inputs: 1e-13 relative."""
+    """state_derivative, rk4_step and rk4_step_principal compiled vs .py_func: 1e-13 relative."""
     rng = np.random.default_rng(20240611)
     run = build(resolve("gg-free-spin", {"duration_s": 10.0}))
     I_B = run.I_B + np.array([[0.0, 300.0, -200.0], [300.0, 0.0, 150.0], [-200.0, 150.0, 0.0]])
@@ -174,6 +174,15 @@ def test_kernels_agree_with_their_python_source() -> None:
     c = rk4_step(x, h, trig, rot, run.orb, I9, Iinv9, 1.0, -2.0, 0.5, True)
     p = rk4_step.py_func(x, h, trig, rot, run.orb, I9, Iinv9, 1.0, -2.0, 0.5, True)
     for part_c, part_p in zip(c, p, strict=True):  # state, step-end trig, GG impulse, thruster impulse
+        a, b = np.array(part_c), np.array(part_p)
+        assert np.abs(b).max() > 0.0
+        assert np.abs(a - b).max() <= 1e-13 * float(np.abs(b).max())
+    I_diag = tuple(float(v) for v in np.diag(run.I_B))
+    coef = principal_coefficients(*I_diag)
+    H0 = momentum_I(x, I_diag)
+    c = rk4_step_principal(x, h, trig, rot, run.orb, I_diag, coef, H0, 1.0, -2.0, 0.5)
+    p = rk4_step_principal.py_func(x, h, trig, rot, run.orb, I_diag, coef, H0, 1.0, -2.0, 0.5)
+    for part_c, part_p in zip(c, p, strict=True):  # state, trig, GG impulse, thruster impulse, momentum
         a, b = np.array(part_c), np.array(part_p)
         assert np.abs(b).max() > 0.0
         assert np.abs(a - b).max() <= 1e-13 * float(np.abs(b).max())
