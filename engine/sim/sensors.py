@@ -17,6 +17,7 @@ import math
 
 import numpy as np
 
+from engine.dynamics import rotate_to_body
 from engine.jit import inline_kernel
 from engine.series import asin_small, sin_small
 from engine.sim.layout import (
@@ -70,11 +71,7 @@ def stage_limit(value: float, limit: float) -> float:
 @inline_kernel
 def sun_in_body(x: tuple, s0: float, s1: float, s2: float) -> tuple[float, float, float]:
     """Sun unit vector in body axes, C_BI(q) z_i (truth)."""
-    q0, q1, q2, q3 = x[0], x[1], x[2], x[3]
-    b0 = (q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3) * s0 + 2.0 * (q1 * q2 + q0 * q3) * s1 + 2.0 * (q1 * q3 - q0 * q2) * s2
-    b1 = 2.0 * (q1 * q2 - q0 * q3) * s0 + (q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3) * s1 + 2.0 * (q2 * q3 + q0 * q1) * s2
-    b2 = 2.0 * (q1 * q3 + q0 * q2) * s0 + 2.0 * (q2 * q3 - q0 * q1) * s1 + (q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3) * s2
-    return b0, b1, b2
+    return rotate_to_body(x[0], x[1], x[2], x[3], s0, s1, s2)
 
 
 @inline_kernel
