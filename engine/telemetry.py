@@ -23,6 +23,7 @@ from engine.integrators import (
     ORB_THETA_RATE,
 )
 from engine.jit import kernel
+from engine.series import asin_small, cos_sinc_sq
 
 
 def dcm_from_quat_batch(q: np.ndarray) -> np.ndarray:
@@ -140,68 +141,72 @@ TRUTH_ROW_NAMES = (
 def truth_rows(
     t: np.ndarray, X: np.ndarray, orb: np.ndarray, I_B: np.ndarray, spin_ref_rad_s: float, want: np.ndarray
 ) -> np.ndarray:
-    """``[len(TRUTH_ROW_NAMES), n]``: truth_channels computed sample by sample in one compiled pass (SI, rad).
+    """``[sum(want), n]``: the truth_channels asked for, sample by sample in one compiled pass (SI, rad).
 
-    ``X`` is ``[7, n]``, the state one component per row (the loop's record layout).
-
-    The same formulas as :func:`truth_channels` (the reference, tests/engine/test_truth_rows.py),
-    without its n x 3 x 3 temporaries: a tenth of the post-run time of a 12001-sample run.
-    ``want[j]`` (0 or 1) asks for column j; the others are NaN and cost nothing (a run that records
-    a few channels skips most of the trigonometry).
+    ``X`` is ``[7, n]``, the state one component per row (the loop's record layout); ``want[j]``
+    (0 or 1) asks for column j of TRUTH_ROW_NAMES, and the rows returned are those asked for, in that
+    order. The same formulas as :func:`truth_channels` (the reference, tests/engine/test_truth_rows.py),
+    without its n x 3 x 3 temporaries; a group of columns not asked for costs nothing.
     """
     n = t.shape[0]
-    out = np.empty((14, n))
+    row = np.full(14, -1, dtype=np.int64)
+    m = 0
+    for j in range(14):
+        if want[j]:
+            row[j] = m
+            m += 1
+    out = np.empty((m, n))
     angles = want[0] or want[1] or want[2]
     sun = want[3] or want[4]
-    sun_err = want[5]  # its own group: an atan2 and a hypot a sample
+    sun_err = want[5]
+    frame_i = angles or sun or sun_err
     torque = want[7] or want[8] or want[9]
     momentum = want[10] or want[11] or want[12]
     nadir = torque or want[13]
-    # Columns not computed are NaN; each group is written whole when any of its columns is asked for.
-    if not angles:
-        out[0:3] = np.nan
-    if not sun:
-        out[3:5] = np.nan
-    if not sun_err:
-        out[5] = np.nan
-    if not torque:
-        out[7:10] = np.nan
-    if not momentum:
-        out[10:13] = np.nan
-    if not nadir:
-        out[13] = np.nan
     cg, sg = math.cos(orb[ORB_GAMMA]), math.sin(orb[ORB_GAMMA])
+    c_th0, s_th0 = math.cos(orb[ORB_THETA0]), math.sin(orb[ORB_THETA0])
     cx, sx = orb[ORB_COS_XI], orb[ORB_SIN_XI]
     K, R, Rb = orb[ORB_K], orb[ORB_RADIUS], orb[ORB_R_BODY]
     I9 = (I_B[0, 0], I_B[0, 1], I_B[0, 2], I_B[1, 0], I_B[1, 1], I_B[1, 2], I_B[2, 0], I_B[2, 1], I_B[2, 2])
     for r in range(n):
         c00, c01, c02, c10, c11, c12, c20, c21, c22 = dcm_BI(X[0, r], X[1, r], X[2, r], X[3, r])
-        th = orb[ORB_THETA0] + orb[ORB_THETA_RATE] * t[r]
-        ct, st = math.cos(th), math.sin(th)
-        # rows x_i, y_i, z_i of frame i in I (dcm_iI_batch)
-        x0, x1, x2 = -sg, -cg, 0.0
-        y0, y1, y2 = ct * cg, -ct * sg, -st
-        z0, z1, z2 = st * cg, -st * sg, ct
-        if angles or sun or sun_err:
-            # [b_jk] = C_BI C_iI^T (Eq. 1): row j of C_BI against row k of C_iI
-            b01 = c00 * y0 + c01 * y1 + c02 * y2
-            b02 = c00 * z0 + c01 * z1 + c02 * z2
-            b11 = c10 * y0 + c11 * y1 + c12 * y2
-            b12 = c10 * z0 + c11 * z1 + c12 * z2
-            b20 = c20 * x0 + c21 * x1 + c22 * x2
-            b21 = c20 * y0 + c21 * y1 + c22 * y2
-            b22 = c20 * z0 + c21 * z1 + c22 * z2
-            if angles:
-                out[0, r] = math.atan2(b20, b22)  # inverse of Eq. 2
-                out[1, r] = math.asin(min(1.0, max(-1.0, -b21)))
-                out[2, r] = math.atan2(b01, b11)
-            if sun:
-                out[3, r] = math.asin(min(1.0, max(-1.0, b12)))  # Eq. 15
-                out[4, r] = -math.asin(min(1.0, max(-1.0, b02)))
-            if sun_err:
-                out[5, r] = math.atan2(math.hypot(b20, b21), b22)
         w0, w1, w2 = X[4, r], X[5, r], X[6, r]
-        out[6, r] = (w2 - spin_ref_rad_s) / spin_ref_rad_s
+        if want[6]:
+            out[row[6], r] = (w2 - spin_ref_rad_s) / spin_ref_rad_s
+        if frame_i or want[13]:
+            # theta_s = theta0 + rate t by angle addition: the Sun moves ~1e-7 rad/s, so the
+            # increment takes the small-angle series (and its sum is never rounded).
+            d = orb[ORB_THETA_RATE] * t[r]
+            cd, sinc_d = cos_sinc_sq(d * d)
+            sd = d * sinc_d
+            ct, st = c_th0 * cd - s_th0 * sd, s_th0 * cd + c_th0 * sd
+            # rows x_i, y_i, z_i of frame i in I (dcm_iI_batch)
+            x0, x1, x2 = -sg, -cg, 0.0
+            y0, y1, y2 = ct * cg, -ct * sg, -st
+            z0, z1, z2 = st * cg, -st * sg, ct
+            if frame_i:
+                # [b_jk] = C_BI C_iI^T (Eq. 1): row j of C_BI against row k of C_iI
+                b01 = c00 * y0 + c01 * y1 + c02 * y2
+                b02 = c00 * z0 + c01 * z1 + c02 * z2
+                b11 = c10 * y0 + c11 * y1 + c12 * y2
+                b12 = c10 * z0 + c11 * z1 + c12 * z2
+                b20 = c20 * x0 + c21 * x1 + c22 * x2
+                b21 = c20 * y0 + c21 * y1 + c22 * y2
+                b22 = c20 * z0 + c21 * z1 + c22 * z2
+                if angles:
+                    th, ph, ps = math.atan2(b20, b22), math.asin(min(1.0, max(-1.0, -b21))), math.atan2(b01, b11)
+                    if want[0]:
+                        out[row[0], r] = th  # inverse of Eq. 2
+                    if want[1]:
+                        out[row[1], r] = ph
+                    if want[2]:
+                        out[row[2], r] = ps
+                if want[3]:
+                    out[row[3], r] = asin_small(min(1.0, max(-1.0, b12)))  # Eq. 15
+                if want[4]:
+                    out[row[4], r] = -asin_small(min(1.0, max(-1.0, b02)))
+                if sun_err:
+                    out[row[5], r] = math.atan2(math.hypot(b20, b21), b22)
         if nadir:
             a = orb[ORB_ALPHA0] + orb[ORB_N] * t[r]
             b = orb[ORB_BETA0] + orb[ORB_BETA_RATE] * t[r]
@@ -211,17 +216,19 @@ def truth_rows(
                 n0 = c00 * r0 + c01 * r1 + c02 * r2
                 n1 = c10 * r0 + c11 * r1 + c12 * r2
                 n2 = c20 * r0 + c21 * r1 + c22 * r2
-                g0, g1, g2 = gg_torque(K, I9, n0, n1, n2)  # Eq. A1
-                out[7, r] = g0
-                out[8, r] = g1
-                out[9, r] = g2
-            d = r0 * z0 + r1 * z1 + r2 * z2
-            out[13, r] = 1.0 if (d < 0.0 and R * R * (1.0 - d * d) < Rb * Rb) else 0.0
+                g = gg_torque(K, I9, n0, n1, n2)  # Eq. A1
+                for j in range(3):
+                    if want[7 + j]:
+                        out[row[7 + j], r] = g[j]
+            if want[13]:
+                d = r0 * z0 + r1 * z1 + r2 * z2
+                out[row[13], r] = 1.0 if (d < 0.0 and R * R * (1.0 - d * d) < Rb * Rb) else 0.0
         if momentum:
             h0 = I_B[0, 0] * w0 + I_B[0, 1] * w1 + I_B[0, 2] * w2
             h1 = I_B[1, 0] * w0 + I_B[1, 1] * w1 + I_B[1, 2] * w2
             h2 = I_B[2, 0] * w0 + I_B[2, 1] * w1 + I_B[2, 2] * w2
-            out[10, r] = c00 * h0 + c10 * h1 + c20 * h2  # H_I = C_BI^T (I_B w)
-            out[11, r] = c01 * h0 + c11 * h1 + c21 * h2
-            out[12, r] = c02 * h0 + c12 * h1 + c22 * h2
+            H = (c00 * h0 + c10 * h1 + c20 * h2, c01 * h0 + c11 * h1 + c21 * h2, c02 * h0 + c12 * h1 + c22 * h2)
+            for j in range(3):  # H_I = C_BI^T (I_B w)
+                if want[10 + j]:
+                    out[row[10 + j], r] = H[j]
     return out

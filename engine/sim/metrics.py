@@ -23,11 +23,13 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from engine import jit
 from engine.gravity_gradient import spin_axis_inertia_excess
 from engine.secular import normalized_secular_torque
 from engine.sim import layout as L
 from engine.sim.actuators import A_IMP_AXIS, A_IMPULSE, A_PROP, A_PULSES
-from engine.telemetry import sun_I_batch
+from engine.telemetry import TRUTH_ROW_NAMES, sun_I_batch, truth_rows
+from engine.units import DEG
 
 if TYPE_CHECKING:
     from engine.sim.setup import RunArrays
@@ -114,18 +116,27 @@ METRIC_CHANNELS = frozenset(("t", "mode", "control_active", "ref_error", "omega_
 def sun_error_deg(run: RunArrays, tel: dict[str, np.ndarray], rec: np.ndarray) -> tuple[np.ndarray, float | None]:
     """The Sun error [deg] up to the sample after acquisition (empty without Mode 1), and at the last sample.
 
-    Its telemetry channel when the run kept it, else computed from the record (views of its columns).
+    Its telemetry channel when the run kept it, else computed from the record's columns.
     """
-    from engine.sim.telemetry_out import channels_from_record
-
     in_acq = np.nonzero(tel["mode"] == 1)[0]
     end = in_acq[-1] + 2 if in_acq.size else 0
     if "error" in tel:
         err = tel["error"]
         return err[:end], float(err[-1]) if len(err) else None
-    acq = channels_from_record(rec[:, :end], run, ("error",))["error"] if end else np.empty(0)
-    last = channels_from_record(rec[:, -1:], run, ("error",))["error"] if rec.shape[1] else None
-    return acq, float(last[0]) if last is not None else None
+    acq = _sun_error_rad(run, rec[:, :end]) * (1.0 / DEG) if end else np.empty(0)
+    last = float(_sun_error_rad(run, rec[:, -1:])[0] * (1.0 / DEG)) if rec.shape[1] else None
+    return acq, last
+
+
+_WANT_ERROR = np.array([name == "error" for name in TRUTH_ROW_NAMES], dtype=np.uint8)
+
+
+def _sun_error_rad(run: RunArrays, rec: np.ndarray) -> np.ndarray:
+    """The true Sun error [rad] at the record's columns (truth_rows' ``error``)."""
+    rows = jit.AOT.truth_rows if jit.AOT is not None else truth_rows
+    X = rec[L.REC_X : L.REC_X + 7]
+    err = rows(rec[L.REC_T], X, run.orb, np.ascontiguousarray(run.I_B), float(run.spin_ref_rad_s), _WANT_ERROR)
+    return np.asarray(err[0])
 
 
 def computed_channels(channels: Collection[str] | None) -> frozenset[str] | None:

@@ -73,7 +73,7 @@ def channels_from_record(
         [name != "in_eclipse" and (names is None or name in names) for name in TRUTH_ROW_NAMES], dtype=np.uint8
     )
     truth = rows(t, X, run.orb, np.ascontiguousarray(run.I_B), float(run.spin_ref_rad_s), want)
-    si.update({name: truth[j] for j, name in enumerate(TRUTH_ROW_NAMES) if want[j]})
+    si.update(zip((name for j, name in enumerate(TRUTH_ROW_NAMES) if want[j]), truth, strict=True))
     for j, name in enumerate(("q0", "q1", "q2", "q3", "omega_x", "omega_y", "omega_z")):
         si[name] = X[j]
     si.update({name: rec[row] for name, row in _REC_ROW.items()})

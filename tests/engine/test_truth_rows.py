@@ -38,17 +38,13 @@ def test_truth_rows_equal_the_numpy_reference(recorded) -> None:
 
 @pytest.mark.parametrize("names", [("delta_x",), ("h_y", "in_eclipse"), ("torque_gg_z", "psi", "spin_rate_error"), ()])
 def test_truth_rows_compute_only_the_columns_asked_for(recorded, names) -> None:
+    """The rows asked for, in TRUTH_ROW_NAMES order, equal the same rows of a call that asks for all."""
     run, t, X = recorded
     args = (t, X, run.orb, np.ascontiguousarray(run.I_B), run.spin_ref_rad_s)
     full = truth_rows(*args, np.ones(len(TRUTH_ROW_NAMES), dtype=np.uint8))
     want = np.array([name in names for name in TRUTH_ROW_NAMES], dtype=np.uint8)
     got = truth_rows(*args, want)
-    for j, name in enumerate(TRUTH_ROW_NAMES):
-        if want[j] or name == "spin_rate_error":  # one subtraction: always computed
-            assert np.array_equal(got[j], full[j]), name
-        else:  # skipped, or computed with a column of its group that was asked for
-            assert np.isnan(got[j]).all() or np.array_equal(got[j], full[j]), name
-    skipped = [name for j, name in enumerate(TRUTH_ROW_NAMES) if np.isnan(got[j]).all()]
-    assert len(skipped) >= len(TRUTH_ROW_NAMES) - 1 - 3 * max(1, len(names))
-    if not names:
-        assert skipped == [name for name in TRUTH_ROW_NAMES if name != "spin_rate_error"]
+    assert got.shape == (len(names), t.size)
+    asked = [j for j, name in enumerate(TRUTH_ROW_NAMES) if name in names]
+    for k, j in enumerate(asked):
+        assert np.array_equal(got[k], full[j]), TRUTH_ROW_NAMES[j]
