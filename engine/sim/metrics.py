@@ -44,13 +44,13 @@ def _r(value: Any, digits: int = 6) -> float | None:
     return None if not math.isfinite(v) else round(v, digits)
 
 
-def secular_torque_nm(run: RunArrays, t_s: float) -> float:
-    """Appendix secular torque magnitude [N·m] for the geometry at t (Eqs. A16-A18)."""
+def secular_torque_nm(run: RunArrays, t_s: np.ndarray) -> np.ndarray:
+    """Appendix secular torque magnitude [N·m] for the geometry at the times t [s] (Eqs. A16-A18)."""
     o = run.orbit
-    alpha, beta, theta = o.angles(t_s)
+    _, beta, theta = o.angles(np.asarray(t_s, dtype=float))
     Ixx, Iyy, Izz = np.diag(run.I_B)
     KI = o.K_rad_s2 * abs(spin_axis_inertia_excess(Ixx, Iyy, Izz))
-    return float(KI * normalized_secular_torque(theta, beta, o.inclination_rad, o.gamma_rad))
+    return np.asarray(KI * normalized_secular_torque(theta, beta, o.inclination_rad, o.gamma_rad), dtype=float)
 
 
 def uncontrolled_mask(tel: dict[str, np.ndarray], IV: np.ndarray) -> np.ndarray:
@@ -96,12 +96,12 @@ def open_stretches(t: np.ndarray, open_mask: np.ndarray) -> list[tuple[int, int]
     return [(int(i), int(j)) for i, j in zip(starts[keep], ends[keep], strict=True)]
 
 
-def precession_rate(t: np.ndarray, H: np.ndarray, stretches: list[tuple[int, int]]) -> float | None:
-    """Duration-weighted drift rate of the angular-momentum direction [deg/hr]."""
+def precession_rate(t: np.ndarray, H: tuple[np.ndarray, ...], stretches: list[tuple[int, int]]) -> float | None:
+    """Duration-weighted drift rate of the angular-momentum direction [deg/hr]; ``H`` its frame-I components."""
     total_angle = 0.0
     total_time = 0.0
     for i0, i1 in stretches:
-        a, b = H[i0], H[i1]
+        a, b = np.array([h[i0] for h in H]), np.array([h[i1] for h in H])
         c = float(np.dot(a, b) / (np.linalg.norm(a) * np.linalg.norm(b)))
         total_angle += math.degrees(math.acos(max(-1.0, min(1.0, c))))
         total_time += float(t[i1] - t[i0])
@@ -151,7 +151,6 @@ def summary_metrics(run: RunArrays, tel: dict[str, np.ndarray], IV: np.ndarray, 
     ref_err = tel["ref_error"]
     wz = tel["omega_z"]
     open_mask = uncontrolled_mask(tel, IV)
-    H = np.stack([tel["h_x"], tel["h_y"], tel["h_z"]], axis=1)
     stretches = open_stretches(t, open_mask)
     w_open = wz[open_mask]
     mean_w = float(np.mean(w_open)) if w_open.size else math.nan
@@ -159,7 +158,8 @@ def summary_metrics(run: RunArrays, tel: dict[str, np.ndarray], IV: np.ndarray, 
     # The momentum that precesses is that of the uncontrolled spin, not a tumbling start's.
     hx, hy, hz = tel["h_x"][open_mask], tel["h_y"][open_mask], tel["h_z"][open_mask]
     H0 = float(np.mean(np.sqrt(hx * hx + hy * hy + hz * hz))) if hx.size else math.nan
-    Ts0 = secular_torque_nm(run, 0.0)
+    Ts0 = float(secular_torque_nm(run, np.zeros(1))[0])
+    H_I = (tel["h_x"], tel["h_y"], tel["h_z"])
     A = run.A
     metrics: dict[str, Any] = {
         "duration_s": _r(run.scenario.duration_s),
@@ -171,7 +171,7 @@ def summary_metrics(run: RunArrays, tel: dict[str, np.ndarray], IV: np.ndarray, 
         "spin_rate_mean_rpm": _r(mean_w / 6.0, 9),  # deg/s -> rpm, loops open
         "spin_rate_reference_rpm": _r(run.spin_ref_rad_s * 60.0 / (2.0 * math.pi), 9),
         "spin_rate_variation_pct": _r(spin_var),
-        "precession_rate_deg_per_hr": _r(precession_rate(t, H, stretches) or math.nan),
+        "precession_rate_deg_per_hr": _r(precession_rate(t, H_I, stretches) or math.nan),
         "predicted_precession_rate_deg_per_hr": _r(math.degrees(Ts0 / H0) * 3600.0) if H0 else None,
         "secular_torque_nm": _r(Ts0, 9),
         "propellant_kg": _r(A[A_PROP], 9),
@@ -191,47 +191,53 @@ def summary_metrics(run: RunArrays, tel: dict[str, np.ndarray], IV: np.ndarray, 
 
 
 def control_intervals(run: RunArrays, t: np.ndarray, ref_err: np.ndarray, IV: np.ndarray) -> list[dict[str, Any]]:
+    """Per control interval: times, errors, pulses, impulses and efficiencies (module docstring).
+
+    Only the last interval can be incomplete (the run ended inside it); the window of interval i
+    runs from the end of interval i - 1 (the start of the run for the first).
+    """
+    if len(IV) == 0:
+        return []
+    start, end = IV[:, L.IV_START], IV[:, L.IV_END]
+    complete = np.isfinite(end)
+    prev_end = np.concatenate([[0.0], end[:-1]])
+    hgg = IV[:, L.IV_HGG_I : L.IV_HGG_I + 3]  # cumulative at each end
+    dh = hgg - np.concatenate([np.zeros((1, 3)), hgg[:-1]])
+    end_or_start = np.where(complete, end, start)
+    sun = sun_I_batch(end_or_start, run.orb)
+    dh_perp = np.linalg.norm(dh - np.einsum("ij,ij->i", dh, sun)[:, None] * sun, axis=1)
+    secular = secular_torque_nm(run, 0.5 * (prev_end + end_or_start)) * (end_or_start - prev_end)
+    spent = IV[:, L.IV_IMP_X] + IV[:, L.IV_IMP_X + 1] + IV[:, L.IV_IMP_X + 2]
+    spent_xy = IV[:, L.IV_IMP_X] + IV[:, L.IV_IMP_X + 1]
+    # The samples in (prev_end, start]: t is increasing.
+    lo, hi = np.searchsorted(t, prev_end, side="right"), np.searchsorted(t, start, side="right")
+    at_start = np.interp(start, t, ref_err)
+    at_end = np.interp(end_or_start, t, ref_err)
     out: list[dict[str, Any]] = []
-    prev_end = 0.0
-    prev_hgg = np.zeros(3)
-    for row in IV:
-        start = float(row[L.IV_START])
-        end = float(row[L.IV_END])
-        complete = math.isfinite(end)
-        # The samples in (prev_end, start]: t is increasing.
-        lo, hi = np.searchsorted(t, prev_end, side="right"), np.searchsorted(t, start, side="right")
-        before = float(np.max(ref_err[lo:hi])) if hi > lo else float(np.interp(start, t, ref_err))
+    for i, row in enumerate(IV.tolist()):
+        done = bool(complete[i])
         item: dict[str, Any] = {
-            "start_s": _r(start),
-            "end_s": _r(end) if complete else None,
-            "error_before_deg": _r(before),
-            "error_start_deg": _r(np.interp(start, t, ref_err)),
-            "error_end_deg": _r(np.interp(end, t, ref_err)) if complete else None,
-            "pulses": {ax: int(row[L.IV_PULSES_X + j]) if complete else None for j, ax in enumerate(AXES)},
-            "impulse_nms": {ax: _r(row[L.IV_IMP_X + j], 9) if complete else None for j, ax in enumerate(AXES)},
+            "start_s": _r(row[L.IV_START]),
+            "end_s": _r(row[L.IV_END]) if done else None,
+            "error_before_deg": _r(np.max(ref_err[lo[i] : hi[i]]) if hi[i] > lo[i] else at_start[i]),
+            "error_start_deg": _r(at_start[i]),
+            "error_end_deg": _r(at_end[i]) if done else None,
+            "pulses": {ax: int(row[L.IV_PULSES_X + j]) if done else None for j, ax in enumerate(AXES)},
+            "impulse_nms": {ax: _r(row[L.IV_IMP_X + j], 9) if done else None for j, ax in enumerate(AXES)},
             "gg_impulse_nms": None,
             "secular_impulse_nms": None,
             "efficiency": None,
             "efficiency_transverse": None,
             "efficiency_secular": None,
         }
-        if complete:
-            hgg = row[L.IV_HGG_I : L.IV_HGG_I + 3]
-            dh = hgg - prev_hgg
-            sun = sun_I_batch(np.array([end]), run.orb)[0]
-            dh_perp = dh - np.dot(dh, sun) * sun
-            spent = float(np.sum(row[L.IV_IMP_X : L.IV_IMP_X + 3]))
-            spent_xy = float(row[L.IV_IMP_X] + row[L.IV_IMP_X + 1])
-            secular = secular_torque_nm(run, 0.5 * (prev_end + end)) * (end - prev_end)
-            item["gg_impulse_nms"] = _r(np.linalg.norm(dh_perp), 9)
-            item["secular_impulse_nms"] = _r(secular, 9)
-            if spent > 0:
-                item["efficiency"] = _r(np.linalg.norm(dh_perp) / spent)
-                item["efficiency_secular"] = _r(secular / spent)
-            if spent_xy > 0:
-                item["efficiency_transverse"] = _r(np.linalg.norm(dh_perp) / spent_xy)
-            prev_hgg = hgg.copy()
-            prev_end = end
+        if done:
+            item["gg_impulse_nms"] = _r(dh_perp[i], 9)
+            item["secular_impulse_nms"] = _r(secular[i], 9)
+            if spent[i] > 0:
+                item["efficiency"] = _r(dh_perp[i] / spent[i])
+                item["efficiency_secular"] = _r(secular[i] / spent[i])
+            if spent_xy[i] > 0:
+                item["efficiency_transverse"] = _r(dh_perp[i] / spent_xy[i])
         out.append(item)
     return out
 
