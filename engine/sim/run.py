@@ -105,7 +105,10 @@ def collect(run: RunArrays, status: int, wall0: float, loop_s: float) -> SimResu
     n_rec = int(run.C[C_N_REC])
     rec = run.REC[:, :n_rec]
     channels = run.scenario.telemetry.channels
-    telemetry = channels_from_record(rec, run, computed_channels(channels))
+    # The metrics' own channels that the run does not keep are read here only: no copies of them.
+    computed = computed_channels(channels)
+    metric_only = () if channels is None or computed is None else computed.difference(channels)
+    telemetry = channels_from_record(rec, run, computed, views=metric_only)
     events = events_from_record(run.EV[: int(run.C[C_N_EV])])
     n_iv = min(int(run.C[C_N_IV]), run.IV.shape[0])
     metrics = summary_metrics(run, telemetry, run.IV[:n_iv], rec)

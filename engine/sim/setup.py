@@ -279,7 +279,7 @@ def build(scenario: Scenario) -> RunArrays:
 
 def command_table(scenario: Scenario, tick_s: float) -> np.ndarray:
     """The schedule as CMD rows, each taking effect at the first sample at or after its time."""
-    rng = np.random.default_rng(np.random.SeedSequence(entropy=scenario.seed, spawn_key=(1,)))
+    rng = None  # made at the first ground update (a generator costs more than a command-free table)
     rows = []
     for cmd in scenario.schedule.commands:
         row = np.zeros(L.CMD_WIDTH)
@@ -300,6 +300,8 @@ def command_table(scenario: Scenario, tick_s: float) -> np.ndarray:
             row[L.CMD_TYPE] = L.CMD_GROUND
             row[L.CMD_A] = cmd.attitude_noise_deg * DEG
             row[L.CMD_A + 1] = 1.0 if cmd.bias_correction else 0.0
+            if rng is None:
+                rng = np.random.default_rng(np.random.SeedSequence(entropy=scenario.seed, spawn_key=(1,)))
             row[L.CMD_A + 2 : L.CMD_A + 5] = rng.standard_normal(3)
         rows.append(row)
     if not rows:

@@ -57,12 +57,14 @@ def record_mask(names: Collection[str] | None) -> int:
 
 
 def channels_from_record(
-    rec: np.ndarray, run: RunArrays, names: Collection[str] | None = None
+    rec: np.ndarray, run: RunArrays, names: Collection[str] | None = None, views: Collection[str] = ()
 ) -> dict[str, np.ndarray]:
     """The catalog channels ``names`` (default: all) as float64 arrays in the catalog's unit, catalog order.
 
     ``rec`` is the loop's ``REC[:, :samples]`` (one row per recorded column), written at least in the
-    rows of ``record_mask(names)``; the arrays returned are new, never views of it.
+    rows of ``record_mask(names)``; the arrays returned are new, never views of it, except the
+    channels in ``views`` that need no unit conversion: those a caller reads before the record is
+    reused (the metrics' own channels) are not copied.
     """
     t = rec[L.REC_T]
     X = rec[L.REC_X : L.REC_X + 7]
@@ -83,7 +85,10 @@ def channels_from_record(
             continue
         values = np.asarray(si[ch.name], dtype=np.float64)
         scale = _SCALE.get(ch.unit)
-        out[ch.name] = values * scale if scale is not None else values.copy()
+        if scale is not None:
+            out[ch.name] = values * scale
+        else:
+            out[ch.name] = values if ch.name in views else values.copy()
     return out
 
 

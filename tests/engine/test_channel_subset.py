@@ -65,3 +65,17 @@ def test_a_channel_subset_keeps_the_acquisition_metrics() -> None:
     assert {k: v for k, v in few.metrics.items() if k not in drop} == {
         k: v for k, v in full.metrics.items() if k not in drop
     }
+
+
+def test_kept_channels_are_copies_when_the_metrics_read_views() -> None:
+    """The metrics read their own channels as views of the loop's buffers; the channels a run keeps are
+    its own arrays, unchanged when the next run reuses those buffers (as a batch member's do)."""
+    buffers: dict[str, np.ndarray] = {}
+    channels = ["t", "mode", "h_x", "ref_error"]
+    first = simulate(resolve("celestial-scan", {"duration_s": 3200.0, "telemetry.channels": channels}), buffers=buffers)
+    kept = {name: values.copy() for name, values in first.telemetry.items()}
+    for values in first.telemetry.values():
+        assert values.base is None or not np.shares_memory(values, buffers["REC"])
+    simulate(resolve("celestial-scan", {"duration_s": 3200.0, "initial.pitch_deg": 3.0}), buffers=buffers)
+    for name, values in first.telemetry.items():
+        np.testing.assert_array_equal(values, kept[name], err_msg=name)
