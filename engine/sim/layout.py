@@ -47,7 +47,8 @@ P_MAX_RATE = 36  # [rad/s] divergence limit
 P_SUNRISE_REF = 37  # [s] last sunrise before t = 0 (ground-loaded clock)
 P_MIS_COS_X = 38  # [-] cos of the three tilts, x y z (set with P_MIS_*: constant per run) ...
 P_MIS_SIN_X = 41  # [-] ... and their sines
-P_SIZE = 44
+P_GYRO_IDEAL = 44  # 1.0 when the gyros have no error at all (no scale, bias, drift, noise, quantum)
+P_SIZE = 45
 
 # --- PI: integer parameters --------------------------------------------------------------------
 PI_COARSE_TICKS = 0  # ticks per RK4 step while loops are open

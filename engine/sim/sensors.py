@@ -33,6 +33,7 @@ from engine.sim.layout import (
     P_FINE_NOISE,
     P_FINE_QUANT,
     P_GYRO_DRIFT,
+    P_GYRO_IDEAL,
     P_GYRO_NOISE,
     P_GYRO_QUANT,
     P_GYRO_SF_X,
@@ -110,6 +111,8 @@ def rate_gyros(
     w0: float, w1: float, w2: float, dt: float, P: np.ndarray, S: np.ndarray, row: np.ndarray
 ) -> tuple[float, float, float]:
     """Measured body rates [rad/s]; advances the true bias random walk over dt [s]."""
+    if P[P_GYRO_IDEAL] == 1.0:
+        return w0, w1, w2  # every stage below is then the identity, and the bias stays zero
     walk = P[P_GYRO_DRIFT] * math.sqrt(max(dt, 0.0)) if P[P_GYRO_DRIFT] > 0.0 else 0.0
     out0 = 0.0
     out1 = 0.0

@@ -198,6 +198,9 @@ def build(scenario: Scenario) -> RunArrays:
         P[L.P_GYRO_SF_X + j] = sens.gyros.scale_factor_error[j]
     P[L.P_GYRO_DRIFT] = sens.gyros.drift_deg_s_per_sqrt_s * DEG
     P[L.P_GYRO_QUANT] = sens.gyros.quantization_deg_s * DEG
+    gyro_errors = (L.P_GYRO_NOISE, L.P_GYRO_BIAS_X, L.P_GYRO_BIAS_Y, L.P_GYRO_BIAS_Z, L.P_GYRO_DRIFT,
+                   L.P_GYRO_SF_X, L.P_GYRO_SF_Y, L.P_GYRO_SF_Z, L.P_GYRO_QUANT)  # fmt: skip
+    P[L.P_GYRO_IDEAL] = 1.0 if all(P[i] == 0.0 for i in gyro_errors) else 0.0
     P[L.P_SPIN_REF] = spin_ref
     P[L.P_INTERVAL] = scan.control_interval_s
     P[L.P_ARM_DELAY] = scan.arm_delay_deg * DEG / orbit.mean_motion_rad_s

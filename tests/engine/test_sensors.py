@@ -243,6 +243,35 @@ def _gyro(w: tuple[float, float, float], P: np.ndarray, bias=(0.0, 0.0, 0.0), ro
     return rate_gyros(w[0], w[1], w[2], dt, P, S, row), S
 
 
+@pytest.mark.parametrize(
+    "errors",
+    [
+        {},
+        {"sensors.gyros.noise_deg_s": 1e-4},
+        {"sensors.gyros.bias_deg_s": [0.0, 1e-3, 0.0]},
+        {"sensors.gyros.drift_deg_s_per_sqrt_s": 1e-6},
+        {"sensors.gyros.scale_factor_error": [0.0, 0.0, 1e-3]},
+        {"sensors.gyros.quantization_deg_s": 1e-5},
+    ],
+)
+def test_error_free_gyros_take_the_identity_path(errors) -> None:
+    """build() flags the gyros ideal only when every error is zero; the flagged path returns what the
+    stages would (the body rate, bit for bit) and leaves the bias alone."""
+    from engine.presets import resolve
+    from engine.sim.setup import build
+
+    P = build(resolve("celestial-scan", errors)).P
+    assert P[layout.P_GYRO_IDEAL] == (0.0 if errors else 1.0)
+    rng = np.random.default_rng(RNG_SEED + 9)
+    for _ in range(20):
+        w = tuple(float(v) for v in rng.uniform(-0.05, 0.05, 3))
+        row = rng.standard_normal(layout.NZ_WIDTH)
+        staged, S_staged = _gyro(w, _P(), row=row)
+        flagged, S_flagged = _gyro(w, _P(P_GYRO_IDEAL=1.0), row=row)
+        assert flagged == staged == w
+        assert np.array_equal(S_flagged, S_staged)
+
+
 def test_gyro_ideal_and_scale_factor() -> None:
     """Ideal gyros return the body rate; scale-factor errors multiply each axis by (1 + e)."""
     w = (0.01, -0.02, 0.011)
