@@ -1,9 +1,9 @@
 """Ahead-of-time build of the simulation loop (numba.pycc), for processes that run one scenario.
 
-``compile_aot()`` exports :func:`engine.sim.loop.run_chunk` and :func:`engine.telemetry.truth_rows`,
-each with its one signature, into a plain extension module under the engine cache (named after the
-hash of the engine sources, so a changed engine is never served by an old build). engine/jit.py
-loads it when ``SPINAXIS_ENGINE=aot``.
+``compile_aot()`` exports :func:`engine.sim.loop.run_chunk`, :func:`engine.telemetry.truth_rows` and
+:func:`engine.sim.metrics.open_loop_statistics`, each with its one signature, into a plain extension
+module under the engine cache (named after the hash of the engine sources, so a changed engine is
+never served by an old build). engine/jit.py loads it when ``SPINAXIS_ENGINE=aot``.
 """
 
 from __future__ import annotations
@@ -20,6 +20,7 @@ from numba import types
 from numba.pycc import CC
 from engine.sim.loop import run_chunk
 from engine.telemetry import truth_rows
+from engine.sim.metrics import open_loop_statistics
 f1, f2, f3, i1 = types.float64[:], types.float64[:, :], types.float64[:, :, :], types.int64[:]
 t9 = types.UniTuple(types.float64, 9)
 cc = CC({module!r})
@@ -28,6 +29,8 @@ cc.verbose = False
 cc.export("run_chunk", types.int64(f1, f1, f1, i1, f1, i1, f3, f2, f1, f1, t9, t9, types.uint64[:], f1, types.int64,
                                    f2, f2, f2))(run_chunk.py_func)
 cc.export("truth_rows", f2(f1, f2, f1, f2, types.float64, types.uint8[:]))(truth_rows.py_func)
+cc.export("open_loop_statistics", types.Tuple((f1, types.int64[:, :]))(f1, f1, f1, f1, f1, f1, f1, types.float64,
+                                                                         types.float64))(open_loop_statistics.py_func)
 cc.compile()
 """
 

@@ -25,6 +25,7 @@ import numpy as np
 
 from engine import jit
 from engine.gravity_gradient import spin_axis_inertia_excess
+from engine.jit import kernel
 from engine.secular import normalized_secular_torque
 from engine.sim import layout as L
 from engine.sim.actuators import A_IMP_AXIS, A_IMPULSE, A_PROP, A_PULSES
@@ -96,6 +97,66 @@ def open_stretches(t: np.ndarray, open_mask: np.ndarray) -> list[tuple[int, int]
     return [(int(i), int(j)) for i, j in zip(starts[keep], ends[keep], strict=True)]
 
 
+@kernel
+def open_loop_statistics(
+    t: np.ndarray, mode: np.ndarray, active: np.ndarray, wz: np.ndarray, hx: np.ndarray, hy: np.ndarray,
+    hz: np.ndarray, first_end_s: float, min_stretch_s: float,
+) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+    """One compiled pass for :func:`uncontrolled_mask` and :func:`open_stretches` (their numpy forms
+    are the reference, tests/engine/test_metrics_stretches.py) and the statistics over that mask.
+
+    ``first_end_s``: the end of the first complete control interval (inf without one). Returns
+    ``[samples in the mask, mean wz, max |wz - mean|, mean |H|]`` (NaN without samples) and the
+    stretches as ``[k, 2]`` sample indices.
+    """
+    n = t.shape[0]
+    stats = np.full(4, np.nan)
+    stats[0] = 0.0
+    stretches = np.empty((n // 2 + 1, 2), dtype=np.int64)
+    if n == 0:
+        return stats, stretches[:0]
+    m0 = mode[0]
+    t_change = math.inf
+    for r in range(n):
+        if mode[r] != m0:
+            t_change = t[r]
+            break
+    keep = np.empty(n, dtype=np.bool_)
+    count = 0
+    sum_w = 0.0
+    sum_h = 0.0
+    k = 0
+    start = -1
+    for r in range(n):
+        on = active[r] < 0.5 and mode[r] != 1.0 and ((t[r] < t_change and m0 != 1.0) or t[r] >= first_end_s)
+        keep[r] = on
+        if on:
+            count += 1
+            sum_w += wz[r]
+            sum_h += math.sqrt(hx[r] * hx[r] + hy[r] * hy[r] + hz[r] * hz[r])
+            if start < 0:
+                start = r
+        if start >= 0 and (not on or r == n - 1):
+            last = r if on else r - 1
+            if t[last] - t[start] >= min_stretch_s:
+                stretches[k, 0] = start
+                stretches[k, 1] = last
+                k += 1
+            start = -1
+    if count == 0:
+        return stats, stretches[:0]
+    mean_w = sum_w / count
+    dev = 0.0
+    for r in range(n):
+        if keep[r]:
+            dev = max(dev, abs(wz[r] - mean_w))
+    stats[0] = count
+    stats[1] = mean_w
+    stats[2] = dev
+    stats[3] = sum_h / count
+    return stats, stretches[:k]
+
+
 def precession_rate(t: np.ndarray, H: tuple[np.ndarray, ...], stretches: list[tuple[int, int]]) -> float | None:
     """Duration-weighted drift rate of the angular-momentum direction [deg/hr]; ``H`` its frame-I components."""
     total_angle = 0.0
@@ -150,14 +211,18 @@ def summary_metrics(run: RunArrays, tel: dict[str, np.ndarray], IV: np.ndarray, 
     err_acq, err_last = sun_error_deg(run, tel, rec)
     ref_err = tel["ref_error"]
     wz = tel["omega_z"]
-    open_mask = uncontrolled_mask(tel, IV)
-    stretches = open_stretches(t, open_mask)
-    w_open = wz[open_mask]
-    mean_w = float(np.mean(w_open)) if w_open.size else math.nan
-    spin_var = float(np.max(np.abs(w_open - mean_w)) / abs(mean_w) * 100.0) if w_open.size and mean_w else math.nan
+    iv_ends = IV[:, L.IV_END] if len(IV) else np.empty(0)
+    iv_ends = iv_ends[np.isfinite(iv_ends)]
+    statistics = jit.AOT.open_loop_statistics if jit.AOT is not None else open_loop_statistics
+    stats, stretch_rows = statistics(
+        t, tel["mode"], tel["control_active"], wz, tel["h_x"], tel["h_y"], tel["h_z"],
+        float(iv_ends[0]) if iv_ends.size else math.inf, MIN_STRETCH_S,
+    )  # fmt: skip
+    stretches = [(int(i), int(j)) for i, j in stretch_rows]
+    mean_w = float(stats[1])
+    spin_var = float(stats[2] / abs(mean_w) * 100.0) if stats[0] and mean_w else math.nan
     # The momentum that precesses is that of the uncontrolled spin, not a tumbling start's.
-    hx, hy, hz = tel["h_x"][open_mask], tel["h_y"][open_mask], tel["h_z"][open_mask]
-    H0 = float(np.mean(np.sqrt(hx * hx + hy * hy + hz * hz))) if hx.size else math.nan
+    H0 = float(stats[3])
     Ts0 = float(secular_torque_nm(run, np.zeros(1))[0])
     H_I = (tel["h_x"], tel["h_y"], tel["h_z"])
     A = run.A

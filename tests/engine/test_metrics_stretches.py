@@ -1,12 +1,17 @@
-"""Open-loop stretches (the precession metric's input) against a sample-by-sample scan."""
+"""Open-loop stretches (the precession metric's input) against a sample-by-sample scan, and the compiled
+open-loop statistics against their numpy forms."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from engine.sim.metrics import MIN_STRETCH_S, open_stretches
+from engine.sim import layout
+from engine.sim.metrics import MIN_STRETCH_S, open_loop_statistics, open_stretches, uncontrolled_mask
 
 
 def _scan(t: np.ndarray, open_mask: np.ndarray) -> list[tuple[int, int]]:
@@ -39,3 +44,37 @@ def test_a_stretch_exactly_min_long_counts_and_edges_are_inclusive() -> None:
     mask[12:18] = True  # t 1200..1700: 500 s, dropped
     mask[19] = True  # a lone last sample
     assert open_stretches(t, mask) == [(2, 8)]
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    st.lists(
+        st.tuples(st.floats(0.0, 700.0), st.sampled_from([0.0, 1.0, 2.0, 3.0]), st.booleans(), st.floats(-1.0, 1.0)),
+        max_size=60,
+    ),
+    st.one_of(st.just(math.inf), st.floats(0.0, 20000.0)),
+)
+def test_open_loop_statistics_equal_the_numpy_forms(samples, first_end: float) -> None:
+    """The compiled pass of summary_metrics gives uncontrolled_mask's samples, open_stretches'
+    stretches and the mean / max deviation / mean |H| that numpy computes over that mask."""
+    n = len(samples)
+    t = np.cumsum([s[0] for s in samples]) if samples else np.zeros(0)
+    mode = np.array([s[1] for s in samples])
+    active = np.array([1.0 if s[2] else 0.0 for s in samples])
+    wz = np.array([s[3] for s in samples]) + 0.5
+    rng = np.random.default_rng(n)
+    hx, hy, hz = rng.normal(size=(3, n))
+    tel = {"t": t, "mode": mode, "control_active": active}
+    IV = np.full((1, layout.IV_WIDTH), np.nan)
+    IV[0, layout.IV_END] = first_end
+    mask = uncontrolled_mask(tel, IV if math.isfinite(first_end) else IV[:0])
+    stats, stretches = open_loop_statistics(t, mode, active, wz, hx, hy, hz, first_end, MIN_STRETCH_S)
+    assert [(int(i), int(j)) for i, j in stretches] == open_stretches(t, mask)
+    assert stats[0] == mask.sum()
+    if mask.any():
+        mean = np.mean(wz[mask])
+        assert stats[1] == pytest.approx(mean, rel=1e-14)
+        assert stats[2] == pytest.approx(np.max(np.abs(wz[mask] - stats[1])), rel=1e-14, abs=1e-15)
+        assert stats[3] == pytest.approx(np.mean(np.sqrt(hx * hx + hy * hy + hz * hz)[mask]), rel=1e-14)
+    else:
+        assert np.isnan(stats[1:]).all()
