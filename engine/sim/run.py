@@ -70,12 +70,7 @@ def simulate(
     physics); receives this run's, which no result refers to.
     """
     wall0 = time.perf_counter()
-    run = build(scenario)
-    if buffers is not None:
-        for name in ("REC", "EV"):
-            spare = buffers.pop(name, None)
-            if spare is not None and spare.shape == getattr(run, name).shape:
-                setattr(run, name, spare)
+    run = build(scenario, spare=buffers)
     step = chunk_ticks or (CHUNK_TICKS if (progress or should_cancel) else run.k_total)
     # A chunk never ends inside a coasting step (the loop would shorten that step): a run's results
     # do not depend on how it is chunked, alone, in a batch or in a worker.

@@ -161,8 +161,12 @@ def buffer_bytes_for(duration_s: float, control_period_s: float, sample_interval
     return 8 * (n_rec * L.REC_WIDTH + n_ev * L.EV_WIDTH)
 
 
-def build(scenario: Scenario) -> RunArrays:
-    """All arrays of a run, ready for engine.sim.loop.run_chunk."""
+def build(scenario: Scenario, spare: dict[str, np.ndarray] | None = None) -> RunArrays:
+    """All arrays of a run, ready for engine.sim.loop.run_chunk.
+
+    ``spare``: output buffers of an earlier run (``REC``, ``EV``); one of the right shape is taken
+    (removed from the dict) instead of a new one.
+    """
     tick_s = scenario.control.control_period_s
     k_total = ticks(scenario.duration_s, tick_s)
     coarse = ticks(scenario.step_s, tick_s)
@@ -256,8 +260,8 @@ def build(scenario: Scenario) -> RunArrays:
     n_rec, n_ev = buffer_rows(k_total, sample)
     # Not zeroed: the loop writes each sample before anything reads it (REC[:, :C_N_REC], EV[:C_N_EV]),
     # and zeroing a run's megabytes costs about as much as the loop's own first touch of them.
-    REC = np.empty((L.REC_WIDTH, n_rec))
-    EV = np.empty((n_ev, L.EV_WIDTH))
+    REC = _buffer(spare, "REC", (L.REC_WIDTH, n_rec))
+    EV = _buffer(spare, "EV", (n_ev, L.EV_WIDTH))
     IV = np.full((int(scenario.duration_s / (0.5 * orbit.period_s)) * 2 + 16, L.IV_WIDTH), np.nan)
 
     F = np.zeros(F_SIZE)
@@ -278,6 +282,12 @@ def build(scenario: Scenario) -> RunArrays:
         REC=REC, EV=EV, IV=IV, NK=round_keys(scenario.seed), Z=np.zeros(L.NZ_WIDTH), tick_s=tick_s, k_total=k_total,
         spin_ref_rad_s=spin_ref,
     )  # fmt: skip
+
+
+def _buffer(spare: dict[str, np.ndarray] | None, name: str, shape: tuple[int, int]) -> np.ndarray:
+    """``spare[name]`` when it has ``shape`` (taken out of ``spare``), else a new uninitialised array."""
+    old = spare.pop(name, None) if spare is not None else None
+    return old if old is not None and old.shape == shape else np.empty(shape)
 
 
 def command_table(scenario: Scenario, tick_s: float) -> np.ndarray:
