@@ -253,9 +253,11 @@ def rk4_step_principal(
 @inline_kernel
 def check_state(x: State7, max_rate_rad_s: float) -> int:
     """STATUS_OK, STATUS_NONFINITE (NaN/Inf anywhere) or STATUS_DIVERGED (|w| above the limit)."""
-    for v in x:
-        if not math.isfinite(v):
-            return STATUS_NONFINITE
+    # One test on the sum at every step; the elements only when it fails (a sum can overflow).
+    if not math.isfinite(x[0] + x[1] + x[2] + x[3] + x[4] + x[5] + x[6]):
+        for v in x:
+            if not math.isfinite(v):
+                return STATUS_NONFINITE
     if x[4] * x[4] + x[5] * x[5] + x[6] * x[6] > max_rate_rad_s * max_rate_rad_s:
         return STATUS_DIVERGED
     return STATUS_OK

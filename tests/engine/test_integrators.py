@@ -252,6 +252,10 @@ def test_check_state_flags_nonfinite_and_divergence() -> None:
     rate = math.sqrt(0.1**2 + 0.2**2 + 0.3**2)
     assert check_state(good, rate * (1.0 - 1e-9)) == STATUS_DIVERGED
     assert check_state(good, rate * (1.0 + 1e-9)) == STATUS_OK
+    # finite rates whose sum overflows are a divergence, not a non-finite state
+    huge = (1.0, 0.0, 0.0, 0.0, 1.5e308, 1.5e308, 0.0)
+    assert check_state(huge, 1.0) == STATUS_DIVERGED
+    assert check_state((1.0, 0.0, 0.0, 0.0, 1.5e308, -1.5e308, math.nan), 1.0) == STATUS_NONFINITE
 
 
 def test_propagate_stops_at_the_first_bad_tick(gg_free_spin) -> None:
