@@ -345,8 +345,10 @@ def run_chunk(
         nt = min(nt, k_stop - k)
         h = nt * Tc
         # 5. integrate [t, t + h], split at valve closings
+        sg0, sg1, sg2, d0, d1, d2 = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
         if fine:
             sg0, sg1, sg2, d0, d1, d2 = valve_update(t, h, cmd3, P, A, EV, C)
+        if sg0 != 0.0 or sg1 != 0.0 or sg2 != 0.0:
             t_seg = 0.0
             while t_seg < h:
                 t_next = h
@@ -376,28 +378,25 @@ def run_chunk(
                     S[S_HGG + j] += hg[j]
                     S[S_HTHR + j] += ht[j]
                 t_seg = t_next
-            # Re-anchor the cached orbit trig from the integer tick now and then (rounding drift).
-            if (k + nt) % (REANCHOR_STEPS * coarse) != 0:
-                S[S_TRIG_K] = k + nt
-                for j in range(4):
-                    S[S_TRIG + j] = trig[j]
         else:
-            # Coarse coast: equal steps reuse the end-of-step orbit trig.
+            # No valve open over the step (a coast, or a control tick that fires nothing): one
+            # torque-free step; equal steps reuse the end-of-step orbit trig.
             if S[S_TRIG_K] == k:
                 trig = (S[S_TRIG], S[S_TRIG + 1], S[S_TRIG + 2], S[S_TRIG + 3])
             else:
                 trig = orbit_trig(t, orb)
-            rot = rot_coarse if nt == coarse else half_step_rotation(h, orb)
+            rot = rot_coarse if nt == coarse else (rot_fine if nt == 1 else half_step_rotation(h, orb))
             if principal:
                 x, trig, hg, _, H = rk4_step_principal(x, h, trig, rot, orb, I_diag, coef, H, 0.0, 0.0, 0.0)
             else:
                 x, trig, hg, _ = rk4_step(x, h, trig, rot, orb, I_B, Iinv_B, 0.0, 0.0, 0.0, True)
             for j in range(3):
                 S[S_HGG + j] += hg[j]
-            if (k + nt) % (REANCHOR_STEPS * coarse) != 0:
-                S[S_TRIG_K] = k + nt
-                for j in range(4):
-                    S[S_TRIG + j] = trig[j]
+        # Re-anchor the cached orbit trig from the integer tick now and then (rounding drift).
+        if (k + nt) % (REANCHOR_STEPS * coarse) != 0:
+            S[S_TRIG_K] = k + nt
+            for j in range(4):
+                S[S_TRIG + j] = trig[j]
         for j in range(7):
             S[S_X + j] = x[j]
         # The Sun's angle at the next sample by angle addition (it moves ~1e-7 rad/s).
