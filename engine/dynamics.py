@@ -153,7 +153,7 @@ def state_derivative_principal(
     e1: float,
     e2: float,
 ) -> tuple[float, float, float, float, float, float, float]:
-    """:func:`state_derivative` for principal body axes, without the torque: Eq. 6 with Eq. A8.
+    """:func:`state_derivative` for principal body axes, Eq. 6 with Eq. A8 (the torque itself not returned).
 
     Ixx wx_dot = (Iyy - Izz) wy wz + K (Izz - Iyy) B C + Tx (cyclic), with (A, B, C) the nadir in
     body axes, so wx_dot = c_x (K B C - wy wz) + Tx / Ixx; ``coef`` is
