@@ -90,6 +90,12 @@ if _numba_wanted() and AOT is None:
 JIT_ENABLED: bool = _numba is not None
 
 
+def compiled(fn: F) -> F:
+    """``fn`` from the ahead-of-time module when it is loaded (it exports each kernel under its own
+    name, engine/aot.py), else ``fn`` itself (JIT-compiled, or plain Python)."""
+    return getattr(AOT, fn.__name__) if AOT is not None else fn
+
+
 def kernel(fn: F) -> F:
     """Compile ``fn`` with numba (``error_model='numpy'``: 1/0 gives inf, checked by the caller).
 

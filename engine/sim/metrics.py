@@ -194,9 +194,10 @@ _WANT_ERROR = np.array([name == "error" for name in TRUTH_ROW_NAMES], dtype=np.u
 
 def _sun_error_rad(run: RunArrays, rec: np.ndarray) -> np.ndarray:
     """The true Sun error [rad] at the record's columns (truth_rows' ``error``)."""
-    rows = jit.AOT.truth_rows if jit.AOT is not None else truth_rows
     X = rec[L.REC_X : L.REC_X + 7]
-    err = rows(rec[L.REC_T], X, run.orb, np.ascontiguousarray(run.I_B), float(run.spin_ref_rad_s), _WANT_ERROR)
+    err = jit.compiled(truth_rows)(
+        rec[L.REC_T], X, run.orb, np.ascontiguousarray(run.I_B), float(run.spin_ref_rad_s), _WANT_ERROR
+    )
     return np.asarray(err[0])
 
 
@@ -213,8 +214,7 @@ def summary_metrics(run: RunArrays, tel: dict[str, np.ndarray], IV: np.ndarray, 
     wz = tel["omega_z"]
     iv_ends = IV[:, L.IV_END] if len(IV) else np.empty(0)
     iv_ends = iv_ends[np.isfinite(iv_ends)]
-    statistics = jit.AOT.open_loop_statistics if jit.AOT is not None else open_loop_statistics
-    stats, stretch_rows = statistics(
+    stats, stretch_rows = jit.compiled(open_loop_statistics)(
         t, tel["mode"], tel["control_active"], wz, tel["h_x"], tel["h_y"], tel["h_z"],
         float(iv_ends[0]) if iv_ends.size else math.inf, MIN_STRETCH_S,
     )  # fmt: skip

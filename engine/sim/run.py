@@ -44,9 +44,8 @@ class SimResult:
 
 def advance(run: RunArrays, k_stop: int) -> int:
     """Run the compiled loop from the current tick to ``k_stop``; returns the loop status."""
-    loop = jit.AOT.run_chunk if jit.AOT is not None else run_chunk
     return int(
-        loop(
+        jit.compiled(run_chunk)(
             run.S, run.F, run.A, run.C, run.P, run.PI, run.LAW, run.CMD, run.orb, run.eph,
             run.I9, run.Iinv9, run.NK, run.Z, k_stop, run.REC, run.EV, run.IV,
         )

@@ -69,12 +69,11 @@ def channels_from_record(
     t = rec[L.REC_T]
     X = rec[L.REC_X : L.REC_X + 7]
     si: dict[str, np.ndarray] = {"t": t}
-    rows = jit.AOT.truth_rows if jit.AOT is not None else truth_rows
     # in_eclipse is the loop's own record (_REC_ROW), not recomputed here.
     want = np.array(
         [name != "in_eclipse" and (names is None or name in names) for name in TRUTH_ROW_NAMES], dtype=np.uint8
     )
-    truth = rows(t, X, run.orb, np.ascontiguousarray(run.I_B), float(run.spin_ref_rad_s), want)
+    truth = jit.compiled(truth_rows)(t, X, run.orb, np.ascontiguousarray(run.I_B), float(run.spin_ref_rad_s), want)
     si.update(zip((name for j, name in enumerate(TRUTH_ROW_NAMES) if want[j]), truth, strict=True))
     for j, name in enumerate(("q0", "q1", "q2", "q3", "omega_x", "omega_y", "omega_z")):
         si[name] = X[j]
