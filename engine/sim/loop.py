@@ -293,6 +293,13 @@ def run_chunk(
     coef = principal_coefficients(I_B[0], I_B[4], I_B[8])
     H = momentum_I((S[S_X], S[S_X + 1], S[S_X + 2], S[S_X + 3], S[S_X + 4], S[S_X + 5], S[S_X + 6]), I_diag)
     k = C[C_K]
+    # Counters instead of a modulo per pass: no step jumps a multiple of coarse (a coarse step ends
+    # on one, a step cut short by k_stop before it), and anchors and sample ticks are such multiples
+    # (the scenario's rule), so k meets each of them exactly.
+    anchor_ticks = REANCHOR_STEPS * coarse
+    next_anchor = k + (anchor_ticks - k % anchor_ticks) % anchor_ticks
+    next_sample = k + (sample_ticks - k % sample_ticks) % sample_ticks
+    phase = k % coarse
     while True:
         if k >= k_stop and k < k_total:
             break  # tick k belongs to the next chunk: every tick is processed exactly once
@@ -303,7 +310,7 @@ def run_chunk(
             n0, n1, n2 = nadir_from_trig(S[S_TRIG], S[S_TRIG + 1], S[S_TRIG + 2], S[S_TRIG + 3], orb)
         else:
             n0, n1, n2 = nadir_I(t, orb)
-        if S[S_SUN_K] == k and k % (REANCHOR_STEPS * coarse) != 0:
+        if S[S_SUN_K] == k and k != next_anchor:
             ct, st = S[S_SUN], S[S_SUN + 1]
         else:
             th = orb[ORB_THETA0] + orb[ORB_THETA_RATE] * t
@@ -334,14 +341,15 @@ def run_chunk(
         if (F[F_INTERVAL] > 0.5) != was_in_interval:
             interval_edge(IV, C, not was_in_interval, t, x, S, A)
         # 3. telemetry: truth, measurements and the flight software's outputs of this same sample
-        if k % sample_ticks == 0:
+        if k == next_sample:
             record(REC, C, t, x, meas, S, F, A, eph, sample_ticks * Tc, s0, s1, s2, rec_rows)
+            next_sample += sample_ticks
         if k >= k_total:
             break
         # 4. valves: commands -> on-windows over the next step
         cmd3 = (F[F_RELAY], F[F_RELAY + 1], F[F_RELAY + 2])
         fine = F[F_ACTIVE] > 0.5 or A[A_SIGN] != 0.0 or A[A_SIGN + 1] != 0.0 or A[A_SIGN + 2] != 0.0
-        nt = 1 if fine else coarse - (k % coarse)  # back onto the coarse grid, then coarse steps
+        nt = 1 if fine else coarse - phase  # back onto the coarse grid, then coarse steps
         nt = min(nt, k_stop - k)
         h = nt * Tc
         # 5. integrate [t, t + h], split at valve closings
@@ -393,7 +401,9 @@ def run_chunk(
             for j in range(3):
                 S[S_HGG + j] += hg[j]
         # Re-anchor the cached orbit trig from the integer tick now and then (rounding drift).
-        if (k + nt) % (REANCHOR_STEPS * coarse) != 0:
+        if k + nt > next_anchor:
+            next_anchor += anchor_ticks
+        if k + nt != next_anchor:
             S[S_TRIG_K] = k + nt
             for j in range(4):
                 S[S_TRIG + j] = trig[j]
@@ -409,6 +419,9 @@ def run_chunk(
         S[S_SUN], S[S_SUN + 1] = ct * cdt - st * sdt, st * cdt + ct * sdt
         S[S_SUN_K] = k + nt
         k += nt
+        phase += nt
+        if phase >= coarse:
+            phase -= coarse
         C[C_K] = k
         status = check_state(x, P[P_MAX_RATE])
         if status != STATUS_OK:
