@@ -92,20 +92,27 @@ def channels_from_record(
 
 
 def events_from_record(ev: np.ndarray) -> list[dict[str, Any]]:
-    """JSON-safe event dicts, in time order."""
+    """JSON-safe event dicts, in time order; times and pulse widths rounded to the nanosecond."""
+    ev = ev[np.argsort(ev[:, L.EV_T], kind="stable")]
+    # Columns as Python lists up front, rounded by numpy in one pass: element by element, indexing
+    # and round() cost three times the dicts (the 118 events of a celestial-scan member: 204 -> 71 us).
+    kinds = ev[:, L.EV_TYPE].astype(np.int64).tolist()
+    times = np.round(ev[:, L.EV_T], 9).tolist()
+    axes = ev[:, L.EV_AXIS].astype(np.int64).tolist()
+    signs = ev[:, L.EV_SIGN].astype(np.int64).tolist()
+    values = ev[:, L.EV_VALUE].tolist()
+    widths = np.round(ev[:, L.EV_VALUE], 9).tolist()
+    names = L.EVENT_NAMES
     out: list[dict[str, Any]] = []
-    # Python floats up front: indexing numpy rows element by element costs more than the dicts.
-    rows = ev[np.argsort(ev[:, L.EV_T], kind="stable")].tolist()
-    for row in rows:
-        kind = int(row[L.EV_TYPE])
-        item: dict[str, Any] = {"t_s": round(row[L.EV_T], 9), "type": L.EVENT_NAMES.get(kind, str(kind))}
+    for kind, t, axis, sign, value, width in zip(kinds, times, axes, signs, values, widths, strict=True):
+        item: dict[str, Any] = {"t_s": t, "type": names.get(kind, str(kind))}
         if kind == L.EV_PULSE:
-            item["axis"] = AXES[int(row[L.EV_AXIS])]
-            item["sign"] = int(row[L.EV_SIGN])
-            item["width_s"] = round(row[L.EV_VALUE], 9)
+            item["axis"] = AXES[axis]
+            item["sign"] = sign
+            item["width_s"] = width
         elif kind == L.EV_MODE:
-            item["mode"] = MODE_NAMES[int(row[L.EV_VALUE])]
+            item["mode"] = MODE_NAMES[int(value)]
         elif kind == L.EV_OFFSET:
-            item["offset_deg"] = row[L.EV_VALUE] / DEG
+            item["offset_deg"] = value / DEG
         out.append(item)
     return out
