@@ -82,7 +82,13 @@ F_ERR_Y = 27  # [rad] pitch error used by the law
 F_OFFSET = 28  # [rad] current Mode 3 offset
 F_OFFSET_AZ = 29  # [rad] its azimuth
 F_EY_PREV = 30  # [rad] pitch error at the previous sample (NaN when invalid)
-F_SIZE = 31
+F_QEST_AGE = 31  # samples propagated since F_QEST was last normalised
+F_SIZE = 32
+
+# Samples between renormalisations of the gyro-propagated estimate. A product of unit quaternions is
+# unit to rounding, ~1e-16 a sample, so |q| stays within 6e-14 of 1 in between. Normalising at every
+# sample put a sqrt and a division on the estimate's sample-to-sample dependency chain.
+QUAT_RENORM_SAMPLES = 256
 
 # eph: the flight software's Sun ephemeris (uploaded): theta_s at t = 0, its rate, obliquity
 EPH_THETA0 = 0
@@ -120,7 +126,10 @@ def schmitt(e: float, state: float, deadzone: float, hysteresis: float) -> float
 def quat_propagate(
     q0: float, q1: float, q2: float, q3: float, w0: float, w1: float, w2: float, dt: float
 ) -> tuple[float, float, float, float]:
-    """q_BI advanced by a constant body rate over dt: q (x) [cos(|w|dt/2), w_hat sin(|w|dt/2)]."""
+    """q_BI advanced by a constant body rate over dt: q (x) [cos(|w|dt/2), w_hat sin(|w|dt/2)].
+
+    Not renormalised: the result is as far from unit as q, plus rounding (see QUAT_RENORM_SAMPLES).
+    """
     # half the rotation angle is |w| dt / 2: q_dot = 1/2 q (x) w
     c, sinc = cos_sinc_sq(0.25 * (w0 * w0 + w1 * w1 + w2 * w2) * dt * dt)
     sfac = 0.5 * dt * sinc  # sin(|w| dt / 2) / |w|
@@ -129,8 +138,14 @@ def quat_propagate(
     r1 = q0 * p1 + q1 * p0 + q2 * p3 - q3 * p2
     r2 = q0 * p2 - q1 * p3 + q2 * p0 + q3 * p1
     r3 = q0 * p3 + q1 * p2 - q2 * p1 + q3 * p0
-    n = 1.0 / math.sqrt(r0 * r0 + r1 * r1 + r2 * r2 + r3 * r3)
-    return r0 * n, r1 * n, r2 * n, r3 * n
+    return r0, r1, r2, r3
+
+
+@inline_kernel
+def normalized(q0: float, q1: float, q2: float, q3: float) -> tuple[float, float, float, float]:
+    """q / |q|."""
+    n = 1.0 / math.sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
+    return q0 * n, q1 * n, q2 * n, q3 * n
 
 
 @inline_kernel
@@ -270,6 +285,11 @@ def fsw_step(
         a1 = 0.5 * (w1 + F[F_GYRO_PREV + 1])
         a2 = 0.5 * (w2 + F[F_GYRO_PREV + 2])
         q = quat_propagate(F[F_QEST], F[F_QEST + 1], F[F_QEST + 2], F[F_QEST + 3], a0, a1, a2, dt)
+        age = F[F_QEST_AGE] + 1.0
+        if age >= QUAT_RENORM_SAMPLES:
+            q = normalized(q[0], q[1], q[2], q[3])
+            age = 0.0
+        F[F_QEST_AGE] = age
         for j in range(4):
             F[F_QEST + j] = q[j]
     F[F_T_PREV] = t

@@ -38,6 +38,7 @@ from engine.orbit import dcm_iI, orbit_period
 from engine.presets import resolve
 from engine.sim import layout
 from engine.sim.fsw import (
+    F_ACTIVE,
     F_ARMED,
     F_BIAS_EST,
     F_ERR_X,
@@ -46,8 +47,10 @@ from engine.sim.fsw import (
     F_MODE,
     F_NEXT_ARM,
     F_QEST,
+    F_QEST_AGE,
     F_REF,
     F_T_PREV,
+    QUAT_RENORM_SAMPLES,
     fsw_step,
     quat_propagate,
 )
@@ -472,6 +475,26 @@ def test_quat_propagate_is_the_exact_rotation_for_a_constant_rate() -> None:
         assert _rotation_angle(q1, q2) <= 1e-14  # [rad]
     q0 = np.array(quat_propagate(1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0))
     assert float(np.max(np.abs(q0 - [1.0, 0.0, 0.0, 0.0]))) == 0.0  # zero rate: identity
+
+
+def test_gyro_estimate_is_renormalised_every_quat_renorm_samples() -> None:
+    """The estimate's norm drifts only by rounding between renormalisations, and one every
+    QUAT_RENORM_SAMPLES samples puts it back on the unit sphere: an estimate 1e-9 off unit stays
+    off (to 1e-13) for QUAT_RENORM_SAMPLES - 1 samples, then is unit to 1e-15."""
+    run = build(resolve("celestial-scan", {"duration_s": 2000.0}))
+    coarse = int(run.PI[layout.PI_COARSE_TICKS])
+    k = 100 * coarse  # loops open here: one sample a coarse step
+    advance(run, k)
+    assert run.F[F_ACTIVE] == 0.0
+    run.F[F_QEST : F_QEST + 4] *= math.sqrt(1.0 + 1e-9)
+    run.F[F_QEST_AGE] = 0.0
+    for _ in range(QUAT_RENORM_SAMPLES - 1):
+        k += coarse
+        advance(run, k)
+        assert abs(float(np.sum(run.F[F_QEST : F_QEST + 4] ** 2)) - (1.0 + 1e-9)) <= 1e-13
+    advance(run, k + coarse)
+    assert run.F[F_QEST_AGE] == 0.0
+    assert abs(float(np.sum(run.F[F_QEST : F_QEST + 4] ** 2)) - 1.0) <= 1e-15
 
 
 def _fsw_errors_with_constant_gyros(eps: float) -> tuple[float, float]:
