@@ -38,6 +38,12 @@ ORB_SIZE = 13
 # rounding drift over 64 steps is ~1e-15 (tests/engine/test_integrators.py).
 REANCHOR_STEPS = 64
 
+# |q|² - 1 beyond which a step renormalises the attitude quaternion: its DCM is then orthonormal to
+# 1e-12. RK4 shrinks |q|² by about (|w| h / 2)^6 / 72 a step, 1e-17 at 0.1 rpm and 0.5 s, so a slow
+# spin goes thousands of steps between renormalisations; a sqrt and a division at every step sat on
+# the state's step-to-step dependency chain.
+QUAT_NORM_TOL = 2.0**-40
+
 STATUS_OK = 0
 STATUS_NONFINITE = 1
 STATUS_DIVERGED = 2
@@ -122,15 +128,18 @@ def impulse_quadrature(
 
 @inline_kernel
 def rk4_combine(x: State7, a: State7, b: State7, c: State7, d: State7, s: float) -> State7:
-    """x + s (a + 2 b + 2 c + d), s = h / 6, quaternion renormalised (the 42/Basilisk post-step
-    fix-up: RK4 does not preserve |q| = 1)."""
+    """x + s (a + 2 b + 2 c + d), s = h / 6, the quaternion renormalised once |q|² strays more than
+    QUAT_NORM_TOL from 1 (RK4 does not preserve |q| = 1)."""
     q0 = x[0] + s * (a[0] + 2.0 * b[0] + 2.0 * c[0] + d[0])
     q1 = x[1] + s * (a[1] + 2.0 * b[1] + 2.0 * c[1] + d[1])
     q2 = x[2] + s * (a[2] + 2.0 * b[2] + 2.0 * c[2] + d[2])
     q3 = x[3] + s * (a[3] + 2.0 * b[3] + 2.0 * c[3] + d[3])
-    nq = 1.0 / math.sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
+    n2 = q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3
+    if abs(n2 - 1.0) > QUAT_NORM_TOL:
+        nq = 1.0 / math.sqrt(n2)
+        q0, q1, q2, q3 = q0 * nq, q1 * nq, q2 * nq, q3 * nq
     return (
-        q0 * nq, q1 * nq, q2 * nq, q3 * nq,
+        q0, q1, q2, q3,
         x[4] + s * (a[4] + 2.0 * b[4] + 2.0 * c[4] + d[4]),
         x[5] + s * (a[5] + 2.0 * b[5] + 2.0 * c[5] + d[5]),
         x[6] + s * (a[6] + 2.0 * b[6] + 2.0 * c[6] + d[6]),
@@ -154,10 +163,10 @@ def rk4_step(
     """One RK4 step of length h [s] from state ``x``; body torque (tx, ty, tz) [N·m] held constant.
 
     ``trig0`` is :func:`orbit_trig` at the step start and ``rot`` is :func:`half_step_rotation` for h.
-    Returns the new state (quaternion renormalised), the orbit trig at the step end (so a loop of
-    equal steps pays trig calls only when it re-anchors) and, when ``impulses`` is set, the
-    gravity-gradient and the other angular impulse over the step in frame I [N·m·s] by the same RK4
-    quadrature (as if H were integrated as extra states); zeros otherwise.
+    Returns the new state (quaternion kept unit, :func:`rk4_combine`), the orbit trig at the step end
+    (so a loop of equal steps pays trig calls only when it re-anchors) and, when ``impulses`` is set,
+    the gravity-gradient and the other angular impulse over the step in frame I [N·m·s] by the same
+    RK4 quadrature (as if H were integrated as extra states); zeros otherwise.
     """
     K = orb[ORB_K]
     na0, na1, na2, nb0, nb1, nb2, nc0, nc1, nc2, trig1 = stage_nadirs(trig0, rot, orb)

@@ -23,6 +23,7 @@ from scipy.integrate import solve_ivp
 from engine.dynamics import angular_momentum_I, inertia9, principal_coefficients, rotational_energy
 from engine.integrators import (
     ORB_K,
+    QUAT_NORM_TOL,
     REANCHOR_STEPS,
     STATUS_DIVERGED,
     STATUS_NONFINITE,
@@ -32,6 +33,7 @@ from engine.integrators import (
     momentum_I,
     orbit_trig,
     propagate,
+    rk4_combine,
     rk4_step,
     rk4_step_principal,
 )
@@ -90,8 +92,27 @@ def test_torque_free_tumbling_body_conserves_energy_and_momentum_vector() -> Non
     # The motion is a genuine tumble: the body rate vector swings by more than half its size.
     swing = float(np.max(np.linalg.norm(out[:, 4:7] - w0, axis=1)))
     assert swing > 0.5 * float(np.linalg.norm(w0))
-    # ... and the attitude quaternion stays unit (renormalised every step).
-    assert np.abs(np.linalg.norm(out[:, :4], axis=1) - 1.0).max() < 1e-15
+    # ... and the attitude quaternion stays unit (renormalised past QUAT_NORM_TOL).
+    assert np.abs(np.sum(out[:, :4] ** 2, axis=1) - 1.0).max() <= QUAT_NORM_TOL
+
+
+def test_rk4_combine_renormalises_the_quaternion_only_past_quat_norm_tol() -> None:
+    """A zero update returns q as it is while |q|² - 1 is within QUAT_NORM_TOL, and q / |q| beyond."""
+    zero = (0.0,) * 7
+    q = np.array([0.8, 0.1, -0.3, 0.5]) / np.linalg.norm([0.8, 0.1, -0.3, 0.5])
+    for scale2, renormalised in (
+        (1.0 + 0.5 * QUAT_NORM_TOL, False),
+        (1.0 + 4.0 * QUAT_NORM_TOL, True),
+        (1.0 + 1e-6, True),
+    ):
+        x = (*(q * math.sqrt(scale2)), 0.01, -0.02, 0.03)
+        out = np.array(rk4_combine(x, zero, zero, zero, zero, 0.5 / 6.0))
+        n2 = float(np.sum(out[:4] ** 2))
+        if renormalised:
+            assert abs(n2 - 1.0) <= 1e-15
+        else:
+            assert out[:4].tolist() == list(x[:4])
+        assert out[4:].tolist() == [0.01, -0.02, 0.03]
 
 
 # --- convergence order with gravity gradient -----------------------------------------------------------
