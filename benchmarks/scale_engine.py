@@ -13,6 +13,7 @@ must be set before numba starts, so each count runs in its own process.
 from __future__ import annotations
 
 import argparse
+import gc
 import json
 import os
 import resource
@@ -33,6 +34,7 @@ def _one(members: int, channels: str, noise: bool) -> dict[str, float]:
     request = SweepCreate.model_validate(sweep_body(members, None, channels or None, noise))
     scenarios = [m.scenario for m in expand(request, base_scenario(request)) if m.scenario is not None]
     simulate_many(scenarios[:2])  # compile / load the cached kernels outside the timing
+    gc.freeze()  # as a worker does after its warm-up (service.pool.warm_up)
     t0 = time.perf_counter()
     results = simulate_many(scenarios)
     wall = time.perf_counter() - t0

@@ -10,6 +10,7 @@ parent process died (killed without a chance to stop it) does the same and exits
 
 from __future__ import annotations
 
+import gc
 import logging
 import multiprocessing as mp
 import os
@@ -110,6 +111,9 @@ def warm_up() -> None:
     scenario = Scenario.model_validate({**get_preset("celestial-scan"), "duration_s": 20.0})
     simulate(scenario)
     simulate_many([scenario, scenario])  # sweep members run together
+    # What is alive now (modules, schemas, the compiled engine) lives as long as the process: out of
+    # the collector's full passes, which otherwise walk it again and again while results pile up.
+    gc.freeze()
     log.info("engine ready in %.1f s", time.perf_counter() - t0)
 
 
