@@ -28,7 +28,7 @@ cc.output_dir = {out!r}
 cc.verbose = False
 cc.export("run_chunk", types.int64(f1, f1, f1, i1, f1, i1, f3, f2, f1, f1, t9, t9, types.uint64[:], f1, types.int64,
                                    f2, f2, f2))(run_chunk.py_func)
-cc.export("truth_rows", f2(f1, f2, f1, f2, types.float64, types.uint8[:]))(truth_rows.py_func)
+cc.export("truth_rows", f2(f1, f2, f1, f2, types.float64, types.uint8[:], f1))(truth_rows.py_func)
 cc.export("open_loop_statistics", types.Tuple((f1, types.int64[:, :]))(f1, f1, f1, f1, f1, f1, f1, types.float64,
                                                                          types.float64))(open_loop_statistics.py_func)
 cc.compile()

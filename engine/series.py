@@ -66,3 +66,16 @@ def sin_small(x: float) -> float:
     if x2 < COS_SINC_SERIES_MAX_SQ:
         return x * _sinc_series(x2)
     return math.sin(x)
+
+
+@inline_kernel
+def atan2_nonneg(s: float, c: float) -> float:
+    """atan2(s, c) [rad] for s >= 0 (an angle between two directions from |a x b| and a . b).
+
+    atan2(s, c) = asin(s / sqrt(s² + c²)): below ASIN_SERIES_MAX with c > 0 the asin series, without
+    a call; the norm cancels as in atan2. libm beyond.
+    """
+    sin_unit = s / math.sqrt(s * s + c * c)
+    if c > 0.0 and sin_unit <= ASIN_SERIES_MAX:
+        return asin_small(sin_unit)
+    return math.atan2(s, c)

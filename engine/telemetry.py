@@ -23,7 +23,7 @@ from engine.integrators import (
     ORB_THETA_RATE,
 )
 from engine.jit import kernel
-from engine.series import asin_small, cos_sinc_sq
+from engine.series import asin_small, atan2_nonneg, cos_sinc_sq
 
 
 def dcm_from_quat_batch(q: np.ndarray) -> np.ndarray:
@@ -139,7 +139,13 @@ TRUTH_ROW_NAMES = (
 
 @kernel
 def truth_rows(
-    t: np.ndarray, X: np.ndarray, orb: np.ndarray, I_B: np.ndarray, spin_ref_rad_s: float, want: np.ndarray
+    t: np.ndarray,
+    X: np.ndarray,
+    orb: np.ndarray,
+    I_B: np.ndarray,
+    spin_ref_rad_s: float,
+    want: np.ndarray,
+    ref_err: np.ndarray,
 ) -> np.ndarray:
     """``[sum(want), n]``: the truth_channels asked for, sample by sample in one compiled pass (SI, rad).
 
@@ -147,6 +153,11 @@ def truth_rows(
     (0 or 1) asks for column j of TRUTH_ROW_NAMES, and the rows returned are those asked for, in that
     order. The same formulas as :func:`truth_channels` (the reference, tests/engine/test_truth_rows.py),
     without its n x 3 x 3 temporaries; a group of columns not asked for costs nothing.
+
+    ``ref_err``: the record's ``ref_error`` row (or an empty array), completed in place where the loop
+    left NaN, every sample outside Mode 3: there the reference axis is the Sun line, and the angle
+    [rad] is ``error``'s, as the loop computes Mode 3's (atan2 of the cross and dot products). Inside
+    the loop its square roots and division cost ~25 ns a sample, here a few.
     """
     n = t.shape[0]
     row = np.full(14, -1, dtype=np.int64)
@@ -159,7 +170,8 @@ def truth_rows(
     angles = want[0] or want[1] or want[2]
     sun = want[3] or want[4]
     sun_err = want[5]
-    frame_i = angles or sun or sun_err
+    fill = ref_err.shape[0] > 0
+    frame_i = angles or sun or sun_err or fill
     torque = want[7] or want[8] or want[9]
     momentum = want[10] or want[11] or want[12]
     nadir = torque or want[13]
@@ -207,6 +219,8 @@ def truth_rows(
                     out[row[4], r] = -asin_small(min(1.0, max(-1.0, b02)))
                 if sun_err:
                     out[row[5], r] = math.atan2(math.hypot(b20, b21), b22)
+                if fill and math.isnan(ref_err[r]):
+                    ref_err[r] = atan2_nonneg(math.sqrt(b20 * b20 + b21 * b21), b22)
         if nadir:
             a = orb[ORB_ALPHA0] + orb[ORB_N] * t[r]
             b = orb[ORB_BETA0] + orb[ORB_BETA_RATE] * t[r]

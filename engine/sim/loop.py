@@ -39,7 +39,7 @@ from engine.integrators import (
     rk4_step_principal,
 )
 from engine.jit import inline_kernel, loop_kernel
-from engine.series import ASIN_SERIES_MAX, asin_small
+from engine.series import atan2_nonneg
 from engine.sim.actuators import (
     A_IMP_AXIS,
     A_IMPULSE,
@@ -151,10 +151,21 @@ def star_tracker_uplink(x: tuple, sigma: float, n0: float, n1: float, n2: float)
     )
 
 
+@loop_kernel
+def offset_reference_error(x: tuple, F: np.ndarray) -> float:
+    """True angle [rad] between z_b and Mode 3's reference axis, as atan2(|z x r|, z . r): acos of
+    the dot product loses half the digits near zero error. A call: Mode 3 samples only."""
+    q0, q1, q2, q3 = x[0], x[1], x[2], x[3]
+    zb0, zb1, zb2 = 2.0 * (q1 * q3 + q0 * q2), 2.0 * (q2 * q3 - q0 * q1), q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3
+    r0, r1, r2 = F[F_REF], F[F_REF + 1], F[F_REF + 2]
+    c0, c1, c2 = zb1 * r2 - zb2 * r1, zb2 * r0 - zb0 * r2, zb0 * r1 - zb1 * r0
+    return atan2_nonneg(math.sqrt(c0 * c0 + c1 * c1 + c2 * c2), zb0 * r0 + zb1 * r1 + zb2 * r2)
+
+
 @inline_kernel
 def record(
     REC: np.ndarray, C: np.ndarray, t: float, x: tuple, meas: tuple, S: np.ndarray, F: np.ndarray,
-    A: np.ndarray, eph: np.ndarray, sample_s: float, s0: float, s1: float, s2: float, rows: int,
+    A: np.ndarray, eph: np.ndarray, sample_s: float, rows: int,
 ) -> None:  # fmt: skip
     """One telemetry sample (column ``C[C_N_REC]`` of REC) in the rows of bit mask ``rows``: truth
     state, measurements, flight-software signals, actuator totals. Rows left out are not written:
@@ -199,21 +210,9 @@ def record(
     if rows >> REC_ACTIVE & 1:
         REC[REC_ACTIVE, r] = F[F_ACTIVE]
     if rows >> REC_REF_ERR & 1:
-        # True angle between z_b and the reference axis (the Sun line outside Mode 3), as
-        # atan2(|z x r|, z . r): acos of the dot product loses half the digits near zero error.
-        q0, q1, q2, q3 = x[0], x[1], x[2], x[3]
-        zb0, zb1, zb2 = 2.0 * (q1 * q3 + q0 * q2), 2.0 * (q2 * q3 - q0 * q1), q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3
-        r0, r1, r2 = s0, s1, s2
-        if int(F[F_MODE]) == MODE_OFFSET:
-            r0, r1, r2 = F[F_REF], F[F_REF + 1], F[F_REF + 2]
-        c0, c1, c2 = zb1 * r2 - zb2 * r1, zb2 * r0 - zb0 * r2, zb0 * r1 - zb1 * r0
-        sin_err = math.sqrt(c0 * c0 + c1 * c1 + c2 * c2)
-        cos_err = zb0 * r0 + zb1 * r1 + zb2 * r2
-        # atan2(s, c) = asin(s / sqrt(s² + c²)) (|z x r|² + (z . r)² = |z|² |r|²): below 7 deg the
-        # series, without a call; the norm cancels as in atan2 (r drifts from unit by ~1e-14).
-        sin_unit = sin_err / math.sqrt(sin_err * sin_err + cos_err * cos_err)
-        small = cos_err > 0.0 and sin_unit <= ASIN_SERIES_MAX
-        REC[REC_REF_ERR, r] = asin_small(sin_unit) if small else math.atan2(sin_err, cos_err)
+        # True angle between z_b and the reference axis. Outside Mode 3 the reference is the Sun
+        # line, and truth_rows completes the angle after the loop (NaN here).
+        REC[REC_REF_ERR, r] = offset_reference_error(x, F) if int(F[F_MODE]) == MODE_OFFSET else math.nan
     C[C_N_REC] = r + 1
 
 
@@ -342,7 +341,7 @@ def run_chunk(
             interval_edge(IV, C, not was_in_interval, t, x, S, A)
         # 3. telemetry: truth, measurements and the flight software's outputs of this same sample
         if k == next_sample:
-            record(REC, C, t, x, meas, S, F, A, eph, sample_ticks * Tc, s0, s1, s2, rec_rows)
+            record(REC, C, t, x, meas, S, F, A, eph, sample_ticks * Tc, rec_rows)
             next_sample += sample_ticks
         if k >= k_total:
             break

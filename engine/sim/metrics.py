@@ -189,6 +189,7 @@ def sun_error_deg(run: RunArrays, tel: dict[str, np.ndarray], rec: np.ndarray) -
     return acq, last
 
 
+_NO_ROW = np.empty(0)
 _WANT_ERROR = np.array([name == "error" for name in TRUTH_ROW_NAMES], dtype=np.uint8)
 
 
@@ -196,7 +197,7 @@ def _sun_error_rad(run: RunArrays, rec: np.ndarray) -> np.ndarray:
     """The true Sun error [rad] at the record's columns (truth_rows' ``error``)."""
     X = rec[L.REC_X : L.REC_X + 7]
     err = jit.compiled(truth_rows)(
-        rec[L.REC_T], X, run.orb, np.ascontiguousarray(run.I_B), float(run.spin_ref_rad_s), _WANT_ERROR
+        rec[L.REC_T], X, run.orb, np.ascontiguousarray(run.I_B), float(run.spin_ref_rad_s), _WANT_ERROR, _NO_ROW
     )
     return np.asarray(err[0])
 

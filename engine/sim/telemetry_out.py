@@ -44,6 +44,9 @@ _REC_ROW: dict[str, int] = {
 }
 
 
+_NO_ROW = np.empty(0)
+
+
 def record_mask(names: Collection[str] | None) -> int:
     """Bit mask of the REC rows the loop must write for the channels ``names`` (None: every row)."""
     if names is None:
@@ -53,6 +56,9 @@ def record_mask(names: Collection[str] | None) -> int:
         if name != "t":
             for row in (_REC_ROW[name],) if name in _REC_ROW else _STATE_ROWS:
                 mask |= 1 << row
+    if "ref_error" in names:  # completed from the attitude after the loop (truth_rows)
+        for row in _STATE_ROWS:
+            mask |= 1 << row
     return mask
 
 
@@ -64,7 +70,8 @@ def channels_from_record(
     ``rec`` is the loop's ``REC[:, :samples]`` (one row per recorded column), written at least in the
     rows of ``record_mask(names)``; the arrays returned are new, never views of it, except the
     channels in ``views`` that need no unit conversion: those a caller reads before the record is
-    reused (the metrics' own channels) are not copied.
+    reused (the metrics' own channels) are not copied. The loop writes ``ref_error`` in Mode 3 only:
+    its row in ``rec`` is completed here, in place (:func:`engine.telemetry.truth_rows`).
     """
     t = rec[L.REC_T]
     X = rec[L.REC_X : L.REC_X + 7]
@@ -73,7 +80,10 @@ def channels_from_record(
     want = np.array(
         [name != "in_eclipse" and (names is None or name in names) for name in TRUTH_ROW_NAMES], dtype=np.uint8
     )
-    truth = jit.compiled(truth_rows)(t, X, run.orb, np.ascontiguousarray(run.I_B), float(run.spin_ref_rad_s), want)
+    ref_err = rec[L.REC_REF_ERR] if names is None or "ref_error" in names else _NO_ROW
+    truth = jit.compiled(truth_rows)(
+        t, X, run.orb, np.ascontiguousarray(run.I_B), float(run.spin_ref_rad_s), want, ref_err
+    )
     si.update(zip((name for j, name in enumerate(TRUTH_ROW_NAMES) if want[j]), truth, strict=True))
     for j, name in enumerate(("q0", "q1", "q2", "q3", "omega_x", "omega_y", "omega_z")):
         si[name] = X[j]

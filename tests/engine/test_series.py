@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from engine.series import ASIN_SERIES_MAX, COS_SINC_SERIES_MAX_SQ, asin_small, cos_sinc_sq, sin_small
+from engine.series import ASIN_SERIES_MAX, COS_SINC_SERIES_MAX_SQ, asin_small, atan2_nonneg, cos_sinc_sq, sin_small
 
 
 def _ulps(got: np.ndarray, want: np.ndarray) -> float:
@@ -56,3 +56,21 @@ def test_sin_small_within_one_ulp_of_libm() -> None:
     nz = want != 0.0
     assert _ulps(got[nz], want[nz]) <= 1.0
     assert sin_small(0.5) == math.sin(0.5)
+
+
+def test_atan2_nonneg_matches_libm_atan2() -> None:
+    """The angle between two directions from |a x b| >= 0 and a . b: within 2 ulp of math.atan2 for
+    small angles (the series path, through the division by the norm) and equal to it beyond, on both
+    sides of 90 deg and for unnormalised inputs."""
+    rng = np.random.default_rng(19)
+    angle = np.concatenate([rng.uniform(0.0, 0.12, 20_000), rng.uniform(0.0, math.pi, 2_000), [0.0, 1e-300, 1e-9]])
+    scale = rng.uniform(0.5, 2.0, angle.size)
+    s, c = scale * np.sin(angle), scale * np.cos(angle)
+    got = np.array([atan2_nonneg(a, b) for a, b in zip(s, c, strict=True)])
+    want = np.array([math.atan2(a, b) for a, b in zip(s, c, strict=True)])
+    nz = want != 0.0
+    assert _ulps(got[nz], want[nz]) <= 2.0
+    assert np.all(got[~nz] == 0.0)
+    series = (c > 0.0) & (s / np.sqrt(s * s + c * c) <= ASIN_SERIES_MAX)
+    assert 0 < series.sum() < series.size
+    assert np.array_equal(got[~series], want[~series])

@@ -12,6 +12,8 @@ from engine.sim.setup import build
 from engine.sim.state import C_N_REC
 from engine.telemetry import TRUTH_ROW_NAMES, truth_channels, truth_rows
 
+NO_ROW = np.empty(0)
+
 
 @pytest.fixture(scope="module")
 def recorded():
@@ -26,7 +28,7 @@ def test_truth_rows_equal_the_numpy_reference(recorded) -> None:
     run, t, X = recorded
     ref = truth_channels(t, np.ascontiguousarray(X.T), run.orb, run.I_B, run.spin_ref_rad_s)
     every = np.ones(len(TRUTH_ROW_NAMES), dtype=np.uint8)
-    got = truth_rows(t, X, run.orb, np.ascontiguousarray(run.I_B), run.spin_ref_rad_s, every)
+    got = truth_rows(t, X, run.orb, np.ascontiguousarray(run.I_B), run.spin_ref_rad_s, every, NO_ROW)
     assert got.shape == (len(TRUTH_ROW_NAMES), t.size)
     for j, name in enumerate(TRUTH_ROW_NAMES):
         scale = max(1.0, float(np.abs(ref[name]).max()))
@@ -41,10 +43,34 @@ def test_truth_rows_compute_only_the_columns_asked_for(recorded, names) -> None:
     """The rows asked for, in TRUTH_ROW_NAMES order, equal the same rows of a call that asks for all."""
     run, t, X = recorded
     args = (t, X, run.orb, np.ascontiguousarray(run.I_B), run.spin_ref_rad_s)
-    full = truth_rows(*args, np.ones(len(TRUTH_ROW_NAMES), dtype=np.uint8))
+    full = truth_rows(*args, np.ones(len(TRUTH_ROW_NAMES), dtype=np.uint8), NO_ROW)
     want = np.array([name in names for name in TRUTH_ROW_NAMES], dtype=np.uint8)
-    got = truth_rows(*args, want)
+    got = truth_rows(*args, want, NO_ROW)
     assert got.shape == (len(names), t.size)
     asked = [j for j, name in enumerate(TRUTH_ROW_NAMES) if name in names]
     for k, j in enumerate(asked):
         assert np.array_equal(got[k], full[j]), TRUTH_ROW_NAMES[j]
+
+
+def test_the_reference_error_outside_mode_3_is_the_sun_error_and_mode_3_keeps_the_loops() -> None:
+    """The loop writes ref_error in Mode 3 only and truth_rows completes the rest: the mission
+    (acquisition, scan, then offset scan) gives the truth Sun error (the numpy reference, its own
+    formula) outside Mode 3 to 1e-13 rad, and in Mode 3 the loop's values, untouched, which are not
+    the Sun error there (the reference is offset from the Sun by tens of degrees)."""
+    run = build(resolve("mission"))
+    advance(run, run.k_total)
+    rec = run.REC[:, : int(run.C[C_N_REC])]
+    t, X = rec[layout.REC_T], rec[layout.REC_X : layout.REC_X + 7]
+    offset = rec[layout.REC_MODE] == layout.MODE_OFFSET
+    assert 0 < offset.sum() < offset.size
+    loop_values = rec[layout.REC_REF_ERR].copy()
+    assert np.isnan(loop_values[~offset]).all() and np.isfinite(loop_values[offset]).all()
+    none = np.zeros(len(TRUTH_ROW_NAMES), dtype=np.uint8)
+    assert truth_rows(
+        t, X, run.orb, np.ascontiguousarray(run.I_B), run.spin_ref_rad_s, none, rec[layout.REC_REF_ERR]
+    ).shape == (0, t.size)
+    ref = truth_channels(t, np.ascontiguousarray(X.T), run.orb, run.I_B, run.spin_ref_rad_s)
+    filled = rec[layout.REC_REF_ERR]
+    np.testing.assert_allclose(filled[~offset], ref["error"][~offset], rtol=0, atol=1e-13)
+    assert np.array_equal(filled[offset], loop_values[offset])
+    assert float(np.abs(filled[offset] - ref["error"][offset]).max()) > 0.1  # [rad]
