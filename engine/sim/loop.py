@@ -290,7 +290,15 @@ def run_chunk(
     principal = I_B[1] == 0.0 and I_B[2] == 0.0 and I_B[5] == 0.0
     I_diag = (I_B[0], I_B[4], I_B[8])
     coef = principal_coefficients(I_B[0], I_B[4], I_B[8])
-    H = momentum_I((S[S_X], S[S_X + 1], S[S_X + 2], S[S_X + 3], S[S_X + 4], S[S_X + 5], S[S_X + 6]), I_diag)
+    # The state and the cached orbit and Sun trig travel in registers from pass to pass; S gets
+    # them at every pass too (a chunk can end at any pass), but is not read back: a store and a
+    # load per value sat on the step-to-step dependency chain.
+    x = (S[S_X], S[S_X + 1], S[S_X + 2], S[S_X + 3], S[S_X + 4], S[S_X + 5], S[S_X + 6])
+    H = momentum_I(x, I_diag)
+    trig_k = int(S[S_TRIG_K])  # tick of the cached orbit trig (-1: none)
+    trig_c = (S[S_TRIG], S[S_TRIG + 1], S[S_TRIG + 2], S[S_TRIG + 3])
+    sun_k = int(S[S_SUN_K])  # tick of the cached Sun cos/sin (-1: none)
+    sun_c, sun_s = S[S_SUN], S[S_SUN + 1]
     k = C[C_K]
     # Counters instead of a modulo per pass: no step jumps a multiple of coarse (a coarse step ends
     # on one, a step cut short by k_stop before it), and anchors and sample ticks are such multiples
@@ -303,14 +311,13 @@ def run_chunk(
         if k >= k_stop and k < k_total:
             break  # tick k belongs to the next chunk: every tick is processed exactly once
         t = k * Tc
-        x = (S[S_X], S[S_X + 1], S[S_X + 2], S[S_X + 3], S[S_X + 4], S[S_X + 5], S[S_X + 6])
         # 1. truth environment and sensors
-        if S[S_TRIG_K] == k:
-            n0, n1, n2 = nadir_from_trig(S[S_TRIG], S[S_TRIG + 1], S[S_TRIG + 2], S[S_TRIG + 3], orb)
+        if trig_k == k:
+            n0, n1, n2 = nadir_from_trig(trig_c[0], trig_c[1], trig_c[2], trig_c[3], orb)
         else:
             n0, n1, n2 = nadir_I(t, orb)
-        if S[S_SUN_K] == k and k != next_anchor:
-            ct, st = S[S_SUN], S[S_SUN + 1]
+        if sun_k == k and k != next_anchor:
+            ct, st = sun_c, sun_s
         else:
             th = orb[ORB_THETA0] + orb[ORB_THETA_RATE] * t
             ct, st = math.cos(th), math.sin(th)
@@ -372,8 +379,8 @@ def run_chunk(
                 )
                 tx, ty, tz = couple_torque_B(on, P)
                 hs = t_next - t_seg
-                if t_seg == 0.0 and S[S_TRIG_K] == k:
-                    trig = (S[S_TRIG], S[S_TRIG + 1], S[S_TRIG + 2], S[S_TRIG + 3])
+                if t_seg == 0.0 and trig_k == k:
+                    trig = trig_c
                 else:
                     trig = orbit_trig(t + t_seg, orb)
                 rot = rot_fine if hs == Tc else half_step_rotation(hs, orb)
@@ -388,8 +395,8 @@ def run_chunk(
         else:
             # No valve open over the step (a coast, or a control tick that fires nothing): one
             # torque-free step; equal steps reuse the end-of-step orbit trig.
-            if S[S_TRIG_K] == k:
-                trig = (S[S_TRIG], S[S_TRIG + 1], S[S_TRIG + 2], S[S_TRIG + 3])
+            if trig_k == k:
+                trig = trig_c
             else:
                 trig = orbit_trig(t, orb)
             rot = rot_coarse if nt == coarse else (rot_fine if nt == 1 else half_step_rotation(h, orb))
@@ -403,7 +410,9 @@ def run_chunk(
         if k + nt > next_anchor:
             next_anchor += anchor_ticks
         if k + nt != next_anchor:
-            S[S_TRIG_K] = k + nt
+            trig_k = k + nt
+            trig_c = trig
+            S[S_TRIG_K] = trig_k
             for j in range(4):
                 S[S_TRIG + j] = trig[j]
         for j in range(7):
@@ -415,8 +424,10 @@ def run_chunk(
             if nt == coarse
             else ((cos_sun_f, sin_sun_f) if nt == 1 else (math.cos(dth), math.sin(dth)))
         )
-        S[S_SUN], S[S_SUN + 1] = ct * cdt - st * sdt, st * cdt + ct * sdt
-        S[S_SUN_K] = k + nt
+        sun_c, sun_s = ct * cdt - st * sdt, st * cdt + ct * sdt
+        sun_k = k + nt
+        S[S_SUN], S[S_SUN + 1] = sun_c, sun_s
+        S[S_SUN_K] = sun_k
         k += nt
         phase += nt
         if phase >= coarse:
