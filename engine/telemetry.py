@@ -23,7 +23,7 @@ from engine.integrators import (
     ORB_THETA_RATE,
 )
 from engine.jit import kernel
-from engine.series import asin_small, atan2_nonneg, cos_sinc_sq
+from engine.series import ASIN_SERIES_MAX, asin_small, cos_sinc_sq
 
 
 def dcm_from_quat_batch(q: np.ndarray) -> np.ndarray:
@@ -156,8 +156,8 @@ def truth_rows(
 
     ``ref_err``: the record's ``ref_error`` row (or an empty array), completed in place where the loop
     left NaN, every sample outside Mode 3: there the reference axis is the Sun line, and the angle
-    [rad] is ``error``'s, as the loop computes Mode 3's (atan2 of the cross and dot products). Inside
-    the loop its square roots and division cost ~25 ns a sample, here a few.
+    [rad] is ``error``'s, asin(|(b20, b21)|) below 7 deg (relative error up to |q|² - 1, at most
+    QUAT_NORM_TOL, as the other DCM-derived rows). Inside the loop it cost ~25 ns a sample, here ~8.
     """
     n = t.shape[0]
     row = np.full(14, -1, dtype=np.int64)
@@ -220,7 +220,8 @@ def truth_rows(
                 if sun_err:
                     out[row[5], r] = math.atan2(math.hypot(b20, b21), b22)
                 if fill and math.isnan(ref_err[r]):
-                    ref_err[r] = atan2_nonneg(math.sqrt(b20 * b20 + b21 * b21), b22)
+                    s_err = math.sqrt(b20 * b20 + b21 * b21)
+                    ref_err[r] = asin_small(s_err) if b22 > 0.0 and s_err <= ASIN_SERIES_MAX else math.atan2(s_err, b22)
         if nadir:
             a = orb[ORB_ALPHA0] + orb[ORB_N] * t[r]
             b = orb[ORB_BETA0] + orb[ORB_BETA_RATE] * t[r]
