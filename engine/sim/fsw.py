@@ -58,6 +58,9 @@ from engine.sim.layout import (
     P_SPIN_REF,
     P_ZC_TOL,
     PI_AUTO_SCAN,
+    PI_REC_MASK,
+    REC_ERR_X,
+    REC_ERR_Y,
 )
 from engine.sim.state import emit
 
@@ -77,13 +80,17 @@ F_ACQ_TIMER = 20  # [s] start of the current below-threshold stretch, -1 if none
 F_SUN_PREV = 21  # coarse sensor valid at the previous sample
 F_T_PREV = 22  # [s] time of the previous sample, -1 before the first
 F_GYRO_PREV = 23  # 3: previous bias-corrected gyro rates [rad/s]
-F_ERR_X = 26  # [rad] roll error used by the law (after limiting)
+F_ERR_X = 26  # [rad] roll error used by the law (after limiting), at the last sample that needed it
 F_ERR_Y = 27  # [rad] pitch error used by the law
 F_OFFSET = 28  # [rad] current Mode 3 offset
 F_OFFSET_AZ = 29  # [rad] its azimuth
-F_EY_PREV = 30  # [rad] pitch error at the previous sample (NaN when invalid)
+F_EY_PREV = 30  # [rad] pitch error (or its sine) at the previous sample, NaN when invalid: its sign is read
 F_QEST_AGE = 31  # samples propagated since F_QEST was last normalised
 F_SIZE = 32
+
+# The record rows of the errors (err_x, err_y telemetry): while they are recorded, the flight
+# software works out its errors at every sample.
+ERR_ROWS = (1 << REC_ERR_X) | (1 << REC_ERR_Y)
 
 # Samples between renormalisations of the gyro-propagated estimate. A product of unit quaternions is
 # unit to rounding, ~1e-16 a sample, so |q| stays within 6e-14 of 1 in between. Normalising at every
@@ -308,6 +315,7 @@ def fsw_step(
     ex = 0.0
     ey = 0.0
     pos_ok = False
+    sines = False  # ex, ey still the fine sensor's sines
     if mode == MODE_OFFSET:
         r0, r1, r2 = body_from_inertial(F, F[F_REF], F[F_REF + 1], F[F_REF + 2])
         ex = asin_small(max(-1.0, min(1.0, r1)))  # fictitious sun on the reference axis (Eq. 19)
@@ -324,8 +332,11 @@ def fsw_step(
                 ey = -math.atan2(cs0, cs2)
             pos_ok = True
     elif fine_ok:
-        ex = asin_small(mu_x)
-        ey = -asin_small(mu_y)
+        # The sines, and the angles only where something reads them: the interval start, the law or
+        # the err_x/err_y telemetry (with the loops open most samples need none). An angle and its
+        # sine have the same sign and zeros, and asin_small is odd.
+        ex, ey = mu_x, -mu_y
+        sines = True
         pos_ok = True
 
     # Mode sequencing.
@@ -344,12 +355,16 @@ def fsw_step(
             # tolerance; an error already inside the tolerance on both axes has nothing to phase.
             prev = F[F_EY_PREV]
             crossed = math.isfinite(prev) and (ey == 0.0 or (ey > 0.0) != (prev > 0.0))
-            settled = abs(ex) <= P[P_ZC_TOL]
-            if F[F_ARMED] > 0.5 and pos_ok and abs(ey) <= P[P_ZC_TOL] and (crossed or settled):
-                F[F_ARMED] = 0.0
-                F[F_INTERVAL] = 1.0
-                F[F_INTERVAL_END] = t + P[P_INTERVAL]
-                emit(EV, C, EV_CTRL_START, t, -1, 0, 0.0)
+            if F[F_ARMED] > 0.5 and pos_ok:
+                if sines:
+                    ex, ey = asin_small(ex), asin_small(ey)
+                    sines = False
+                settled = abs(ex) <= P[P_ZC_TOL]
+                if abs(ey) <= P[P_ZC_TOL] and (crossed or settled):
+                    F[F_ARMED] = 0.0
+                    F[F_INTERVAL] = 1.0
+                    F[F_INTERVAL_END] = t + P[P_INTERVAL]
+                    emit(EV, C, EV_CTRL_START, t, -1, 0, 0.0)
     elif mode == MODE_ACQ:
         measured_err = math.acos(max(-1.0, min(1.0, cs2))) if coarse_ok else math.pi
         if measured_err < P[P_ACQ_DONE_ERR]:
@@ -366,16 +381,20 @@ def fsw_step(
         elif F[F_ACQ_TIMER] != math.inf:
             F[F_ACQ_TIMER] = -1.0
 
-    F[F_EY_PREV] = ey if pos_ok else math.nan
+    F[F_EY_PREV] = ey if pos_ok else math.nan  # the angle or its sine: only the sign is read
     active = mode == MODE_ACQ or ((mode == MODE_SCAN or mode == MODE_OFFSET) and F[F_INTERVAL] > 0.5)
     F[F_ACTIVE] = 1.0 if active else 0.0
+    if sines and (active or PI[PI_REC_MASK] & ERR_ROWS != 0):
+        ex, ey = asin_small(ex), asin_small(ey)
+        sines = False
     law = LAW_ACQ if mode == MODE_ACQ else LAW_SCAN
-    lim_x = LAW[law, 0, LAW_LIMIT]
-    lim_y = LAW[law, 1, LAW_LIMIT]
-    ex = max(-lim_x, min(lim_x, ex))
-    ey = max(-lim_y, min(lim_y, ey))
-    F[F_ERR_X] = ex
-    F[F_ERR_Y] = ey
+    if not sines:  # else nothing reads them at this sample: F_ERR keeps an earlier sample's
+        lim_x = LAW[law, 0, LAW_LIMIT]
+        lim_y = LAW[law, 1, LAW_LIMIT]
+        ex = max(-lim_x, min(lim_x, ex))
+        ey = max(-lim_y, min(lim_y, ey))
+        F[F_ERR_X] = ex
+        F[F_ERR_Y] = ey
     if not active or mode == MODE_FREE:
         for j in range(3):
             F[F_RELAY + j] = 0.0
