@@ -130,6 +130,10 @@ def truth_channels(t: np.ndarray, X: np.ndarray, orb: np.ndarray, I_B: np.ndarra
     return out
 
 
+# truth_rows' ref_err when there is no ref_error row to complete.
+NO_ROW = np.empty(0)
+
+
 # Columns of truth_rows, in order: the channels of truth_channels but q0..q3 and omega (copied).
 TRUTH_ROW_NAMES = (
     "theta", "phi", "psi", "delta_x", "delta_y", "error", "spin_rate_error",

@@ -29,7 +29,7 @@ from engine.jit import kernel
 from engine.secular import normalized_secular_torque
 from engine.sim import layout as L
 from engine.sim.actuators import A_IMP_AXIS, A_IMPULSE, A_PROP, A_PULSES
-from engine.telemetry import TRUTH_ROW_NAMES, sun_I_batch, truth_rows
+from engine.telemetry import NO_ROW, TRUTH_ROW_NAMES, sun_I_batch, truth_rows
 from engine.units import DEG
 
 if TYPE_CHECKING:
@@ -189,7 +189,6 @@ def sun_error_deg(run: RunArrays, tel: dict[str, np.ndarray], rec: np.ndarray) -
     return acq, last
 
 
-_NO_ROW = np.empty(0)
 _WANT_ERROR = np.array([name == "error" for name in TRUTH_ROW_NAMES], dtype=np.uint8)
 
 
@@ -197,7 +196,7 @@ def _sun_error_rad(run: RunArrays, rec: np.ndarray) -> np.ndarray:
     """The true Sun error [rad] at the record's columns (truth_rows' ``error``)."""
     X = rec[L.REC_X : L.REC_X + 7]
     err = jit.compiled(truth_rows)(
-        rec[L.REC_T], X, run.orb, np.ascontiguousarray(run.I_B), float(run.spin_ref_rad_s), _WANT_ERROR, _NO_ROW
+        rec[L.REC_T], X, run.orb, np.ascontiguousarray(run.I_B), float(run.spin_ref_rad_s), _WANT_ERROR, NO_ROW
     )
     return np.asarray(err[0])
 

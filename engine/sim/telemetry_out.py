@@ -9,7 +9,7 @@ import numpy as np
 
 from engine import jit
 from engine.sim import layout as L
-from engine.telemetry import TRUTH_ROW_NAMES, truth_rows
+from engine.telemetry import NO_ROW, TRUTH_ROW_NAMES, truth_rows
 from engine.units import DEG
 from schemas.telemetry import CHANNELS
 
@@ -42,9 +42,6 @@ _REC_ROW: dict[str, int] = {
     "in_eclipse": L.REC_ECLIPSE,
     "control_active": L.REC_ACTIVE,
 }
-
-
-_NO_ROW = np.empty(0)
 
 
 def record_mask(names: Collection[str] | None) -> int:
@@ -80,7 +77,7 @@ def channels_from_record(
     want = np.array(
         [name != "in_eclipse" and (names is None or name in names) for name in TRUTH_ROW_NAMES], dtype=np.uint8
     )
-    ref_err = rec[L.REC_REF_ERR] if names is None or "ref_error" in names else _NO_ROW
+    ref_err = rec[L.REC_REF_ERR] if names is None or "ref_error" in names else NO_ROW
     truth = jit.compiled(truth_rows)(
         t, X, run.orb, np.ascontiguousarray(run.I_B), float(run.spin_ref_rad_s), want, ref_err
     )

@@ -10,9 +10,7 @@ from engine.sim import layout
 from engine.sim.run import advance
 from engine.sim.setup import build
 from engine.sim.state import C_N_REC
-from engine.telemetry import TRUTH_ROW_NAMES, truth_channels, truth_rows
-
-NO_ROW = np.empty(0)
+from engine.telemetry import NO_ROW, TRUTH_ROW_NAMES, truth_channels, truth_rows
 
 
 @pytest.fixture(scope="module")
