@@ -173,9 +173,12 @@ def test_a_sqlite_write_lock_gives_503_then_recovers(tmp_path: Path) -> None:
         wait_for(lambda: client.get("/readyz").status_code == 200, timeout_s=60)
         before = client.post("/v1/runs", json=SHORT).json()["id"]
         wait_for(lambda: _state(client, before)["state"] == "succeeded", timeout_s=30)
-        # A run in progress while the lock is held (seconds of wall time, little telemetry: its final
-        # write holds the lock briefly): its lease renewals fail for a moment, nothing more.
-        sparse = {"duration_s": 3e6, "telemetry.sample_interval_s": 1000.0}
+        # A run in progress while the lock is held, its lease renewals failing for a moment, nothing
+        # more. It must outlast the lock: a pass at every 0.05 s tick makes it about 6 s on this
+        # machine's engine (coasting at 0.5 s it took 1.1 s and could end under the lock, its
+        # deferred 0.9 MB store then racing the next request's 300 ms busy timeout); one channel keeps
+        # its final write short.
+        sparse = {"duration_s": 3e6, "step_s": 0.05, "telemetry.sample_interval_s": 1000.0, "telemetry.channels": ["t"]}
         running = client.post("/v1/runs", json={"preset": "celestial-scan", "overrides": sparse}).json()["id"]
         wait_for(lambda: _state(client, running)["state"] == "running", timeout_s=30)
         headers = {"Idempotency-Key": "lock-test-1"}
