@@ -159,11 +159,16 @@ def open_loop_statistics(
 
 def precession_rate(t: np.ndarray, H: tuple[np.ndarray, ...], stretches: list[tuple[int, int]]) -> float | None:
     """Duration-weighted drift rate of the angular-momentum direction [deg/hr]; ``H`` its frame-I components."""
+    hx, hy, hz = H
     total_angle = 0.0
     total_time = 0.0
     for i0, i1 in stretches:
-        a, b = np.array([h[i0] for h in H]), np.array([h[i1] for h in H])
-        c = float(np.dot(a, b) / (np.linalg.norm(a) * np.linalg.norm(b)))
+        # Python floats: a stretch's two 3-vectors cost a few numpy calls each (59 -> 8 us, 5 stretches).
+        a0, a1, a2 = float(hx[i0]), float(hy[i0]), float(hz[i0])
+        b0, b1, b2 = float(hx[i1]), float(hy[i1]), float(hz[i1])
+        c = (a0 * b0 + a1 * b1 + a2 * b2) / (
+            math.sqrt(a0 * a0 + a1 * a1 + a2 * a2) * math.sqrt(b0 * b0 + b1 * b1 + b2 * b2)
+        )
         total_angle += math.degrees(math.acos(max(-1.0, min(1.0, c))))
         total_time += float(t[i1] - t[i0])
     return total_angle / (total_time / 3600.0) if total_time > 0 else None
@@ -223,7 +228,10 @@ def summary_metrics(run: RunArrays, tel: dict[str, np.ndarray], IV: np.ndarray, 
     spin_var = float(stats[2] / abs(mean_w) * 100.0) if stats[0] and mean_w else math.nan
     # The momentum that precesses is that of the uncontrolled spin, not a tumbling start's.
     H0 = float(stats[3])
-    Ts0 = float(secular_torque_nm(run, np.zeros(1))[0])
+    # The secular torque at the start and in the middle of each interval's window, in one call.
+    prev_end, until = interval_windows(IV)
+    secular_nm = secular_torque_nm(run, np.concatenate([[0.0], 0.5 * (prev_end + until)]))
+    Ts0 = float(secular_nm[0])
     H_I = (tel["h_x"], tel["h_y"], tel["h_z"])
     A = run.A
     metrics: dict[str, Any] = {
@@ -245,7 +253,7 @@ def summary_metrics(run: RunArrays, tel: dict[str, np.ndarray], IV: np.ndarray, 
         "impulse_nms": {ax: _r(A[A_IMP_AXIS + j], 9) for j, ax in enumerate(AXES)},
         "eclipse_fraction": _r(float(np.mean(tel["in_eclipse"]))) if len(t) else None,
     }
-    intervals = control_intervals(run, t, ref_err, IV)
+    intervals = control_intervals(run, t, ref_err, IV, secular_nm[1:])
     metrics["control_intervals"] = intervals
     metrics["control_interval_count"] = len(intervals)
     ends = [iv["error_end_deg"] for iv in intervals if iv["error_end_deg"] is not None]
@@ -255,40 +263,53 @@ def summary_metrics(run: RunArrays, tel: dict[str, np.ndarray], IV: np.ndarray, 
     return metrics
 
 
-def control_intervals(run: RunArrays, t: np.ndarray, ref_err: np.ndarray, IV: np.ndarray) -> list[dict[str, Any]]:
+def interval_windows(IV: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per control interval, the window its efficiency integrates over [s]: from the end of the
+    previous interval (the run's start for the first) to its own end (its start if incomplete)."""
+    start, end = IV[:, L.IV_START], IV[:, L.IV_END]
+    prev_end = np.concatenate([[0.0], end[:-1]])[: len(end)]
+    return prev_end, np.where(np.isfinite(end), end, start)
+
+
+def control_intervals(
+    run: RunArrays, t: np.ndarray, ref_err: np.ndarray, IV: np.ndarray, secular_mid_nm: np.ndarray
+) -> list[dict[str, Any]]:
     """Per control interval: times, errors, pulses, impulses and efficiencies (module docstring).
 
     Only the last interval can be incomplete (the run ended inside it); the window of interval i
-    runs from the end of interval i - 1 (the start of the run for the first).
+    runs from the end of interval i - 1 (the start of the run for the first). ``secular_mid_nm``:
+    :func:`secular_torque_nm` at the middle of each window (:func:`interval_windows`).
     """
     if len(IV) == 0:
         return []
-    start, end = IV[:, L.IV_START], IV[:, L.IV_END]
-    complete = np.isfinite(end)
-    prev_end = np.concatenate([[0.0], end[:-1]])
+    prev_end, until = interval_windows(IV)
+    start = IV[:, L.IV_START]
     hgg = IV[:, L.IV_HGG_I : L.IV_HGG_I + 3]  # cumulative at each end
     dh = hgg - np.concatenate([np.zeros((1, 3)), hgg[:-1]])
-    end_or_start = np.where(complete, end, start)
-    sun = sun_I_batch(end_or_start, run.orb)
+    sun = sun_I_batch(until, run.orb)
     dh_perp = np.linalg.norm(dh - np.einsum("ij,ij->i", dh, sun)[:, None] * sun, axis=1)
-    secular = secular_torque_nm(run, 0.5 * (prev_end + end_or_start)) * (end_or_start - prev_end)
-    spent = IV[:, L.IV_IMP_X] + IV[:, L.IV_IMP_X + 1] + IV[:, L.IV_IMP_X + 2]
-    spent_xy = IV[:, L.IV_IMP_X] + IV[:, L.IV_IMP_X + 1]
+    secular = secular_mid_nm * (until - prev_end)
     # The samples in (prev_end, start]: t is increasing.
     lo, hi = np.searchsorted(t, prev_end, side="right"), np.searchsorted(t, start, side="right")
     at_start = np.interp(start, t, ref_err)
-    at_end = np.interp(end_or_start, t, ref_err)
+    at_end = np.interp(until, t, ref_err)
+    # Plain floats, one row per interval: numpy's scalars cost a call each (283 -> 120 us, 4 intervals).
+    columns = (at_start, at_end, dh_perp, secular)
     out: list[dict[str, Any]] = []
-    for i, row in enumerate(IV.tolist()):
-        done = bool(complete[i])
+    for row, (a_start, a_end, gg, sec), i0, i1 in zip(
+        IV.tolist(), np.column_stack(columns).tolist(), lo.tolist(), hi.tolist(), strict=True
+    ):
+        done = math.isfinite(row[L.IV_END])
+        imp = row[L.IV_IMP_X : L.IV_IMP_X + 3]
+        spent, spent_xy = imp[0] + imp[1] + imp[2], imp[0] + imp[1]
         item: dict[str, Any] = {
             "start_s": _r(row[L.IV_START]),
             "end_s": _r(row[L.IV_END]) if done else None,
-            "error_before_deg": _r(np.max(ref_err[lo[i] : hi[i]]) if hi[i] > lo[i] else at_start[i]),
-            "error_start_deg": _r(at_start[i]),
-            "error_end_deg": _r(at_end[i]) if done else None,
+            "error_before_deg": _r(ref_err[i0:i1].max() if i1 > i0 else a_start),
+            "error_start_deg": _r(a_start),
+            "error_end_deg": _r(a_end) if done else None,
             "pulses": {ax: int(row[L.IV_PULSES_X + j]) if done else None for j, ax in enumerate(AXES)},
-            "impulse_nms": {ax: _r(row[L.IV_IMP_X + j], 9) if done else None for j, ax in enumerate(AXES)},
+            "impulse_nms": {ax: _r(imp[j], 9) if done else None for j, ax in enumerate(AXES)},
             "gg_impulse_nms": None,
             "secular_impulse_nms": None,
             "efficiency": None,
@@ -296,13 +317,13 @@ def control_intervals(run: RunArrays, t: np.ndarray, ref_err: np.ndarray, IV: np
             "efficiency_secular": None,
         }
         if done:
-            item["gg_impulse_nms"] = _r(dh_perp[i], 9)
-            item["secular_impulse_nms"] = _r(secular[i], 9)
-            if spent[i] > 0:
-                item["efficiency"] = _r(dh_perp[i] / spent[i])
-                item["efficiency_secular"] = _r(secular[i] / spent[i])
-            if spent_xy[i] > 0:
-                item["efficiency_transverse"] = _r(dh_perp[i] / spent_xy[i])
+            item["gg_impulse_nms"] = _r(gg, 9)
+            item["secular_impulse_nms"] = _r(sec, 9)
+            if spent > 0:
+                item["efficiency"] = _r(gg / spent)
+                item["efficiency_secular"] = _r(sec / spent)
+            if spent_xy > 0:
+                item["efficiency_transverse"] = _r(gg / spent_xy)
         out.append(item)
     return out
 

@@ -78,3 +78,35 @@ def test_open_loop_statistics_equal_the_numpy_forms(samples, first_end: float) -
         assert stats[3] == pytest.approx(np.mean(np.sqrt(hx * hx + hy * hy + hz * hz)[mask]), rel=1e-14)
     else:
         assert np.isnan(stats[1:]).all()
+
+
+@settings(max_examples=100, deadline=None)
+@given(
+    st.lists(st.tuples(st.floats(0.5, 30.0), st.floats(600.0, 7200.0), st.floats(1.0, 1e3)), min_size=1, max_size=5),
+    st.floats(-math.pi, math.pi),
+)
+def test_precession_rate_is_the_duration_weighted_angle_the_momentum_turns(stretches, azimuth: float) -> None:
+    """H turned by a known angle about a known axis over each stretch: the rate is the summed angles
+    over the summed durations, whatever H's magnitude (a construction, not the metric's formula).
+    From 0.5 deg: acos loses about 1e-16 / angle² [rad] relative (a precession of 9 deg/hr over a
+    stretch of 10 minutes turns H by 1.5 deg)."""
+    from engine.sim.metrics import precession_rate
+
+    t_list: list[float] = []
+    H_list: list[np.ndarray] = []
+    rows, t0 = [], 0.0
+    axis = np.array([math.cos(azimuth), math.sin(azimuth), 0.0])
+    start = np.array([0.0, 0.0, 1.0])
+    for angle_deg, duration_s, magnitude in stretches:
+        a = math.radians(angle_deg)
+        # Rodrigues about an axis normal to the starting direction: the angle between them is a.
+        end = start * math.cos(a) + np.cross(axis, start) * math.sin(a)
+        rows.append((len(t_list), len(t_list) + 1))
+        t_list += [t0, t0 + duration_s]
+        H_list += [magnitude * start, 2.0 * magnitude * end]
+        t0 += duration_s + 100.0
+    H = np.array(H_list).T
+    expected = sum(s[0] for s in stretches) / (sum(s[1] for s in stretches) / 3600.0)
+    rate = precession_rate(np.array(t_list), (H[0], H[1], H[2]), rows)
+    assert rate == pytest.approx(expected, rel=1e-9)
+    assert precession_rate(np.array(t_list), (H[0], H[1], H[2]), []) is None
