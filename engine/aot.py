@@ -14,10 +14,17 @@ import sys
 
 from engine.jit import AOT_DIR, AOT_MODULE
 
+_NO_PYCC = 3  # the build's exit status when numba.pycc cannot be imported
+
 _BUILD = """
 import os
+import sys
 from numba import types
-from numba.pycc import CC
+try:
+    from numba.pycc import CC
+except ImportError as exc:
+    print(f"numba.pycc is not importable: {{exc}}", file=sys.stderr)
+    sys.exit({no_pycc})
 from engine.sim.loop import run_chunk
 from engine.telemetry import truth_rows
 from engine.sim.metrics import open_loop_statistics
@@ -39,6 +46,10 @@ class AOTUnavailableError(RuntimeError):
     """numba's ahead-of-time compiler is missing or failed."""
 
 
+class AOTCompilerMissingError(AOTUnavailableError):
+    """numba.pycc itself is missing (numba deprecated it): the build cannot even start."""
+
+
 def compile_aot() -> str:
     """Build the module (about 20 s) and return its folder; a no-op when it is already built."""
     os.makedirs(AOT_DIR, exist_ok=True)
@@ -46,12 +57,14 @@ def compile_aot() -> str:
         return AOT_DIR
     env = dict(os.environ, SPINAXIS_ENGINE="jit", SPINAXIS_JIT="1")
     proc = subprocess.run(
-        [sys.executable, "-c", _BUILD.format(module=AOT_MODULE, out=AOT_DIR)],
+        [sys.executable, "-c", _BUILD.format(module=AOT_MODULE, out=AOT_DIR, no_pycc=_NO_PYCC)],
         env=env,
         capture_output=True,
         text=True,
         check=False,
     )
+    if proc.returncode == _NO_PYCC:
+        raise AOTCompilerMissingError(proc.stderr.strip().splitlines()[-1])
     if proc.returncode != 0:
         last = (proc.stderr.strip().splitlines() or ["unknown error"])[-1]
         raise AOTUnavailableError(f"ahead-of-time build failed: {last}")

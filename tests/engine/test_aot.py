@@ -10,7 +10,8 @@ import sys
 import numpy as np
 import pytest
 
-from engine.aot import AOTUnavailableError, compile_aot
+import engine.aot
+from engine.aot import AOTCompilerMissingError, AOTUnavailableError, compile_aot
 from engine.presets import resolve
 from engine.sim.run import simulate
 
@@ -31,7 +32,7 @@ print(json.dumps({"aot": jit.AOT is not None, "numba": "numba" in sys.modules,
 def aot_build() -> str:
     try:
         return compile_aot()
-    except AOTUnavailableError as exc:  # pragma: no cover - only where numba.pycc is gone
+    except AOTCompilerMissingError as exc:  # pragma: no cover - only where numba.pycc is gone
         pytest.skip(f"numba's ahead-of-time compiler is unavailable here: {exc}")
 
 
@@ -50,3 +51,21 @@ def test_aot_matches_jit_without_importing_numba(tmp_path):
     got = np.load(out)
     for name, values in ref.telemetry.items():
         np.testing.assert_allclose(got[name], values, rtol=1e-9, atol=1e-9, err_msg=name)
+
+
+@pytest.mark.parametrize(
+    ("script", "error"),
+    [
+        ("import sys\nprint('numba.pycc is not importable: gone', file=sys.stderr)\nsys.exit({no_pycc})",
+         AOTCompilerMissingError),
+        ("raise TypeError('Failed in nopython mode pipeline (step: nopython frontend)')", AOTUnavailableError),
+    ],
+)  # fmt: skip
+def test_only_a_missing_compiler_is_told_apart_from_a_failed_build(monkeypatch, tmp_path, script, error) -> None:
+    """A build that fails on the engine's own code is an error, never the skip of a missing compiler."""
+    monkeypatch.setattr(engine.aot, "AOT_DIR", str(tmp_path))
+    monkeypatch.setattr(engine.aot, "_BUILD", script + "\n# {module} {out}")
+    with pytest.raises(AOTUnavailableError) as info:
+        compile_aot()
+    assert type(info.value) is error
+    assert ("gone" if error is AOTCompilerMissingError else "nopython frontend") in str(info.value)
