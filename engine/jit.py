@@ -38,8 +38,19 @@ def _engine_source_hash() -> str:
     return digest.hexdigest()[:16]
 
 
+_CACHE_BASE_ENV = "SPINAXIS_NUMBA_CACHE_BASE"  # the base this process chose, for its child processes
+
+
 def _set_cache_dir() -> None:
-    base = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(cache_base(), "numba")
+    # A child process inherits NUMBA_CACHE_DIR = base/hash from its parent: taken as a base of its
+    # own, it would nest (base/hash/hash) and compile the whole engine again into a cold folder.
+    current = os.environ.get("NUMBA_CACHE_DIR")
+    chosen = os.environ.get(_CACHE_BASE_ENV)
+    if chosen and (not current or os.path.dirname(os.path.normpath(current)) == os.path.normpath(chosen)):
+        base = chosen
+    else:
+        base = current or os.path.join(cache_base(), "numba")
+    os.environ[_CACHE_BASE_ENV] = base
     os.environ["NUMBA_CACHE_DIR"] = os.path.join(base, SOURCE_HASH)
 
 

@@ -30,3 +30,34 @@ def test_the_cache_is_the_source_hash_folder_even_when_numba_came_first(tmp_path
     found = json.loads(proc.stdout.strip().splitlines()[-1])
     # Not next to the sources (numba's default), where a changed callee would be served stale.
     assert Path(found["path"]).is_relative_to(tmp_path / "numba" / found["hash"])
+
+
+_CHAIN = """
+import json, os, subprocess, sys
+from engine import jit
+from engine.sim.fsw import schmitt
+paths = [schmitt._cache._cache_path]
+if int(sys.argv[1]) > 0:  # a child of this process, as a worker pool spawns them
+    out = subprocess.run([sys.executable, "-c", sys.argv[2], str(int(sys.argv[1]) - 1), sys.argv[2]],
+                         capture_output=True, text=True, check=True).stdout
+    paths += json.loads(out.strip().splitlines()[-1])
+print(json.dumps(paths))
+"""
+
+
+@pytest.mark.parametrize("user_dir", [False, True])
+def test_child_processes_share_their_parents_cache_folder(tmp_path: Path, user_dir: bool) -> None:
+    """A process's children and grandchildren (workers) load the engine its first process compiled,
+    whether the folder came from SPINAXIS_CACHE_DIR or from the user's NUMBA_CACHE_DIR."""
+    env = {k: v for k, v in os.environ.items() if k not in ("NUMBA_CACHE_DIR", "SPINAXIS_JIT", "SPINAXIS_ENGINE")}
+    env.pop("SPINAXIS_NUMBA_CACHE_BASE", None)
+    env["SPINAXIS_CACHE_DIR"] = str(tmp_path / "spinaxis")
+    if user_dir:
+        env["NUMBA_CACHE_DIR"] = str(tmp_path / "mine")
+    cmd = [sys.executable, "-c", _CHAIN, "2", _CHAIN]
+    proc = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    paths = json.loads(proc.stdout.strip().splitlines()[-1])
+    base = tmp_path / ("mine" if user_dir else "spinaxis/numba")
+    assert len(paths) == 3 and len(set(paths)) == 1, paths
+    assert Path(paths[0]).parent.parent == base
