@@ -379,9 +379,14 @@ def test_serve_killed_with_runs_queued_and_running_loses_nothing(tmp_path: Path,
 
 
 def _file_limited_worker(settings: Settings, worker_id: str, stop: Any, max_file_bytes: int) -> None:
-    """A worker process that may not grow any file beyond ``max_file_bytes`` (a full disk, for it)."""
-    from service.pool import worker_process_main
+    """A worker process that may not grow any file beyond ``max_file_bytes`` (a full disk, for it).
 
+    The engine is loaded first: were it compiled under the limit, its cache writes would fail, and
+    the heartbeats of a worker compiling for a minute would fill the database's room on their own.
+    """
+    from service.pool import warm_up, worker_process_main
+
+    warm_up()
     _limit_files(max_file_bytes)
     worker_process_main(settings, worker_id, None, stop)
 
