@@ -46,7 +46,7 @@ def _set_cache_dir() -> None:
     # own, it would nest (base/hash/hash) and compile the whole engine again into a cold folder.
     current = os.environ.get("NUMBA_CACHE_DIR")
     chosen = os.environ.get(_CACHE_BASE_ENV)
-    if chosen and (not current or os.path.dirname(os.path.normpath(current)) == os.path.normpath(chosen)):
+    if chosen and current and os.path.dirname(os.path.normpath(current)) == os.path.normpath(chosen):
         base = chosen
     else:
         base = current or os.path.join(cache_base(), "numba")
