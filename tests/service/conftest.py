@@ -31,7 +31,10 @@ def warm_engine() -> None:
 
 
 def long_run(duration_s: float = 1.0e6) -> dict[str, Any]:
-    """A celestial-scan run that keeps a worker busy for seconds (sparse telemetry)."""
+    """A celestial-scan run that keeps a worker busy for seconds (sparse telemetry).
+
+    In the engine alone on 2026-12-21: 1e6 s took 0.67 s, 1.5e6 s 0.88 s, 5e6 s 2.75 s.
+    """
     return {
         "preset": "celestial-scan",
         "overrides": {"duration_s": duration_s, "telemetry.sample_interval_s": 100.0},
