@@ -44,9 +44,13 @@ _CACHE_BASE_ENV = "SPINAXIS_NUMBA_CACHE_BASE"  # the base this process chose, fo
 def _set_cache_dir() -> None:
     # A child process inherits NUMBA_CACHE_DIR = base/hash from its parent: taken as a base of its
     # own, it would nest (base/hash/hash) and compile the whole engine again into a cold folder.
+    # The hash folder itself is kept (also where SPINAXIS_* was stripped from the child's
+    # environment); a folder of another engine's hash is replaced by its sibling for this one.
     current = os.environ.get("NUMBA_CACHE_DIR")
     chosen = os.environ.get(_CACHE_BASE_ENV)
-    if chosen and current and os.path.dirname(os.path.normpath(current)) == os.path.normpath(chosen):
+    if current and os.path.basename(os.path.normpath(current)) == SOURCE_HASH:
+        base = os.path.dirname(os.path.normpath(current))
+    elif chosen and current and os.path.dirname(os.path.normpath(current)) == os.path.normpath(chosen):
         base = chosen
     else:
         base = current or os.path.join(cache_base(), "numba")

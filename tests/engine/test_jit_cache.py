@@ -38,23 +38,27 @@ from engine import jit
 from engine.sim.fsw import schmitt
 paths = [schmitt._cache._cache_path]
 if int(sys.argv[1]) > 0:  # a child of this process, as a worker pool spawns them
-    out = subprocess.run([sys.executable, "-c", sys.argv[2], str(int(sys.argv[1]) - 1), sys.argv[2]],
-                         capture_output=True, text=True, check=True).stdout
+    env = dict(os.environ)
+    if sys.argv[3] == "strip":  # as tests/service/test_serve.py starts `spinaxis serve`
+        env = {k: v for k, v in env.items() if not k.startswith("SPINAXIS_")}
+    out = subprocess.run([sys.executable, "-c", sys.argv[2], str(int(sys.argv[1]) - 1), sys.argv[2], sys.argv[3]],
+                         env=env, capture_output=True, text=True, check=True).stdout
     paths += json.loads(out.strip().splitlines()[-1])
 print(json.dumps(paths))
 """
 
 
-@pytest.mark.parametrize("user_dir", [False, True])
-def test_child_processes_share_their_parents_cache_folder(tmp_path: Path, user_dir: bool) -> None:
+@pytest.mark.parametrize(("user_dir", "children"), [(False, "keep"), (True, "keep"), (False, "strip")])
+def test_child_processes_share_their_parents_cache_folder(tmp_path: Path, user_dir: bool, children: str) -> None:
     """A process's children and grandchildren (workers) load the engine its first process compiled,
-    whether the folder came from SPINAXIS_CACHE_DIR or from the user's NUMBA_CACHE_DIR."""
+    whether the folder came from SPINAXIS_CACHE_DIR or from the user's NUMBA_CACHE_DIR, and also
+    when each child is started without the SPINAXIS_* variables."""
     env = {k: v for k, v in os.environ.items() if k not in ("NUMBA_CACHE_DIR", "SPINAXIS_JIT", "SPINAXIS_ENGINE")}
     env.pop("SPINAXIS_NUMBA_CACHE_BASE", None)
     env["SPINAXIS_CACHE_DIR"] = str(tmp_path / "spinaxis")
     if user_dir:
         env["NUMBA_CACHE_DIR"] = str(tmp_path / "mine")
-    cmd = [sys.executable, "-c", _CHAIN, "2", _CHAIN]
+    cmd = [sys.executable, "-c", _CHAIN, "2", _CHAIN, children]
     proc = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr[-2000:]
     paths = json.loads(proc.stdout.strip().splitlines()[-1])
