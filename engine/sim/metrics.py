@@ -163,7 +163,7 @@ def precession_rate(t: np.ndarray, H: tuple[np.ndarray, ...], stretches: list[tu
     total_angle = 0.0
     total_time = 0.0
     for i0, i1 in stretches:
-        # Python floats: a stretch's two 3-vectors cost a few numpy calls each (59 -> 8 us, 5 stretches).
+        # Python floats: a stretch's two 3-vectors cost a few numpy calls each (59 -> 7 us, 5 stretches).
         a0, a1, a2 = float(hx[i0]), float(hy[i0]), float(hz[i0])
         b0, b1, b2 = float(hx[i1]), float(hy[i1]), float(hz[i1])
         c = (a0 * b0 + a1 * b1 + a2 * b2) / (
