@@ -38,23 +38,20 @@ def _engine_source_hash() -> str:
     return digest.hexdigest()[:16]
 
 
-_CACHE_BASE_ENV = "SPINAXIS_NUMBA_CACHE_BASE"  # the base this process chose, for its child processes
+def _is_source_hash(name: str) -> bool:
+    """Whether ``name`` has the form of :func:`_engine_source_hash` (16 lowercase hex digits)."""
+    return len(name) == 16 and all(c in "0123456789abcdef" for c in name)
 
 
 def _set_cache_dir() -> None:
-    # A child process inherits NUMBA_CACHE_DIR = base/hash from its parent: taken as a base of its
-    # own, it would nest (base/hash/hash) and compile the whole engine again into a cold folder.
-    # The hash folder itself is kept (also where SPINAXIS_* was stripped from the child's
-    # environment); a folder of another engine's hash is replaced by its sibling for this one.
+    # A child process inherits NUMBA_CACHE_DIR = base/hash from its parent (also where SPINAXIS_*
+    # was stripped from its environment): taken as a base of its own, it would nest (base/hash/hash)
+    # and compile the whole engine again into a cold folder. Such a folder's parent is the base.
     current = os.environ.get("NUMBA_CACHE_DIR")
-    chosen = os.environ.get(_CACHE_BASE_ENV)
-    if current and os.path.basename(os.path.normpath(current)) == SOURCE_HASH:
+    if current and _is_source_hash(os.path.basename(os.path.normpath(current))):
         base = os.path.dirname(os.path.normpath(current))
-    elif chosen and current and os.path.dirname(os.path.normpath(current)) == os.path.normpath(chosen):
-        base = chosen
     else:
         base = current or os.path.join(cache_base(), "numba")
-    os.environ[_CACHE_BASE_ENV] = base
     os.environ["NUMBA_CACHE_DIR"] = os.path.join(base, SOURCE_HASH)
 
 

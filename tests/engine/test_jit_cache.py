@@ -54,7 +54,6 @@ def test_child_processes_share_their_parents_cache_folder(tmp_path: Path, user_d
     whether the folder came from SPINAXIS_CACHE_DIR or from the user's NUMBA_CACHE_DIR, and also
     when each child is started without the SPINAXIS_* variables."""
     env = {k: v for k, v in os.environ.items() if k not in ("NUMBA_CACHE_DIR", "SPINAXIS_JIT", "SPINAXIS_ENGINE")}
-    env.pop("SPINAXIS_NUMBA_CACHE_BASE", None)
     env["SPINAXIS_CACHE_DIR"] = str(tmp_path / "spinaxis")
     if user_dir:
         env["NUMBA_CACHE_DIR"] = str(tmp_path / "mine")
