@@ -260,6 +260,70 @@ def rk4_step_principal(
 
 
 @inline_kernel
+def free_step(
+    x: State7,
+    h: float,
+    trig0: Trig4,
+    rot: Trig4,
+    orb: np.ndarray,
+    principal: bool,
+    I_diag: Principal3,
+    coef: Principal3,
+    I_B: Inertia9,
+    Iinv_B: Inertia9,
+    H0: Vec3,
+) -> tuple[State7, Trig4, Vec3, Vec3]:
+    """One torque-free RK4 step (gravity gradient only) by :func:`rk4_step_principal` or :func:`rk4_step`.
+
+    Returns the new state, the step-end orbit trig, the gravity-gradient impulse [N·m·s] and the
+    principal-axes momentum H(x_end) (``H0`` unchanged for a full tensor, which does not use it).
+    """
+    if principal:
+        xn, trig1, hg, _, H1 = rk4_step_principal(x, h, trig0, rot, orb, I_diag, coef, H0, 0.0, 0.0, 0.0)
+        return xn, trig1, hg, H1
+    xn, trig1, hg, _ = rk4_step(x, h, trig0, rot, orb, I_B, Iinv_B, 0.0, 0.0, 0.0, True)
+    return xn, trig1, hg, H0
+
+
+@inline_kernel
+def free_rate(
+    x: State7, trig: Trig4, orb: np.ndarray, principal: bool, coef: Principal3, I_B: Inertia9, Iinv_B: Inertia9
+) -> State7:
+    """The state's time derivative with the gravity gradient as the only torque (Eq. 5, Eq. 6 with A8)."""
+    n0, n1, n2 = nadir_from_trig(trig[0], trig[1], trig[2], trig[3], orb)
+    q0, q1, q2, q3, w0, w1, w2 = x
+    if principal:
+        return state_derivative_principal(q0, q1, q2, q3, w0, w1, w2, n0, n1, n2, orb[ORB_K], coef, 0.0, 0.0, 0.0)
+    d = state_derivative(q0, q1, q2, q3, w0, w1, w2, n0, n1, n2, orb[ORB_K], I_B, Iinv_B, 0.0, 0.0, 0.0)
+    return d[0], d[1], d[2], d[3], d[4], d[5], d[6]
+
+
+@inline_kernel
+def hermite_state(x0: State7, f0: State7, x1: State7, f1: State7, s: float, h: float) -> State7:
+    """The state at fraction ``s`` of a step of ``h`` [s] from its two ends and their derivatives.
+
+    The cubic Hermite interpolant: RK4's continuous extension of order 3, its error inside the step
+    O(h^4) against the step's own O(h^5): 3e-13 of the state for a 0.5-s step at 0.67 deg/s
+    (tests/engine/test_integrators.py). Not renormalised: |q| stays within that of 1.
+    """
+    s2 = s * s
+    s3 = s2 * s
+    a = 2.0 * s3 - 3.0 * s2 + 1.0
+    b = (s3 - 2.0 * s2 + s) * h
+    c = 1.0 - a
+    d = (s3 - s2) * h
+    return (
+        a * x0[0] + b * f0[0] + c * x1[0] + d * f1[0],
+        a * x0[1] + b * f0[1] + c * x1[1] + d * f1[1],
+        a * x0[2] + b * f0[2] + c * x1[2] + d * f1[2],
+        a * x0[3] + b * f0[3] + c * x1[3] + d * f1[3],
+        a * x0[4] + b * f0[4] + c * x1[4] + d * f1[4],
+        a * x0[5] + b * f0[5] + c * x1[5] + d * f1[5],
+        a * x0[6] + b * f0[6] + c * x1[6] + d * f1[6],
+    )
+
+
+@inline_kernel
 def check_state(x: State7, max_rate_rad_s: float) -> int:
     """STATUS_OK, STATUS_NONFINITE (NaN/Inf anywhere) or STATUS_DIVERGED (|w| above the limit)."""
     # One test on the sum at every step; the elements only when it fails (a sum can overflow).

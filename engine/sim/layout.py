@@ -58,7 +58,8 @@ PI_AUTO_SCAN = 3  # 1: acquisition -> celestial scan when complete
 PI_NOISE = 4  # 1: any noise source is on
 PI_K_TOTAL = 5  # the run's last tick
 PI_REC_MASK = 6  # bit j set: REC row j is written (the rows of the channels kept and of the metrics)
-PI_SIZE = 7
+PI_DENSE = 7  # 1: dense steps while the loops are closed (engine.sim.loop); 0: every tick integrated
+PI_SIZE = 8
 
 # --- LAW[mode_set, axis, field]: rate-plus-position law and modulator (mutable by commands) -----
 LAW_ACQ = 0

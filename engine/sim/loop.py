@@ -9,8 +9,12 @@ One pass per flight-software sample at tick k (t = k * Tc, never accumulated):
 4. the valves (engine/sim/actuators.py) turn commands into on-windows, honouring the minimum pulse;
 5. RK4 over the next step with the torque held, split exactly where a valve closes inside it.
 
-The step is one tick while the loops are closed or a valve is open, else ``coarse_ticks`` ticks
-(the flight software then samples at that rate: arming and zero-crossing checks only).
+The step is one tick while a valve is open, else back onto the grid of ``coarse_ticks`` ticks.
+With the loops open the flight software samples at that rate (arming and zero-crossing checks
+only). With the loops closed it samples every tick: inside such a dense step (no valve open, the
+gravity gradient the only torque) stages 1-2 run at each tick on the step's interpolant, and a
+tick that needs the truth itself (a valve opens, an interval edge, a sample, the loops open) cuts
+the step there (docs/paper-notes.md, "Dense steps").
 All mutable state lives in arrays, so a run can be split into chunks (progress, cancellation).
 """
 
@@ -30,13 +34,17 @@ from engine.integrators import (
     REANCHOR_STEPS,
     STATUS_OK,
     check_state,
+    free_rate,
+    free_step,
     half_step_rotation,
+    hermite_state,
     momentum_I,
     nadir_from_trig,
     nadir_I,
     orbit_trig,
     rk4_step,
     rk4_step_principal,
+    rotate,
 )
 from engine.jit import inline_kernel, loop_kernel
 from engine.series import atan2_nonneg
@@ -81,6 +89,7 @@ from engine.sim.layout import (
     P_MAX_RATE,
     P_TC,
     PI_COARSE_TICKS,
+    PI_DENSE,
     PI_K_TOTAL,
     PI_NOISE,
     PI_REC_MASK,
@@ -105,7 +114,7 @@ from engine.sim.layout import (
     REC_X,
 )
 from engine.sim.noise import tick_normals
-from engine.sim.sensors import sense
+from engine.sim.sensors import Measurement, sense
 from engine.sim.state import (
     C_CMD,
     C_K,
@@ -248,6 +257,81 @@ def interval_edge(
         IV[n, IV_X_END + j] = x[j]
 
 
+@inline_kernel
+def tick_inputs(
+    k: int, t: float, x: tuple, n0: float, n1: float, n2: float, ct: float, st: float, cos_g: float,
+    sin_g: float, noisy: bool, S: np.ndarray, F: np.ndarray, P: np.ndarray, PI: np.ndarray, LAW: np.ndarray,
+    CMD: np.ndarray, orb: np.ndarray, eph: np.ndarray, NK: np.ndarray, Z: np.ndarray, EV: np.ndarray,
+    C: np.ndarray,
+) -> tuple[Measurement, bool]:  # fmt: skip
+    """Stages 1-2 of the pass at tick k: shadow, sensors, commands due, flight software.
+
+    ``x`` is the truth at t (the state, or inside a dense step its interpolant), ``n`` the nadir and
+    (ct, st) the cos/sin of the Sun's angle at t. Returns the measurements and whether the flight
+    software opened or closed a control interval.
+    """
+    s0, s1, s2 = st * cos_g, -st * sin_g, ct
+    sh = shadow(n0, n1, n2, s0, s1, s2, orb)
+    eclipse = sh < 0.0
+    t_prev = S[S_SHADOW_T]
+    if k > 0 and eclipse != (S[S_ECL] > 0.5):
+        frac = S[S_SHADOW] / (S[S_SHADOW] - sh)  # linear interpolation of the crossing
+        emit(EV, C, EV_ECLIPSE_IN if eclipse else EV_ECLIPSE_OUT, t_prev + frac * (t - t_prev), -1, 0, 0.0)
+    S[S_ECL] = 1.0 if eclipse else 0.0
+    S[S_SHADOW] = sh
+    S[S_SHADOW_T] = t
+    if noisy:
+        tick_normals(k, NK, Z)
+    meas = sense(x, s0, s1, s2, eclipse, t - t_prev if k > 0 else 0.0, P, Z, S)
+    while C[C_CMD] < CMD.shape[0] and CMD[C[C_CMD], CMD_TICK] <= k:
+        cmd = CMD[C[C_CMD]]
+        uq = (x[0], x[1], x[2], x[3])
+        if int(cmd[CMD_TYPE]) == CMD_GROUND:
+            uq = star_tracker_uplink(x, cmd[CMD_A], cmd[CMD_A + 2], cmd[CMD_A + 3], cmd[CMD_A + 4])
+        fsw_apply_command(cmd, t, uq, (S[S_GBIAS], S[S_GBIAS + 1], S[S_GBIAS + 2]), F, P, LAW, eph, EV, C)
+        C[C_CMD] += 1
+    was_in_interval = F[F_INTERVAL] > 0.5
+    fsw_step(t, meas, F, P, PI, LAW, eph, EV, C)
+    return meas, (F[F_INTERVAL] > 0.5) != was_in_interval
+
+
+@inline_kernel
+def end_step(
+    S: np.ndarray, k: int, nt: int, h: float, x: tuple, trig: tuple, ct: float, st: float, trig_k: int,
+    trig_c: tuple,
+    next_anchor: int, anchor_ticks: int, coarse: int, sun_c_coarse: tuple, sun_c_fine: tuple, orb: np.ndarray,
+) -> tuple[int, tuple, int, float, float]:  # fmt: skip
+    """Bookkeeping of a step of nt ticks (h [s]) from tick k that ended in state x, orbit trig ``trig``.
+
+    Caches the orbit trig and the Sun's cos/sin (from (ct, st) at tick k) for tick k + nt, in
+    registers and in S (a chunk can end at any pass), and stores the state. Returns the new trig_k,
+    trig_c, next_anchor and the Sun's cos/sin at k + nt.
+    """
+    # Re-anchor the cached orbit trig from the integer tick now and then (rounding drift).
+    if k + nt > next_anchor:
+        next_anchor += anchor_ticks
+    if k + nt != next_anchor:
+        trig_k = k + nt
+        trig_c = trig
+        S[S_TRIG_K] = trig_k
+        for j in range(4):
+            S[S_TRIG + j] = trig[j]
+    for j in range(7):
+        S[S_X + j] = x[j]
+    # The Sun's angle at the next sample by angle addition (it moves ~1e-7 rad/s).
+    if nt == coarse:
+        cdt, sdt = sun_c_coarse
+    elif nt == 1:
+        cdt, sdt = sun_c_fine
+    else:
+        dth = orb[ORB_THETA_RATE] * h
+        cdt, sdt = math.cos(dth), math.sin(dth)
+    sun_c, sun_s = ct * cdt - st * sdt, st * cdt + ct * sdt
+    S[S_SUN], S[S_SUN + 1] = sun_c, sun_s
+    S[S_SUN_K] = k + nt
+    return trig_k, trig_c, next_anchor, sun_c, sun_s
+
+
 @loop_kernel
 def run_chunk(
     S: np.ndarray,
@@ -279,11 +363,13 @@ def run_chunk(
     sample_ticks = PI[PI_SAMPLE_TICKS]
     rec_rows = PI[PI_REC_MASK]
     noisy = PI[PI_NOISE] == 1
+    dense_steps = PI[PI_DENSE] == 1
     rot_coarse = half_step_rotation(coarse * Tc, orb)
     rot_fine = half_step_rotation(Tc, orb)
+    rot_tick = half_step_rotation(2.0 * Tc, orb)  # cos/sin of a whole tick's orbit angles
     cos_g, sin_g = math.cos(orb[ORB_GAMMA]), math.sin(orb[ORB_GAMMA])
-    cos_sun_c, sin_sun_c = math.cos(orb[ORB_THETA_RATE] * coarse * Tc), math.sin(orb[ORB_THETA_RATE] * coarse * Tc)
-    cos_sun_f, sin_sun_f = math.cos(orb[ORB_THETA_RATE] * Tc), math.sin(orb[ORB_THETA_RATE] * Tc)
+    sun_c_coarse = (math.cos(orb[ORB_THETA_RATE] * coarse * Tc), math.sin(orb[ORB_THETA_RATE] * coarse * Tc))
+    sun_c_fine = (math.cos(orb[ORB_THETA_RATE] * Tc), math.sin(orb[ORB_THETA_RATE] * Tc))
     k_total = PI[PI_K_TOTAL]
     # Principal body axes (no products of inertia, as the paper's vehicle) take Eq. 6 with Eq. A8:
     # half the arithmetic of the full tensor's step.
@@ -307,45 +393,81 @@ def run_chunk(
     next_anchor = k + (anchor_ticks - k % anchor_ticks) % anchor_ticks
     next_sample = k + (sample_ticks - k % sample_ticks) % sample_ticks
     phase = k % coarse
+    # A dense step (the loops closed, no valve open): one RK4 step back onto the coarse grid, the
+    # ticks inside it sampled on its interpolant. While k < dense_end, tick k lies inside the step
+    # that started at tick d_k0 in state x0d and ends in x1d (not yet taken: x is still x0d).
+    dense_end = -1
+    d_k0, d_nt, d_h = 0, 1, Tc
+    x0d, f0d, x1d, f1d = x, x, x, x
+    trig0d, trig1d, trig_i, H1d = trig_c, trig_c, trig_c, H
+    hgd = (0.0, 0.0, 0.0)
+    ct0, st0 = sun_c, sun_s
+    ct, st = sun_c, sun_s
     while True:
         if k >= k_stop and k < k_total:
             break  # tick k belongs to the next chunk: every tick is processed exactly once
         t = k * Tc
-        # 1. truth environment and sensors
-        if trig_k == k:
-            n0, n1, n2 = nadir_from_trig(trig_c[0], trig_c[1], trig_c[2], trig_c[3], orb)
+        inside = k < dense_end
+        # 1-2. truth environment, sensors, commands due, flight software
+        if inside:
+            ca, sa = rotate(trig_i[0], trig_i[1], rot_tick[0], rot_tick[1])
+            cb, sb = rotate(trig_i[2], trig_i[3], rot_tick[2], rot_tick[3])
+            trig_i = (ca, sa, cb, sb)
+            n0, n1, n2 = nadir_from_trig(ca, sa, cb, sb, orb)
+            ct, st = rotate(ct, st, sun_c_fine[0], sun_c_fine[1])
+            xs = hermite_state(x0d, f0d, x1d, f1d, (k - d_k0) / d_nt, d_h)
         else:
-            n0, n1, n2 = nadir_I(t, orb)
-        if sun_k == k and k != next_anchor:
-            ct, st = sun_c, sun_s
-        else:
-            th = orb[ORB_THETA0] + orb[ORB_THETA_RATE] * t
-            ct, st = math.cos(th), math.sin(th)
-        s0, s1, s2 = st * cos_g, -st * sin_g, ct
-        sh = shadow(n0, n1, n2, s0, s1, s2, orb)
-        eclipse = sh < 0.0
-        t_prev = S[S_SHADOW_T]
-        if k > 0 and eclipse != (S[S_ECL] > 0.5):
-            frac = S[S_SHADOW] / (S[S_SHADOW] - sh)  # linear interpolation of the crossing
-            emit(EV, C, EV_ECLIPSE_IN if eclipse else EV_ECLIPSE_OUT, t_prev + frac * (t - t_prev), -1, 0, 0.0)
-        S[S_ECL] = 1.0 if eclipse else 0.0
-        S[S_SHADOW] = sh
-        S[S_SHADOW_T] = t
-        if noisy:
-            tick_normals(k, NK, Z)
-        meas = sense(x, s0, s1, s2, eclipse, t - t_prev if k > 0 else 0.0, P, Z, S)
-        # 2. commands due, then the flight software
-        while C[C_CMD] < CMD.shape[0] and CMD[C[C_CMD], CMD_TICK] <= k:
-            cmd = CMD[C[C_CMD]]
-            uq = (x[0], x[1], x[2], x[3])
-            if int(cmd[CMD_TYPE]) == CMD_GROUND:
-                uq = star_tracker_uplink(x, cmd[CMD_A], cmd[CMD_A + 2], cmd[CMD_A + 3], cmd[CMD_A + 4])
-            fsw_apply_command(cmd, t, uq, (S[S_GBIAS], S[S_GBIAS + 1], S[S_GBIAS + 2]), F, P, LAW, eph, EV, C)
-            C[C_CMD] += 1
-        was_in_interval = F[F_INTERVAL] > 0.5
-        fsw_step(t, meas, F, P, PI, LAW, eph, EV, C)
-        if (F[F_INTERVAL] > 0.5) != was_in_interval:
-            interval_edge(IV, C, not was_in_interval, t, x, S, A)
+            if trig_k == k:
+                n0, n1, n2 = nadir_from_trig(trig_c[0], trig_c[1], trig_c[2], trig_c[3], orb)
+            else:
+                n0, n1, n2 = nadir_I(t, orb)
+            if sun_k == k and k != next_anchor:
+                ct, st = sun_c, sun_s
+            else:
+                th = orb[ORB_THETA0] + orb[ORB_THETA_RATE] * t
+                ct, st = math.cos(th), math.sin(th)
+            xs = x
+        meas, flip = tick_inputs(
+            k, t, xs, n0, n1, n2, ct, st, cos_g, sin_g, noisy, S, F, P, PI, LAW, CMD, orb, eph, NK, Z, EV, C
+        )
+        if inside:
+            quiet = F[F_RELAY] == 0.0 and F[F_RELAY + 1] == 0.0 and F[F_RELAY + 2] == 0.0
+            held = quiet and F[F_ACTIVE] > 0.5 and not flip and k != next_sample
+            if held:
+                k += 1
+                phase += 1
+                if phase >= coarse:
+                    phase -= coarse
+                if k < dense_end:
+                    continue
+                m = d_nt  # the step is taken as integrated
+                x, trig, hg, H = x1d, trig1d, hgd, H1d
+            else:
+                # Tick k needs the truth itself (a valve opens, an interval edge, a sample) or ends
+                # the closed loops (the flight software then samples at the coarse rate again): the
+                # step is cut here, integrated again from its start to tick k.
+                m = k - d_k0
+                x, trig, hg, H = free_step(
+                    x0d, m * Tc, trig0d, half_step_rotation(m * Tc, orb), orb, principal, I_diag, coef, I_B, Iinv_B, H
+                )
+            for j in range(3):
+                S[S_HGG + j] += hg[j]
+            trig_k, trig_c, next_anchor, sun_c, sun_s = end_step(
+                S, d_k0, m, m * Tc, x, trig, ct0, st0, trig_k, trig_c, next_anchor, anchor_ticks, coarse,
+                sun_c_coarse, sun_c_fine, orb,
+            )  # fmt: skip
+            dense_end = -1
+            C[C_K] = k
+            status = check_state(x, P[P_MAX_RATE])
+            if status != STATUS_OK:
+                C[C_STATUS] = status
+                return status
+            if held:
+                sun_k = k
+                continue
+            sun_k = -1  # the pass at tick k goes on with the Sun its sensors saw (ct, st)
+        if flip:
+            interval_edge(IV, C, F[F_INTERVAL] > 0.5, t, x, S, A)
         # 3. telemetry: truth, measurements and the flight software's outputs of this same sample
         if k == next_sample:
             record(REC, C, t, x, meas, S, F, A, eph, sample_ticks * Tc, rec_rows)
@@ -394,40 +516,38 @@ def run_chunk(
                 t_seg = t_next
         else:
             # No valve open over the step (a coast, or a control tick that fires nothing): one
-            # torque-free step; equal steps reuse the end-of-step orbit trig.
+            # torque-free step; equal steps reuse the end-of-step orbit trig. With the loops closed
+            # it is a dense step: back onto the coarse grid, its ticks sampled on the interpolant.
             if trig_k == k:
-                trig = trig_c
+                trig0 = trig_c
             else:
-                trig = orbit_trig(t, orb)
+                trig0 = orbit_trig(t, orb)
+            dense = fine and dense_steps and min(coarse - phase, k_stop - k) > 1
+            if dense:
+                nt = min(coarse - phase, k_stop - k)
+                h = nt * Tc
             rot = rot_coarse if nt == coarse else (rot_fine if nt == 1 else half_step_rotation(h, orb))
-            if principal:
-                x, trig, hg, _, H = rk4_step_principal(x, h, trig, rot, orb, I_diag, coef, H, 0.0, 0.0, 0.0)
-            else:
-                x, trig, hg, _ = rk4_step(x, h, trig, rot, orb, I_B, Iinv_B, 0.0, 0.0, 0.0, True)
+            xn, trig, hg, Hn = free_step(x, h, trig0, rot, orb, principal, I_diag, coef, I_B, Iinv_B, H)
+            if dense:
+                d_k0, d_nt, d_h = k, nt, h
+                x0d, x1d, trig0d, trig1d, trig_i, H1d, hgd = x, xn, trig0, trig, trig0, Hn, hg
+                f0d = free_rate(x, trig0, orb, principal, coef, I_B, Iinv_B)
+                f1d = free_rate(xn, trig, orb, principal, coef, I_B, Iinv_B)
+                ct0, st0 = ct, st
+                dense_end = k + nt
+                k += 1
+                phase += 1
+                if phase >= coarse:
+                    phase -= coarse
+                continue
+            x, H = xn, Hn
             for j in range(3):
                 S[S_HGG + j] += hg[j]
-        # Re-anchor the cached orbit trig from the integer tick now and then (rounding drift).
-        if k + nt > next_anchor:
-            next_anchor += anchor_ticks
-        if k + nt != next_anchor:
-            trig_k = k + nt
-            trig_c = trig
-            S[S_TRIG_K] = trig_k
-            for j in range(4):
-                S[S_TRIG + j] = trig[j]
-        for j in range(7):
-            S[S_X + j] = x[j]
-        # The Sun's angle at the next sample by angle addition (it moves ~1e-7 rad/s).
-        dth = orb[ORB_THETA_RATE] * h
-        cdt, sdt = (
-            (cos_sun_c, sin_sun_c)
-            if nt == coarse
-            else ((cos_sun_f, sin_sun_f) if nt == 1 else (math.cos(dth), math.sin(dth)))
-        )
-        sun_c, sun_s = ct * cdt - st * sdt, st * cdt + ct * sdt
+        trig_k, trig_c, next_anchor, sun_c, sun_s = end_step(
+            S, k, nt, h, x, trig, ct, st, trig_k, trig_c, next_anchor, anchor_ticks, coarse, sun_c_coarse,
+            sun_c_fine, orb,
+        )  # fmt: skip
         sun_k = k + nt
-        S[S_SUN], S[S_SUN + 1] = sun_c, sun_s
-        S[S_SUN_K] = sun_k
         k += nt
         phase += nt
         if phase >= coarse:

@@ -224,6 +224,7 @@ def build(scenario: Scenario, spare: dict[str, np.ndarray] | None = None) -> Run
     PI[L.PI_AUTO_SCAN] = 1 if scenario.schedule.auto_scan_after_acquisition else 0
     PI[L.PI_K_TOTAL] = k_total
     PI[L.PI_REC_MASK] = record_mask(computed_channels(scenario.telemetry.channels))
+    PI[L.PI_DENSE] = 1
     noisy = any(
         v > 0.0
         for v in (

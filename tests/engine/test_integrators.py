@@ -9,7 +9,9 @@ Truth:
 * the orbit angles' cos/sin evaluated directly;
 * the inertial momentum balance ΔH_I = ∫ torque_I dt against the step impulses rk4_step reports;
 * for principal axes, rk4_step_principal (Eq. 6 with Eq. A8) against the same truths, and its
-  gravity-gradient impulse (a momentum difference) against rk4_step's quadrature.
+  gravity-gradient impulse (a momentum difference) against rk4_step's quadrature;
+* a dense step's interpolant (hermite_state) against RK4 run through the same interval in ticks,
+  and its third order: halving the step divides its error by 16.
 """
 
 from __future__ import annotations
@@ -29,7 +31,10 @@ from engine.integrators import (
     STATUS_NONFINITE,
     STATUS_OK,
     check_state,
+    free_rate,
+    free_step,
     half_step_rotation,
+    hermite_state,
     momentum_I,
     orbit_trig,
     propagate,
@@ -39,7 +44,8 @@ from engine.integrators import (
 )
 from engine.orbit import CircularOrbit, rhat_I
 from engine.presets import resolve
-from engine.sim.run import simulate
+from engine.sim.layout import PI_DENSE
+from engine.sim.run import advance, collect, simulate
 from engine.sim.setup import build, initial_state, orbit_vector
 
 # Non-symmetric, non-diagonal inertia [kg·m²] (eigenvalues ~ 5.6e3, 7.2e4, 7.7e4).
@@ -393,3 +399,66 @@ def test_loop_principal_path_matches_the_full_tensor_path(preset: str) -> None:
     assert np.abs(a.telemetry["h_z"] - b.telemetry["h_z"]).max() < 1e-10 * np.abs(a.telemetry["h_z"]).max()
     for ia, ib in zip(a.metrics["control_intervals"], b.metrics["control_intervals"], strict=True):
         assert ia["gg_impulse_nms"] == pytest.approx(ib["gg_impulse_nms"], rel=1e-9)
+
+
+@pytest.mark.parametrize("preset", ["celestial-scan", "offset-scan", "mission"])
+def test_dense_steps_match_integrating_every_control_tick(preset: str) -> None:
+    """While the loops are closed and no valve is open the loop takes one RK4 step back onto the
+    coarse grid, and the flight software samples the ticks inside it on the step's interpolant. With
+    PI_DENSE = 0 the loop integrates every tick instead: the same events at the same times, the same
+    pulses, and telemetry apart by RK4's and the interpolant's own errors (measured for the three
+    presets: q0 7.4e-12, 5.2e-12, 9.3e-11; delta_x 1.8e-10, 6.9e-10, 9.3e-9 deg; h_z 2.3e-12,
+    1.5e-11, 1.5e-11 of its size). Not bit for bit: the dense steps ran.
+    """
+    a = simulate(resolve(preset))
+    run = build(resolve(preset))
+    run.PI[PI_DENSE] = 0
+    b = collect(run, advance(run, run.k_total), 0.0, 0.0)
+    assert a.status == b.status == "succeeded"
+    assert [(e["type"], e["t_s"]) for e in a.events] == [(e["type"], e["t_s"]) for e in b.events]
+    assert a.metrics["pulses"] == b.metrics["pulses"]
+    assert 0.0 < np.abs(a.telemetry["q0"] - b.telemetry["q0"]).max() < 1e-9
+    assert np.abs(a.telemetry["delta_x"] - b.telemetry["delta_x"]).max() < 1e-7
+    assert np.abs(a.telemetry["h_z"] - b.telemetry["h_z"]).max() < 1e-10 * np.abs(a.telemetry["h_z"]).max()
+    for ia, ib in zip(a.metrics["control_intervals"], b.metrics["control_intervals"], strict=True):
+        assert ia["gg_impulse_nms"] == pytest.approx(ib["gg_impulse_nms"], rel=1e-9)
+
+
+# --- dense steps: the interpolant inside a step ------------------------------------------------------
+
+
+def _hermite_error(run, x0: tuple, h: float, ticks: int, principal: bool) -> float:
+    """Largest |hermite_state - x| at the ``ticks - 1`` inner ticks of one step of h [s], x by RK4 in ticks."""
+    orb, I9, Iinv9 = run.orb, run.I9, run.Iinv9
+    I_diag = (I9[0], I9[4], I9[8])
+    coef = principal_coefficients(*I_diag)
+    trig0 = orbit_trig(1234.5, orb)
+    H0 = momentum_I(x0, I_diag)
+    x1, trig1, _, _ = free_step(x0, h, trig0, half_step_rotation(h, orb), orb, principal, I_diag, coef, I9, Iinv9, H0)
+    f0 = free_rate(x0, trig0, orb, principal, coef, I9, Iinv9)
+    f1 = free_rate(x1, trig1, orb, principal, coef, I9, Iinv9)
+    x, trig, H, worst = x0, trig0, H0, 0.0
+    rot = half_step_rotation(h / ticks, orb)
+    for j in range(1, ticks):
+        x, trig, _, H = free_step(x, h / ticks, trig, rot, orb, principal, I_diag, coef, I9, Iinv9, H)
+        xs = hermite_state(x0, f0, x1, f1, j / ticks, h)
+        worst = max(worst, float(np.abs(np.array(xs) - np.array(x)).max()))
+    return worst
+
+
+@pytest.mark.parametrize("principal", [True, False])
+def test_dense_step_interpolant_follows_the_ticks_and_is_third_order(principal: bool) -> None:
+    """Inside a 0.5-s step at 0.67 deg/s (the scan's spin and a nutation) the interpolant is within
+    1e-12 of the state that RK4 reaches tick by tick (measured 3.0e-13); at twice the rates the error
+    grows as |w|^4 (4.5e-12, 15.0x), and halving the step divides it by 16 (17.4x: O(h^4))."""
+    run = build(resolve("celestial-scan"))
+    q = tuple(float(v) for v in run.S[:4])
+    w = np.array([1e-3, -2e-3, float(run.S[6])])
+    slow = _hermite_error(run, (*q, *w), 0.5, 10, principal)
+    fast = _hermite_error(run, (*q, *(2.0 * w)), 0.5, 10, principal)
+    assert 1e-14 < slow < 1e-12
+    assert 8.0 < fast / slow < 32.0  # (2 |w|)^4 / |w|^4 = 16
+    ratio = _hermite_error(run, (*q, *(2.0 * w)), 0.5, 10, principal) / _hermite_error(
+        run, (*q, *(2.0 * w)), 0.25, 5, principal
+    )
+    assert 12.0 < ratio < 20.0
