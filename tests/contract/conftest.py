@@ -43,7 +43,8 @@ SHORT_RUN: dict[str, Any] = {"preset": "gg-free-spin", "overrides": {"duration_s
 def long_run(duration_s: float = 5.0e6) -> dict[str, Any]:
     """A run that keeps a worker busy for seconds (celestial-scan, sparse telemetry): time to cancel it.
 
-    The default took 3.0 s in the engine alone on 2026-12-21 (it took 10+ s when first written).
+    The default took 3.0 s in the engine alone on 2026-12-21 (it took 10+ s when first written), and
+    1.7 s after the dense steps (e7b8cac).
     """
     return {"preset": "celestial-scan", "overrides": {"duration_s": duration_s, "telemetry.sample_interval_s": 1000.0}}
 

@@ -43,7 +43,13 @@ ACQUISITION = {"preset": "sun-acquisition"}  # Fig. 4
 MISSION = {"preset": "mission"}  # acquisition, hand-over to the scan, then the 30 deg offset scan
 # Seconds of work for the one worker, with sparse telemetry: long enough to watch it run.
 LIVE = {"preset": "celestial-scan", "overrides": {"duration_s": 2.0e6, "telemetry.sample_interval_s": 100.0}}
-CANCEL = {"preset": "celestial-scan", "overrides": {"duration_s": 5.0e6, "telemetry.sample_interval_s": 100.0}}
+# A step of one tick (step_s = the control period) integrates every tick, so the run's time does
+# not shrink with a faster coast or control interval: 5.1 s in the engine alone on 2026-12-21,
+# where 5e6 s at 0.5-s steps had fallen to 1.8 s and could end before the page's cancel landed.
+CANCEL = {
+    "preset": "celestial-scan",
+    "overrides": {"duration_s": 2.5e6, "step_s": 0.05, "telemetry.sample_interval_s": 100.0},
+}
 # Three free spins at different rates, and a fourth member whose rate is out of range (failed at once).
 SWEEP_RATES = [0.1, 0.12, 0.14, 100.0]
 SWEEP = {

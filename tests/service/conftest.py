@@ -33,7 +33,8 @@ def warm_engine() -> None:
 def long_run(duration_s: float = 1.0e6) -> dict[str, Any]:
     """A celestial-scan run that keeps a worker busy for seconds (sparse telemetry).
 
-    In the engine alone on 2026-12-21: 1e6 s took 0.67 s, 1.5e6 s 0.88 s, 5e6 s 2.75 s.
+    In the engine alone on 2026-12-21: 1e6 s took 0.67 s, 1.5e6 s 0.88 s, 5e6 s 2.75 s; after the
+    dense steps (e7b8cac) 5e6 s took 1.8 s.
     """
     return {
         "preset": "celestial-scan",

@@ -97,7 +97,7 @@ def test_stop_and_restart_loses_nothing(tmp_path: Path, databases: Any) -> None:
     with serve(db_url, 1, tmp_path) as (client, process):
         wait_for(lambda: all(_state(client, i)["state"] == "succeeded" for i in queued), timeout_s=60)
         wait_for(lambda: client.get("/readyz").status_code == 200, timeout_s=30)
-        long_id = client.post("/v1/runs", json=long_run(4e6)).json()["id"]  # 2.3 s of engine: the stop lands mid-run
+        long_id = client.post("/v1/runs", json=long_run(5e6)).json()["id"]  # 1.7 s of engine: the stop lands mid-run
         behind = client.post("/v1/runs", json=SHORT).json()["id"]
         wait_for(lambda: _state(client, long_id)["progress"] > 0.02, timeout_s=30)
         assert _state(client, behind)["state"] == "queued"
@@ -120,7 +120,7 @@ def test_stop_and_restart_loses_nothing(tmp_path: Path, databases: Any) -> None:
         wait_for(lambda: _state(client, behind)["state"] == "succeeded", timeout_s=60)
         wait_for(lambda: _state(client, long_id)["state"] == "succeeded", timeout_s=90)
         doc = _state(client, long_id)
-        assert doc["attempt"] == 2 and doc["telemetry"]["samples"] == 40001
+        assert doc["attempt"] == 2 and doc["telemetry"]["samples"] == 50001
         stop(process)
 
 
