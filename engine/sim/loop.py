@@ -298,8 +298,8 @@ def tick_inputs(
 @inline_kernel
 def end_step(
     S: np.ndarray, k: int, nt: int, h: float, x: tuple, trig: tuple, ct: float, st: float, trig_k: int,
-    trig_c: tuple,
-    next_anchor: int, anchor_ticks: int, coarse: int, sun_c_coarse: tuple, sun_c_fine: tuple, orb: np.ndarray,
+    trig_c: tuple, next_anchor: int, anchor_ticks: int, coarse: int, sun_c_coarse: tuple, sun_c_fine: tuple,
+    orb: np.ndarray,
 ) -> tuple[int, tuple, int, float, float]:  # fmt: skip
     """Bookkeeping of a step of nt ticks (h [s]) from tick k that ended in state x, orbit trig ``trig``.
 
@@ -395,10 +395,10 @@ def run_chunk(
     phase = k % coarse
     # A dense step (the loops closed, no valve open): one RK4 step back onto the coarse grid, the
     # ticks inside it sampled on its interpolant. While k < dense_end, tick k lies inside the step
-    # that started at tick d_k0 in state x0d and ends in x1d (not yet taken: x is still x0d).
+    # that started at tick d_k0 in state x (not advanced until the step is taken) and ends in x1d.
     dense_end = -1
     d_k0, d_nt, d_h = 0, 1, Tc
-    x0d, f0d, x1d, f1d = x, x, x, x
+    f0d, x1d, f1d = x, x, x
     trig0d, trig1d, trig_i, H1d = trig_c, trig_c, trig_c, H
     hgd = (0.0, 0.0, 0.0)
     ct0, st0 = sun_c, sun_s
@@ -415,7 +415,7 @@ def run_chunk(
             trig_i = (ca, sa, cb, sb)
             n0, n1, n2 = nadir_from_trig(ca, sa, cb, sb, orb)
             ct, st = rotate(ct, st, sun_c_fine[0], sun_c_fine[1])
-            xs = hermite_state(x0d, f0d, x1d, f1d, (k - d_k0) / d_nt, d_h)
+            xs = hermite_state(x, f0d, x1d, f1d, (k - d_k0) / d_nt, d_h)
         else:
             if trig_k == k:
                 n0, n1, n2 = nadir_from_trig(trig_c[0], trig_c[1], trig_c[2], trig_c[3], orb)
@@ -448,7 +448,7 @@ def run_chunk(
                 # step is cut here, integrated again from its start to tick k.
                 m = k - d_k0
                 x, trig, hg, H = free_step(
-                    x0d, m * Tc, trig0d, half_step_rotation(m * Tc, orb), orb, principal, I_diag, coef, I_B, Iinv_B, H
+                    x, m * Tc, trig0d, half_step_rotation(m * Tc, orb), orb, principal, I_diag, coef, I_B, Iinv_B, H
                 )
             for j in range(3):
                 S[S_HGG + j] += hg[j]
@@ -522,15 +522,16 @@ def run_chunk(
                 trig0 = trig_c
             else:
                 trig0 = orbit_trig(t, orb)
-            dense = fine and dense_steps and min(coarse - phase, k_stop - k) > 1
+            to_grid = min(coarse - phase, k_stop - k)
+            dense = fine and dense_steps and to_grid > 1
             if dense:
-                nt = min(coarse - phase, k_stop - k)
+                nt = to_grid
                 h = nt * Tc
             rot = rot_coarse if nt == coarse else (rot_fine if nt == 1 else half_step_rotation(h, orb))
             xn, trig, hg, Hn = free_step(x, h, trig0, rot, orb, principal, I_diag, coef, I_B, Iinv_B, H)
             if dense:
                 d_k0, d_nt, d_h = k, nt, h
-                x0d, x1d, trig0d, trig1d, trig_i, H1d, hgd = x, xn, trig0, trig, trig0, Hn, hg
+                x1d, trig0d, trig1d, trig_i, H1d, hgd = xn, trig0, trig, trig0, Hn, hg
                 f0d = free_rate(x, trig0, orb, principal, coef, I_B, Iinv_B)
                 f1d = free_rate(xn, trig, orb, principal, coef, I_B, Iinv_B)
                 ct0, st0 = ct, st
