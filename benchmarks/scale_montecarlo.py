@@ -22,6 +22,7 @@ import secrets
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from pathlib import Path
 from typing import Any
@@ -176,6 +177,8 @@ def run_once(
                     raise SystemExit(f"serve exited: {proc.wait()}")
                 found = re.search(r"listening on (http://\S+)", line)
                 address = found.group(1) if found else None
+            # Drained from here on: a pipe nobody reads blocks the service's writes to it once full.
+            threading.Thread(target=proc.stderr.read, daemon=True).start()
             client = httpx.Client(base_url=address, timeout=600)
             while client.get("/readyz").status_code != 200:  # workers warmed up and alive
                 time.sleep(0.2)

@@ -7,6 +7,7 @@ import os
 import re
 import subprocess
 import sys
+import threading
 import time
 from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
@@ -87,6 +88,8 @@ def server(db_url: str, *, serve_workers: int | None = None, env: dict[str, str]
                     raise RuntimeError("serve exited")
                 found = re.search(r"listening on (http://\S+)", line)
                 address = found.group(1) if found else ""
+        # Drained from here on: a pipe nobody reads blocks the service's writes to it once full.
+        threading.Thread(target=process.stderr.read, daemon=True).start()
         _wait_up(address)
         yield address
     finally:

@@ -58,11 +58,13 @@ class StopFlag:
         return bool(self._value.value)
 
 
-def worker_process_main(settings: Settings, worker_id: str, doorbell: Any, stop_event: Any) -> None:
-    """Entry point of a worker process (spawned: imports start here)."""
+def worker_process_main(
+    settings: Settings, worker_id: str, doorbell: Any, stop_event: Any, log_level: int = logging.INFO
+) -> None:
+    """Entry point of a worker process (spawned: imports start here); logs at ``log_level``."""
     os.environ.update(SINGLE_THREAD_ENV)
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent coordinates shutdown
-    logging.basicConfig(level=logging.INFO, format=f"%(asctime)s {worker_id} %(levelname)s %(name)s: %(message)s")
+    logging.basicConfig(level=log_level, format=f"%(asctime)s {worker_id} %(levelname)s %(name)s: %(message)s")
     if settings.worker_warmup:
         warm_up()  # holds no run yet: SIGTERM still simply ends the process
 
@@ -154,12 +156,14 @@ class WorkerPool:
 
     def _spawn(self, index: int) -> _Slot:
         worker_id = f"{socket.gethostname()}:w{index}:{secrets.token_hex(3)}"
+        # The parent's level (``spinaxis serve --log-level``): a spawned child starts unconfigured.
+        level = logging.getLogger().getEffectiveLevel()
         saved = {k: os.environ.get(k) for k in SINGLE_THREAD_ENV}
         os.environ.update(SINGLE_THREAD_ENV)  # inherited by the child before it imports numpy
         try:
             process = self._ctx.Process(
                 target=worker_process_main,
-                args=(self.settings, worker_id, self.doorbell, self.stop_event),
+                args=(self.settings, worker_id, self.doorbell, self.stop_event, level),
                 name=f"spinaxis-worker-{index}",
                 daemon=False,
             )

@@ -21,10 +21,10 @@ from service.models import run_attempts
 from tests.service.conftest import SHORT, long_run, wait_for
 
 
-def serve_command(workers: int, host: str | None = None) -> list[str]:
+def serve_command(workers: int, host: str | None = None, log_level: str = "warning") -> list[str]:
     """``spinaxis serve`` on any free port with ``workers`` local workers."""
     return [sys.executable, "-m", "service.cli.main", "serve", "--port", "0", "--workers", str(workers),
-            "--log-level", "warning", *(["--host", host] if host else [])]  # fmt: skip
+            "--log-level", log_level, *(["--host", host] if host else [])]  # fmt: skip
 
 
 def serve_environment(db_url: str, env: dict[str, str]) -> dict[str, str]:
@@ -40,11 +40,22 @@ def serve_environment(db_url: str, env: dict[str, str]) -> dict[str, str]:
 
 @contextmanager
 def serve(
-    db_url: str, workers: int, cwd: Path, *, host: str | None = None, seen: list[str] | None = None, **env: str
+    db_url: str,
+    workers: int,
+    cwd: Path,
+    *,
+    host: str | None = None,
+    seen: list[str] | None = None,
+    log_level: str = "warning",
+    **env: str,
 ) -> Iterator[tuple[httpx.Client, subprocess.Popen[str]]]:
     """Start ``spinaxis serve --port 0`` and yield a client on its address (``seen``: its first stderr lines)."""
     process = subprocess.Popen(
-        serve_command(workers, host), cwd=cwd, env=serve_environment(db_url, env), stderr=subprocess.PIPE, text=True
+        serve_command(workers, host, log_level),
+        cwd=cwd,
+        env=serve_environment(db_url, env),
+        stderr=subprocess.PIPE,
+        text=True,
     )
     assert process.stderr is not None
     address = None
@@ -177,6 +188,18 @@ def _cli(*args: str, cwd: Path) -> subprocess.CompletedProcess[str]:
     return subprocess.run(
         [sys.executable, "-m", "service.cli.main", *args], cwd=cwd, env=env, capture_output=True, text=True, timeout=120
     )
+
+
+def test_the_workers_log_at_the_level_serve_was_given(tmp_path: Path, databases: Any) -> None:
+    """A worker process logs at ``--log-level``: at "warning" its per-run lines stay out of stderr
+    (they once came at INFO whatever the level, and filled a pipe nobody read at 10,000 runs)."""
+    claimed = re.compile(r" INFO service\.worker: run \S+ attempt 1 claimed by ")
+    for level, expected in (("info", True), ("warning", False)):
+        with serve(databases.new(migrated=False), 1, tmp_path, log_level=level) as (client, process):
+            run_id = client.post("/v1/runs", json=SHORT).json()["id"]
+            wait_for(lambda: _state(client, run_id)["state"] == "succeeded", timeout_s=60)  # noqa: B023
+            err = stop(process)
+        assert bool(claimed.search(err)) is expected, (level, err[-2000:])
 
 
 def test_serve_without_keys_says_the_api_is_open(tmp_path: Path, databases: Any) -> None:
