@@ -63,6 +63,8 @@ class RunRow(Base):
         sa.CheckConstraint(f"state IN {RUN_STATES!r}", name="state"),
         sa.Index("ix_runs_state_seq", "state", "seq"),
         sa.Index("ix_runs_sweep_member", "sweep_id", "member_index", unique=True),
+        # A sweep's members by state, covering its polls and claims (migration 0004).
+        sa.Index("ix_runs_sweep_state", "sweep_id", "state", "member_index", "id"),
         sa.Index("ix_runs_owner_seq", "owner", "seq"),  # an owner's runs, newest first
         sa.Index("ix_runs_owner_state", "owner", "state"),  # an owner's queued runs (the queue limit)
         {"sqlite_autoincrement": True},
