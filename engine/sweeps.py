@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Iterator
+from array import array
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -148,20 +149,34 @@ def scalar_metrics(metrics: dict[str, Any]) -> dict[str, float]:
 def aggregate(rows: list[dict[str, float]], percentiles: tuple[int, ...] = PERCENTILES) -> dict[str, dict[str, float]]:
     """count, min, max, mean and the ``percentiles`` (p5, p50, p95) of every metric over the members that have it.
 
-    The members are laid out as one matrix, metric by member, filled a block of members with the
-    same metric names at a time: the statistics of each metric are those of the 1-D array of its
-    values in member order, as numpy computes them.
+    The statistics of each metric are those of the 1-D array of its values in member order, as numpy
+    computes them (:func:`aggregate_members`).
     """
-    names = sorted({k for row in rows for k in row})
-    col = {name: j for j, name in enumerate(names)}
-    values = np.zeros((len(names), len(rows)))
-    present = np.zeros((len(names), len(rows)), dtype=bool)
+    return aggregate_members([(tuple(row), array("d", row.values())) for row in rows], percentiles)
+
+
+def aggregate_members(
+    members: Sequence[tuple[tuple[str, ...], array]], percentiles: tuple[int, ...] = PERCENTILES
+) -> dict[str, dict[str, float]]:
+    """:func:`aggregate` of members given as (metric names, their values as an ``array('d')``), in member order.
+
+    The members are laid out as one matrix, metric by member, filled a block of members with the
+    same metric names at a time, each block from the members' bytes: no dict or list per member (a
+    poll of a 10,000-member sweep spent 20-55 ms building dicts and 16 ms in np.array on them).
+    """
     groups: dict[tuple[str, ...], list[int]] = {}
-    for i, row in enumerate(rows):
-        groups.setdefault(tuple(row), []).append(i)
-    for keys, members in groups.items():
-        at = np.ix_([col[k] for k in keys], members)
-        values[at] = np.array([list(rows[i].values()) for i in members], dtype=float).reshape(len(members), -1).T
+    for i, (keys, vals) in enumerate(members):
+        if vals.typecode != "d" or len(vals) != len(keys):
+            raise ValueError(f"member {i}: expected array('d') of {len(keys)} values")
+        groups.setdefault(keys, []).append(i)
+    names = sorted({k for keys in groups for k in keys})
+    col = {name: j for j, name in enumerate(names)}
+    values = np.zeros((len(names), len(members)))
+    present = np.zeros((len(names), len(members)), dtype=bool)
+    for keys, idx in groups.items():
+        at = np.ix_([col[k] for k in keys], idx)
+        block = np.frombuffer(b"".join([members[i][1] for i in idx]), dtype=np.float64)
+        values[at] = block.reshape(len(idx), len(keys)).T
         present[at] = True
     out: dict[str, dict[str, float]] = {}
     for j, name in enumerate(names):

@@ -44,15 +44,16 @@ class SweepMetricsCache:
         members = self._refresh(conn, sweep_id)
         return [(index, dict(zip(names, values, strict=True))) for index, names, values in _ordered(members)]
 
-    def summary(self, conn: Any, sweep_id: str, summarize: Callable[[list[dict[str, float]]], Any]) -> Any:
-        """``summarize`` of the members' scalar metrics (by member index), kept while no member is added or gone."""
+    def summary(self, conn: Any, sweep_id: str, summarize: Callable[[list[tuple[tuple[str, ...], array]]], Any]) -> Any:
+        """``summarize`` of the members' scalar metrics as (names, values), by member index (as
+        engine.sweeps.aggregate_members takes them), kept while no member is added or gone."""
         members = self._refresh(conn, sweep_id)
         ids = frozenset(members)
         with self._lock:
             kept = self._summaries.get(sweep_id)
         if kept is not None and kept[0] == ids:
             return kept[1]
-        value = summarize([dict(zip(names, values, strict=True)) for _, names, values in _ordered(members)])
+        value = summarize([(names, values) for _, names, values in _ordered(members)])
         with self._lock:
             if sweep_id in self._sweeps:
                 self._summaries[sweep_id] = (ids, value)

@@ -12,6 +12,7 @@ import copy
 import csv
 import io
 import json
+from array import array
 from collections.abc import Iterator
 from typing import Any
 
@@ -19,7 +20,7 @@ import sqlalchemy as sa
 from pydantic import ValidationError
 from sqlalchemy.engine import RowMapping
 
-from engine.sweeps import aggregate, base_scenario, check_paths, expand, member_count
+from engine.sweeps import aggregate_members, base_scenario, check_paths, expand, member_count
 from schemas.overrides import OverrideError
 from schemas.scenario import Scenario
 from schemas.sweeps import SweepCreate
@@ -175,8 +176,8 @@ def sweep_state(count: int, counts: dict[str, int], cancel_requested: bool) -> s
     return "succeeded"
 
 
-def _aggregates(values: list[dict[str, float]]) -> dict[str, dict[str, float]]:
-    return aggregate(values, percentiles=(5, 50, 90, 95))
+def _aggregates(members: list[tuple[tuple[str, ...], array]]) -> dict[str, dict[str, float]]:
+    return aggregate_members(members, percentiles=(5, 50, 90, 95))
 
 
 def sweep_document(

@@ -2,11 +2,22 @@
 
 from __future__ import annotations
 
+from array import array
+
 import numpy as np
 import pytest
 from pydantic import ValidationError
 
-from engine.sweeps import aggregate, base_scenario, check_paths, expand, member_count, member_seed, scalar_metrics
+from engine.sweeps import (
+    aggregate,
+    aggregate_members,
+    base_scenario,
+    check_paths,
+    expand,
+    member_count,
+    member_seed,
+    scalar_metrics,
+)
 from schemas.overrides import OverrideError
 from schemas.sweeps import SweepCreate
 
@@ -132,9 +143,11 @@ def test_aggregate_equals_the_metric_by_metric_reference_bit_for_bit(seed: int) 
     rows[0]["m3"] = float("nan")
     for case in (rows, rows[:1], [{}], []):
         for percentiles in ((5, 50, 95), (5, 50, 90, 95)):
-            got = aggregate(case, percentiles=percentiles)
             want = _aggregate_one_metric_at_a_time(case, percentiles)
-            assert got.keys() == want.keys()
-            for name in want:  # == on floats, NaN equal to NaN
-                assert np.array_equal(list(got[name].values()), list(want[name].values()), equal_nan=True), name
-                assert list(got[name]) == list(want[name])
+            # As the service's metrics cache holds the members: names, and the values as doubles.
+            kept = [(tuple(row), array("d", row.values())) for row in case]
+            for got in (aggregate(case, percentiles=percentiles), aggregate_members(kept, percentiles)):
+                assert got.keys() == want.keys()
+                for name in want:  # == on floats, NaN equal to NaN
+                    assert np.array_equal(list(got[name].values()), list(want[name].values()), equal_nan=True), name
+                    assert list(got[name]) == list(want[name])
