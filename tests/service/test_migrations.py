@@ -157,3 +157,32 @@ def test_cli_db_upgrade_refuses_a_bad_url_in_one_line(tmp_path: Path) -> None:
     )  # fmt: skip
     assert out.returncode == 2
     assert out.stderr.startswith("spinaxis: error: ") and out.stderr.count("\n") == 1, out.stderr
+
+
+@pytest.mark.usefixtures("sqlite_only")
+def test_a_sweeps_polls_and_claims_read_the_sweep_state_index(db_url: str) -> None:
+    """The statements of a sweep's poll (service/sweeps/service.py, metrics_cache.py) and of a
+    worker's sibling claim (service/sweeps/batch.py) seek ix_runs_sweep_state (migration 0004),
+    the poll's without reading the members' rows."""
+    from service.models import runs
+
+    c = runs.c
+    statements = {
+        "counts": (sa.select(c.state, sa.func.count()).where(c.sweep_id == "swp").group_by(c.state), True),
+        "succeeded": (sa.select(c.id, c.member_index).where(c.sweep_id == "swp", c.state == "succeeded"), True),
+        "claim": (
+            sa.select(c.id, c.attempt, c.scenario)
+            .where(c.sweep_id == "swp", c.state == "queued")
+            .order_by(c.member_index)
+            .limit(8),
+            False,
+        ),
+    }
+    engine = sa.create_engine(db_url)
+    with engine.connect() as conn:
+        for name, (statement, covering) in statements.items():
+            sql = str(statement.compile(engine, compile_kwargs={"literal_binds": True}))
+            plan = " ".join(str(row[-1]) for row in conn.exec_driver_sql(f"EXPLAIN QUERY PLAN {sql}"))
+            index = "USING COVERING INDEX ix_runs_sweep_state" if covering else "USING INDEX ix_runs_sweep_state"
+            assert index in plan and "TEMP B-TREE" not in plan, (name, plan)
+    engine.dispose()
