@@ -41,8 +41,12 @@ SCAN = {"preset": "celestial-scan"}  # the paper's Figs. 5-8: 200 min, four cont
 FREE = {"preset": "gg-free-spin", "overrides": {"duration_s": 600}}
 ACQUISITION = {"preset": "sun-acquisition"}  # Fig. 4
 MISSION = {"preset": "mission"}  # acquisition, hand-over to the scan, then the 30 deg offset scan
-# Seconds of work for the one worker, with sparse telemetry: long enough to watch it run.
-LIVE = {"preset": "celestial-scan", "overrides": {"duration_s": 2.0e6, "telemetry.sample_interval_s": 100.0}}
+# Seconds of work for the one worker, with sparse telemetry: long enough to watch it run. Every
+# tick integrated, as CANCEL below: at 0.5-s steps 2e6 s had fallen to 0.7 s of engine.
+LIVE = {
+    "preset": "celestial-scan",
+    "overrides": {"duration_s": 2.0e6, "step_s": 0.05, "telemetry.sample_interval_s": 100.0},
+}
 # A step of one tick (step_s = the control period) integrates every tick, so the run's time does
 # not shrink with a faster coast or control interval: 5.1 s in the engine alone on 2026-12-21,
 # where 5e6 s at 0.5-s steps had fallen to 1.8 s and could end before the page's cancel landed.

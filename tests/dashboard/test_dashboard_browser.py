@@ -218,6 +218,19 @@ def test_run_page_of_a_free_spin(
     _clean(log, live_server)
 
 
+# The run page's progress (None once the bar is gone) and whether the results and the cancel
+# button show, read together.
+_LIVE_JS = """() => {
+    const shown = (el) => el !== null && el.getClientRects().length > 0 && getComputedStyle(el).visibility !== "hidden";
+    const bar = document.querySelector("#run-progress .progress");
+    return {
+        progress: bar === null ? null : Number(bar.getAttribute("aria-valuenow") || 0),
+        results_visible: shown(document.querySelector("#results")),
+        cancel_visible: shown(document.querySelector("#cancel")),
+    };
+}"""
+
+
 @pytest.mark.usefixtures("runs")  # the short runs first: this one keeps the worker busy for seconds
 def test_run_page_follows_a_run_live_until_it_finishes(
     page: tuple[Any, PageLog], live_server: LiveServer, artifacts: Path
@@ -226,10 +239,10 @@ def test_run_page_follows_a_run_live_until_it_finishes(
     run_id = live_server.submit(LIVE)
     pg.goto(f"{live_server.base_url}/runs/{run_id}")
     pg.wait_for_selector('body[data-state="running"] #run-progress .progress', timeout=30_000)
-    progress = pg.locator("#run-progress .progress")
-    wait_for(lambda: progress.count() == 0 or float(progress.get_attribute("aria-valuenow") or 0) >= 25, 60.0, 0.05)
-    if progress.count():  # still running: the progress bar moves, the figures wait for the results
-        assert pg.locator("#results").is_hidden() and pg.locator("#cancel").is_visible()
+    # One read of the page at a time: the bar can go between two reads when the run finishes.
+    live = wait_for(lambda: v if (v := pg.evaluate(_LIVE_JS))["progress"] is None or v["progress"] >= 25 else None)
+    if live["progress"] is not None:  # still running: the progress bar moves, the figures wait for the results
+        assert not live["results_visible"] and live["cancel_visible"]
         _shot(pg, artifacts, "run-live.png")
     pg.wait_for_selector('body[data-loaded="true"]', state="attached", timeout=90_000)
     assert pg.get_attribute("body", "data-state") == "succeeded"
