@@ -42,7 +42,8 @@ FREE = {"preset": "gg-free-spin", "overrides": {"duration_s": 600}}
 ACQUISITION = {"preset": "sun-acquisition"}  # Fig. 4
 MISSION = {"preset": "mission"}  # acquisition, hand-over to the scan, then the 30 deg offset scan
 # Seconds of work for the one worker, with sparse telemetry: long enough to watch it run. Every
-# tick integrated, as CANCEL below: at 0.5-s steps 2e6 s had fallen to 0.7 s of engine.
+# tick integrated, as CANCEL below: in the engine alone, with a CI run sharing the cores, 10.4 to
+# 11.8 s, where 2e6 s at 0.5-s steps took 1.6 to 1.8 s (2026-12-21) and shrank with every speed-up.
 LIVE = {
     "preset": "celestial-scan",
     "overrides": {"duration_s": 2.0e6, "step_s": 0.05, "telemetry.sample_interval_s": 100.0},
