@@ -40,22 +40,35 @@ def _sinc_series(x2: float) -> float:
 
 
 @inline_kernel
+def cos_sinc_series(x2: float) -> tuple[float, float]:
+    """``(cos x, sin x / x)`` from ``x2 = x²`` [rad²] by the series alone: x2 < COS_SINC_SERIES_MAX_SQ.
+
+    No branch and no call, so a loop over samples of it can be vectorised."""
+    return 1.0 + x2 * (_C1 + x2 * (_C2 + x2 * (_C3 + x2 * (_C4 + x2 * _C5)))), _sinc_series(x2)
+
+
+@inline_kernel
 def cos_sinc_sq(x2: float) -> tuple[float, float]:
     """``(cos x, sin x / x)`` from ``x2 = x²`` [rad²]; the series when x2 < COS_SINC_SERIES_MAX_SQ."""
     if x2 < COS_SINC_SERIES_MAX_SQ:
-        c = 1.0 + x2 * (_C1 + x2 * (_C2 + x2 * (_C3 + x2 * (_C4 + x2 * _C5))))
-        return c, _sinc_series(x2)
+        return cos_sinc_series(x2)
     x = math.sqrt(x2)
     return math.cos(x), math.sin(x) / x
+
+
+@inline_kernel
+def asin_series(x: float) -> float:
+    """asin(x) [rad] by the Taylor series alone: |x| <= ASIN_SERIES_MAX (no branch, no call)."""
+    z = x * x
+    p = _A1 + z * (_A2 + z * (_A3 + z * (_A4 + z * (_A5 + z * (_A6 + z * (_A7 + z * _A8))))))
+    return x + x * z * p
 
 
 @inline_kernel
 def asin_small(x: float) -> float:
     """asin(x) [rad]: the Taylor series for |x| <= ASIN_SERIES_MAX, libm beyond (x in [-1, 1])."""
     if abs(x) <= ASIN_SERIES_MAX:
-        z = x * x
-        p = _A1 + z * (_A2 + z * (_A3 + z * (_A4 + z * (_A5 + z * (_A6 + z * (_A7 + z * _A8))))))
-        return x + x * z * p
+        return asin_series(x)
     return math.asin(x)
 
 

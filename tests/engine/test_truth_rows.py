@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from engine.integrators import ORB_THETA_RATE
 from engine.presets import resolve
 from engine.sim import layout
 from engine.sim.run import advance
@@ -72,3 +73,32 @@ def test_the_reference_error_outside_mode_3_is_the_sun_error_and_mode_3_keeps_th
     np.testing.assert_allclose(filled[~offset], ref["error"][~offset], rtol=0, atol=1e-13)
     assert np.array_equal(filled[offset], loop_values[offset])
     assert float(np.abs(filled[offset] - ref["error"][offset]).max()) > 0.1  # [rad]
+
+
+def test_samples_beyond_the_series_take_the_second_pass_and_equal_the_reference(recorded) -> None:
+    """Samples where the first pass's series do not hold (the Sun angle after ~10 days, deltas above
+    7 deg, a ref_error to complete far off the Sun line) are done again by the scalar pass: every
+    row and the completed ref_error equal the numpy reference, in both regimes."""
+    run, _, _ = recorded
+    rng = np.random.default_rng(7)
+    n = 4000
+    t = np.sort(rng.uniform(0.0, 3.0e6, n))  # [s]: the Sun angle's increment passes 0.1 rad
+    q = rng.normal(size=(n, 4))
+    q[: n // 2, 1:3] *= 1e-3  # half the samples near the Sun line, half anywhere
+    q /= np.linalg.norm(q, axis=1, keepdims=True)
+    X = np.vstack([q.T, rng.normal(scale=0.02, size=(3, n))])
+    ref = truth_channels(t, np.ascontiguousarray(X.T), run.orb, run.I_B, run.spin_ref_rad_s)
+    names = ("delta_x", "delta_y", "spin_rate_error", "h_x", "h_y", "h_z")
+    want = np.array([name in names for name in TRUTH_ROW_NAMES], dtype=np.uint8)
+    ref_err = np.where(np.arange(n) % 3 == 0, 0.5, np.nan)  # every third sample as in Mode 3: kept
+    got = truth_rows(t, X, run.orb, np.ascontiguousarray(run.I_B), run.spin_ref_rad_s, want, ref_err)
+    for k, name in enumerate(names):
+        scale = max(1.0, float(np.abs(ref[name]).max()))
+        np.testing.assert_allclose(got[k], ref[name], rtol=0, atol=1e-13 * scale, err_msg=name)
+    kept = np.arange(n) % 3 == 0
+    assert np.array_equal(ref_err[kept], np.full(kept.sum(), 0.5))
+    np.testing.assert_allclose(ref_err[~kept], ref["error"][~kept], rtol=0, atol=1e-13)
+    # Both regimes are present: deltas below and above the series' 7 deg, Sun angles both sides of 0.1 rad.
+    small = np.abs(ref["delta_x"]) < 0.12
+    assert 0 < small.sum() < n
+    assert (run.orb[ORB_THETA_RATE] * t[0]) ** 2 < 0.01 < (run.orb[ORB_THETA_RATE] * t[-1]) ** 2
