@@ -7,11 +7,11 @@ from dataclasses import dataclass, field
 from typing import Annotated
 
 import sqlalchemy as sa
-from fastapi import Depends, Request
+from fastapi import Depends, Header, Request
 
 from service.auth import Authenticator
 from service.db import Database
-from service.idempotency import IdempotencyStore
+from service.idempotency import IDEMPOTENCY_KEY_PATTERN, IdempotencyStore
 from service.models import service_meta
 from service.pagination import PageTokens
 from service.queue import JobQueue
@@ -83,3 +83,15 @@ async def get_state(request: Request) -> AppState:
 
 
 StateDep = Annotated[AppState, Depends(get_state)]
+
+# The Idempotency-Key of a creating POST. Documented here, checked by service.idempotency.check_key
+# (so that a bad key is a 400 of its own type, not a validation error).
+IdempotencyKeyHeader = Annotated[
+    str | None,
+    Header(
+        alias="Idempotency-Key",
+        description="a client-generated key (UUID) making retries safe; 1-255 printable ASCII "
+        "characters without surrounding spaces (else 400 invalid-idempotency-key)",
+        json_schema_extra={"minLength": 1, "maxLength": 255, "pattern": IDEMPOTENCY_KEY_PATTERN},
+    ),
+]

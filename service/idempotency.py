@@ -92,6 +92,16 @@ class IdempotencyStore:
                 continue
         return self._begin(scope, digest)
 
+    def begin_request(
+        self, key: str | None, method: str, path: str, owner: str, body: Any
+    ) -> tuple[KeyScope | None, StoredResponse | None]:
+        """:meth:`begin` for a request with ``key`` (None: none, nothing to own) and parsed ``body``:
+        the scope now owned, or the response to replay."""
+        if key is None:
+            return None, None
+        scope = KeyScope(check_key(key), method, path, owner)
+        return scope, self.begin(scope, request_hash(body))
+
     def _begin(self, scope: KeyScope, digest: str) -> StoredResponse | None:
         now = utcnow()
         with self.db.write() as conn:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 from typing import Annotated, Any
 
-from fastapi import APIRouter, Depends, Header, Query, Request
+from fastapi import APIRouter, Depends, Query, Request
 from fastapi.responses import Response
 
 from schemas.api import (
@@ -22,8 +22,7 @@ from schemas.api import (
 )
 from service.auth import PrincipalDep
 from service.bodies import read_json, validate_body
-from service.deps import AppState, StateDep, get_state
-from service.idempotency import IDEMPOTENCY_KEY_PATTERN
+from service.deps import AppState, IdempotencyKeyHeader, StateDep, get_state
 from service.ids import is_run_id
 from service.problems import ProblemError, problem_openapi, validation_problem
 from service.runs import service
@@ -85,16 +84,7 @@ def create_run(
     state: StateDep,
     principal: PrincipalDep,
     body: Annotated[RunCreateBody, Depends(run_create_body)],
-    idempotency_key: Annotated[
-        str | None,
-        Header(
-            alias="Idempotency-Key",
-            description="a client-generated key (UUID) making retries safe; 1-255 printable ASCII "
-            "characters without surrounding spaces (else 400 invalid-idempotency-key)",
-            # Documented here, checked by service.idempotency.check_key (so a bad key is a 400 of its own type).
-            json_schema_extra={"minLength": 1, "maxLength": 255, "pattern": IDEMPOTENCY_KEY_PATTERN},
-        ),
-    ] = None,
+    idempotency_key: IdempotencyKeyHeader = None,
 ) -> Response:
     """Queue a run of a preset (with overrides) or of a full scenario; 202 with ``Location``.
 

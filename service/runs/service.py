@@ -13,7 +13,7 @@ from schemas.api import PAGE_SIZE_DEFAULT, PAGE_SIZE_MAX, RunCreate
 from service.auth import Principal
 from service.db import utcnow
 from service.deps import AppState
-from service.idempotency import KeyScope, StoredResponse, check_key, request_hash
+from service.idempotency import StoredResponse
 from service.ids import is_run_id, new_run_id
 from service.models import runs
 from service.problems import ProblemError
@@ -82,12 +82,11 @@ def create_run(
     """Validate, store the run (and the idempotent response) in one transaction, then enqueue it."""
     resolved = resolve_run(request)
     check_limits(resolved, state.settings)
-    scope = None
-    if idempotency_key is not None:
-        scope = KeyScope(check_key(idempotency_key), "POST", "/v1/runs", principal.idempotency_owner)
-        stored = state.idempotency.begin(scope, request_hash(body))
-        if stored is not None:
-            return Created(stored.status_code, stored.body, stored.headers, replayed=True)
+    scope, stored = state.idempotency.begin_request(
+        idempotency_key, "POST", "/v1/runs", principal.idempotency_owner, body
+    )
+    if stored is not None:
+        return Created(stored.status_code, stored.body, stored.headers, replayed=True)
     run_id = new_run_id()
     try:
         with state.db.write() as conn:

@@ -11,7 +11,7 @@ from fastapi.responses import Response, StreamingResponse
 from schemas.sweeps import SweepCreate
 from service.auth import PrincipalDep
 from service.bodies import read_json, validate_body
-from service.deps import StateDep
+from service.deps import IdempotencyKeyHeader, StateDep
 from service.problems import problem_openapi
 from service.sweeps import service
 
@@ -38,21 +38,30 @@ def _json(doc: Any, status_code: int = 200, headers: dict[str, str] | None = Non
             "description": "members queued; poll the Location",
             "headers": {"Location": {"schema": {"type": "string"}}},
         },  # fmt: skip
-        **problem_openapi(400, 413, 415, 422, 429),
+        **problem_openapi(400, 409, 413, 415, 422, 429),
     },
 )
-async def create_sweep(request: Request, state: StateDep, principal: PrincipalDep) -> Response:
+async def create_sweep(
+    request: Request,
+    state: StateDep,
+    principal: PrincipalDep,
+    idempotency_key: IdempotencyKeyHeader = None,
+) -> Response:
     """Queue every member of a grid or Monte Carlo sweep (each a run with its own resolved scenario).
 
-    429 ``too-many-queued-runs`` (with ``Retry-After``) when the members would take the caller over
-    SPINAXIS_MAX_QUEUED_RUNS_PER_OWNER queued runs.
+    With ``Idempotency-Key`` a retry returns the first response (``Idempotent-Replayed: true``)
+    and creates nothing. 429 ``too-many-queued-runs`` (with ``Retry-After``) when the members would
+    take the caller over SPINAXIS_MAX_QUEUED_RUNS_PER_OWNER queued runs.
     """
     from starlette.concurrency import run_in_threadpool
 
     data = await read_json(request, state.settings.max_request_bytes)
     body = validate_body(SweepCreate, data)
-    doc = await run_in_threadpool(service.create_sweep, state, principal, body)
-    return _json(doc, 202, {"Location": f"/v1/sweeps/{doc['id']}"})
+    created = await run_in_threadpool(service.create_sweep, state, principal, data, body, idempotency_key)
+    headers = dict(created.headers)
+    if created.replayed:
+        headers["Idempotent-Replayed"] = "true"
+    return Response(created.body, status_code=created.status_code, media_type="application/json", headers=headers)
 
 
 @router.get("", summary="List sweeps")

@@ -27,11 +27,12 @@ from schemas.sweeps import SweepCreate
 from service.auth import Principal
 from service.db import utcnow
 from service.deps import AppState
+from service.idempotency import KeyScope, StoredResponse
 from service.ids import is_sweep_id, new_run_id, new_sweep_id
 from service.models import runs, sweeps
 from service.problems import ProblemError, run_error, validation_problem
 from service.queue import Job, enqueue_groups
-from service.runs.service import check_queue_room
+from service.runs.service import Created, check_queue_room
 from service.runs.views import iso
 from service.scenarios.resolve import control_steps, preset_scenario, telemetry_samples
 from service.sweeps.batch import message_groups
@@ -106,10 +107,40 @@ def _member_limits(state: AppState, index: int, scenario: Scenario) -> None:
         raise ProblemError("limit-exceeded", msg, errors=[{"loc": ["body"], "msg": msg, "type": "limit_exceeded"}])
 
 
-def create_sweep(state: AppState, principal: Principal, request: SweepCreate) -> dict[str, Any]:
-    """Store the sweep and all its members (one transaction), then enqueue the queued members."""
+def create_sweep(
+    state: AppState, principal: Principal, body: Any, request: SweepCreate, idempotency_key: str | None = None
+) -> Created:
+    """Store the sweep and all its members (one transaction), then enqueue the queued members.
+
+    With ``idempotency_key`` the 202 response is stored in that transaction and replayed for a
+    retry (service/idempotency.py): a client that retries a timed-out POST never makes two sweeps.
+    """
     base = resolve_base(request)
     count = _limits(state, request)
+    scope, stored = state.idempotency.begin_request(
+        idempotency_key, "POST", "/v1/sweeps", principal.idempotency_owner, body
+    )
+    if stored is not None:
+        return Created(stored.status_code, stored.body, stored.headers, replayed=True)
+    try:
+        created, rows = _insert_sweep(state, principal, request, base, count, scope)
+    except BaseException:
+        if scope is not None:
+            state.idempotency.abandon(scope)
+        raise
+    # After the commit (a job never names a row that is not there), in the groups a worker takes.
+    queued = [(Job(row["id"], 1), row["scenario"]) for row in rows if row["state"] == "queued"]
+    settings = state.settings
+    groups = message_groups(queued, limit=settings.sweep_batch_members, budget_bytes=settings.sweep_batch_bytes)
+    enqueue_groups(state.queue, groups)
+    return created
+
+
+def _insert_sweep(
+    state: AppState, principal: Principal, request: SweepCreate, base: dict[str, Any], count: int,
+    scope: KeyScope | None,
+) -> tuple[Created, list[dict[str, Any]]]:  # fmt: skip
+    """Expand the members and store the sweep with them (and the idempotent response) in one transaction."""
     now = utcnow()
     version = service_version()[:40]
     sweep_id = new_sweep_id()
@@ -145,12 +176,15 @@ def create_sweep(state: AppState, principal: Principal, request: SweepCreate) ->
         )  # fmt: skip
         for start in range(0, len(rows), _INSERT_BATCH):
             conn.execute(runs.insert(), rows[start : start + _INSERT_BATCH])
-    # After the commit (a job never names a row that is not there), in the groups a worker takes.
-    queued = [(Job(row["id"], 1), row["scenario"]) for row in rows if row["state"] == "queued"]
-    settings = state.settings
-    groups = message_groups(queued, limit=settings.sweep_batch_members, budget_bytes=settings.sweep_batch_bytes)
-    enqueue_groups(state.queue, groups)
-    return sweep_document(state, principal, sweep_id)
+        sweep = conn.execute(sa.select(sweeps).where(sweeps.c.id == sweep_id)).mappings().one()
+        counts: dict[str, int] = {}
+        for row in rows:
+            counts[row["state"]] = counts.get(row["state"], 0) + 1
+        doc = json.dumps(_document(sweep, counts, {}), allow_nan=False)  # no member has run yet
+        headers = {"Location": f"/v1/sweeps/{sweep_id}"}
+        if scope is not None:
+            state.idempotency.complete(conn, scope, StoredResponse(202, doc, headers))
+    return Created(202, doc, headers, replayed=False), rows
 
 
 def _sweep_row(state: AppState, principal: Principal, sweep_id: str) -> RowMapping:
@@ -192,6 +226,13 @@ def sweep_document(
             ).all()
         }
         aggregates = state.sweep_metrics.summary(conn, sweep_id, _aggregates) if with_aggregates else None
+    # A copy: the kept summary is shared between requests.
+    return _document(row, counts, None if aggregates is None else copy.deepcopy(aggregates))
+
+
+def _document(row: RowMapping, counts: dict[str, int], aggregates: dict[str, Any] | None) -> dict[str, Any]:
+    """The sweep document from its row, its members' counts by state and its aggregates (None: left out)."""
+    sweep_id = row["id"]
     count = int(row["count"])
     finished = sum(counts.get(s, 0) for s in ("succeeded", "failed", "cancelled"))
     doc: dict[str, Any] = {
@@ -215,8 +256,8 @@ def sweep_document(
             "cancel": f"/v1/sweeps/{sweep_id}/cancel",
         },  # fmt: skip
     }
-    if with_aggregates:
-        doc["aggregates"] = copy.deepcopy(aggregates)  # the kept summary is shared between requests
+    if aggregates is not None:
+        doc["aggregates"] = aggregates
     return doc
 
 

@@ -205,3 +205,37 @@ def test_the_kept_metrics_are_bounded_in_members_and_a_dropped_sweep_reads_again
     assert list(cache._sweeps) == [second]  # the first was dropped
     assert client.get(f"/v1/sweeps/{first}").json()["aggregates"] == before
     assert list(cache._sweeps) == [first]
+
+
+def _count(db: Any, table: Any) -> int:
+    import sqlalchemy as sa
+
+    with db.read() as conn:
+        return int(conn.execute(sa.select(sa.func.count()).select_from(table)).scalar_one())
+
+
+def test_an_idempotency_key_makes_a_retried_sweep_one_sweep(client: Any, db: Any) -> None:
+    from service.models import runs, sweeps
+
+    first = client.post("/v1/sweeps", json=GRID, headers={"Idempotency-Key": "sweep-1"})
+    assert first.status_code == 202 and "idempotent-replayed" not in first.headers
+    assert first.json()["state"] == "queued" and first.json()["queued"] == 4 and first.json()["aggregates"] == {}
+    again = client.post("/v1/sweeps", json=GRID, headers={"Idempotency-Key": "sweep-1"})
+    assert again.status_code == 202 and again.headers["idempotent-replayed"] == "true"
+    assert again.json() == first.json() and again.headers["location"] == first.headers["location"]
+    assert (_count(db, sweeps), _count(db, runs)) == (1, 4)
+    # The key is the runs' too, but scoped by path: the same key on /v1/runs is another request.
+    run = client.post("/v1/runs", json={"preset": "gg-free-spin"}, headers={"Idempotency-Key": "sweep-1"})
+    assert run.status_code == 202 and (_count(db, sweeps), _count(db, runs)) == (1, 5)
+    other = {**GRID, "name": "other"}
+    assert_problem(
+        client.post("/v1/sweeps", json=other, headers={"Idempotency-Key": "sweep-1"}), 422, "idempotency-key-mismatch"
+    )
+    # A refused sweep does not consume its key, and stores nothing.
+    bad = {**GRID, "grid": [{"path": "no.such.field", "values": [1]}]}
+    assert_problem(client.post("/v1/sweeps", json=bad, headers={"Idempotency-Key": "sweep-2"}), 422, "validation-error")
+    assert client.post("/v1/sweeps", json=GRID, headers={"Idempotency-Key": "sweep-2"}).status_code == 202
+    assert (_count(db, sweeps), _count(db, runs)) == (2, 9)
+    assert_problem(client.post("/v1/sweeps", json=GRID, headers={"Idempotency-Key": " x"}), 400,
+                   "invalid-idempotency-key")  # fmt: skip
+    assert _count(db, sweeps) == 2
