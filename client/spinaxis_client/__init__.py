@@ -54,6 +54,7 @@ from spinaxis_client._models import (
     TelemetrySeries,
     ValidationIssue,
 )
+from spinaxis_client._sweep_models import AsyncSweep, Sweep, SweepFields
 from spinaxis_client._version import __version__
 from spinaxis_client.pagination import AsyncPage, AsyncPaginator, SyncPage
 
@@ -70,6 +71,7 @@ __all__ = [
     "AsyncPage",
     "AsyncPaginator",
     "AsyncRun",
+    "AsyncSweep",
     "AuthenticationError",
     "BadRequestError",
     "Client",
@@ -96,6 +98,8 @@ __all__ = [
     "ScenarioValidation",
     "ServiceUnavailableError",
     "SpinaxisError",
+    "Sweep",
+    "SweepFields",
     "SyncPage",
     "TelemetryChannel",
     "TelemetrySeries",

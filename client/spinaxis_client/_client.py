@@ -15,6 +15,7 @@ from spinaxis_client.resources.channels import AsyncChannels, Channels
 from spinaxis_client.resources.presets import AsyncPresets, Presets
 from spinaxis_client.resources.runs import AsyncRuns, Runs
 from spinaxis_client.resources.scenarios import AsyncScenarios, Scenarios
+from spinaxis_client.resources.sweeps import AsyncSweeps, Sweeps
 
 __all__ = ["AsyncClient", "Client"]
 
@@ -56,6 +57,10 @@ class Client(SyncAPIClient):
     @cached_property
     def runs(self) -> Runs:
         return Runs(self)
+
+    @cached_property
+    def sweeps(self) -> Sweeps:
+        return Sweeps(self)
 
     @cached_property
     def presets(self) -> Presets:
@@ -128,6 +133,10 @@ class AsyncClient(AsyncAPIClient):
     @cached_property
     def runs(self) -> AsyncRuns:
         return AsyncRuns(self)
+
+    @cached_property
+    def sweeps(self) -> AsyncSweeps:
+        return AsyncSweeps(self)
 
     @cached_property
     def presets(self) -> AsyncPresets:

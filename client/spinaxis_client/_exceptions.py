@@ -40,6 +40,7 @@ from spinaxis_client._models import Problem, ValidationIssue
 
 if TYPE_CHECKING:
     from spinaxis_client._models import RunFields
+    from spinaxis_client._sweep_models import SweepFields
 
 __all__ = [
     "APIConnectionError",
@@ -236,10 +237,10 @@ class RunCancelledError(RunError):
 
 
 class WaitTimeoutError(SpinaxisError, TimeoutError):
-    """``wait()`` gave up; the run goes on in the service (``run`` is its last known state)."""
+    """``wait()`` gave up; the run (or sweep) goes on in the service (``run`` is its last known state)."""
 
-    def __init__(self, run: RunFields, timeout: float) -> None:
-        super().__init__(f"run {run.id} still {run.state} ({run.progress:.0%}) after {timeout:g} s")
+    def __init__(self, run: RunFields | SweepFields, timeout: float, *, kind: str = "run") -> None:
+        super().__init__(f"{kind} {run.id} still {run.state} ({run.progress:.0%}) after {timeout:g} s")
         self.run = run
         self.timeout = timeout
 

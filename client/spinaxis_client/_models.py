@@ -146,6 +146,9 @@ class RunFields(SpinaxisModel):
     def succeeded(self) -> bool:
         return self.state == "succeeded"
 
+    def _progress_note(self) -> str:
+        return f"{self.state}, t = {self.sim_time_s:.0f}/{self.duration_s:.0f} s"
+
     def _assign(self, other: RunFields) -> None:
         """Take every value of ``other`` (a fresher copy of the same run)."""
         self.__dict__.update(other.__dict__)

@@ -6,15 +6,25 @@ import sys
 from collections.abc import Callable
 from typing import Any, Protocol, TextIO
 
-from spinaxis_client._models import RunFields
+__all__ = ["Polled", "Progress", "make_progress"]
 
-__all__ = ["Progress", "make_progress"]
+
+class Polled(Protocol):
+    """What a progress display reads of a polled run or sweep."""
+
+    @property
+    def progress(self) -> float: ...
+
+    @property
+    def state(self) -> str: ...
+
+    def _progress_note(self) -> str: ...
 
 
 class Progress(Protocol):
-    def update(self, run: RunFields) -> None: ...
+    def update(self, run: Polled) -> None: ...
 
-    def close(self, run: RunFields | None) -> None: ...
+    def close(self, run: Polled | None) -> None: ...
 
 
 class _Tqdm:
@@ -28,12 +38,12 @@ class _Tqdm:
             dynamic_ncols=True,
         )
 
-    def update(self, run: RunFields) -> None:
+    def update(self, run: Polled) -> None:
         self._bar.n = round(min(max(run.progress, 0.0), 1.0) * 100.0, 2)
-        self._bar.set_postfix_str(f"{run.state}, t = {run.sim_time_s:.0f}/{run.duration_s:.0f} s", refresh=False)
+        self._bar.set_postfix_str(run._progress_note(), refresh=False)
         self._bar.refresh()
 
-    def close(self, run: RunFields | None) -> None:
+    def close(self, run: Polled | None) -> None:
         if run is not None:
             self.update(run)
         self._bar.close()
@@ -49,7 +59,7 @@ class _Text:
         self._file = file if file is not None else sys.stderr
         self._last = ""
 
-    def update(self, run: RunFields) -> None:
+    def update(self, run: Polled) -> None:
         fraction = min(max(run.progress, 0.0), 1.0)
         filled = round(fraction * self.WIDTH)
         line = f"{self._run_id} [{'#' * filled}{'-' * (self.WIDTH - filled)}] {fraction:4.0%} {run.state}"
@@ -58,7 +68,7 @@ class _Text:
             self._file.flush()
             self._last = line
 
-    def close(self, run: RunFields | None) -> None:
+    def close(self, run: Polled | None) -> None:
         if run is not None:
             self.update(run)
         self._file.write("\n")
@@ -66,20 +76,18 @@ class _Text:
 
 
 class _Callback:
-    def __init__(self, callback: Callable[[RunFields], Any]) -> None:
+    def __init__(self, callback: Callable[[Any], Any]) -> None:
         self._callback = callback
 
-    def update(self, run: RunFields) -> None:
+    def update(self, run: Polled) -> None:
         self._callback(run)
 
-    def close(self, run: RunFields | None) -> None:
+    def close(self, run: Polled | None) -> None:
         return None
 
 
-def make_progress(
-    progress: bool | Callable[[RunFields], Any], run_id: str, file: TextIO | None = None
-) -> Progress | None:
-    """``True``: a tqdm bar (or a text line without tqdm); a callable: called with each polled run."""
+def make_progress(progress: bool | Callable[[Any], Any], run_id: str, file: TextIO | None = None) -> Progress | None:
+    """``True``: a tqdm bar (or a text line without tqdm); a callable: called with each polled run or sweep."""
     if progress is False or progress is None:
         return None
     if callable(progress):

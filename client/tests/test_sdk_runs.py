@@ -10,7 +10,7 @@ from typing import Any
 import httpx
 import pydantic
 import pytest
-import spinaxis_client.resources.runs as runs_module
+import spinaxis_client._polling as polling
 from sdk_helpers import RUN_ID, Router, Script, async_client, ok, problem, run_async, run_doc, series_doc, sync_client
 from spinaxis_client import (
     AsyncRun,
@@ -305,7 +305,7 @@ def test_wait_raises_run_cancelled_unless_asked_not_to() -> None:
 
 def test_wait_times_out_with_the_last_state(monkeypatch: pytest.MonkeyPatch) -> None:
     clock = [100.0]
-    monkeypatch.setattr(runs_module.time, "monotonic", lambda: clock[0])
+    monkeypatch.setattr(polling.time, "monotonic", lambda: clock[0])
     client, sleeps = sync_client(_states(run_doc(state="running", progress=0.3)))
 
     def advance(seconds: float) -> None:

@@ -58,7 +58,10 @@ def pytest_configure(config: pytest.Config) -> None:
 @pytest.fixture(scope="session")
 def sdk_server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[LiveServer]:
     """One live server for the SDK tests: 2 local workers, long runs allowed (for cancellation)."""
-    server = start_server(tmp_path_factory.mktemp("sdk-server"), workers=2, env={"SPINAXIS_MAX_DURATION_S": "5e6"})
+    # One member per task: a sweep's members are then queued one by one, and some are still queued
+    # when the sweep is cancelled (a worker otherwise claims up to 64 together).
+    env = {"SPINAXIS_MAX_DURATION_S": "5e6", "SPINAXIS_SWEEP_BATCH_MEMBERS": "1"}
+    server = start_server(tmp_path_factory.mktemp("sdk-server"), workers=2, env=env)
     try:
         yield server
     finally:

@@ -226,3 +226,69 @@ def test_the_readme_quickstart_runs(sdk_server: LiveServer, tmp_path: Path, monk
     assert list(frame.columns) == ["delta_x", "delta_y"] and len(frame) == 12001
     png = tmp_path / "delta.png"
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 10_000
+
+
+GRID = {"orbit.altitude_m": [3.5e5, 4.0e5], "initial.spin_rate_rpm": [0.1, 0.12]}
+
+
+def test_a_sweep_from_create_to_its_members(sdk_client: Client, tmp_path: Path) -> None:
+    key = str(uuid.uuid4())
+    sweep = sdk_client.sweeps.create(**SHORT_RUN, grid=GRID, name="altitudes", idempotency_key=key)
+    assert (sweep.count, sweep.kind, sweep.name) == (4, "grid", "altitudes") and not sweep.done
+    again = sdk_client.sweeps.create(**SHORT_RUN, grid=GRID, name="altitudes", idempotency_key=key)
+    assert again.id == sweep.id  # a replay, not a second sweep
+    assert sweep.wait(**WAIT) is sweep
+    assert (sweep.state, sweep.completed, sweep.failed, sweep.progress) == ("succeeded", 4, 0, 1.0)
+
+    rows = sweep.members()
+    assert [r["index"] for r in rows] == [0, 1, 2, 3] and all(r["state"] == "succeeded" for r in rows)
+    assert {(r["orbit.altitude_m"], r["initial.spin_rate_rpm"]) for r in rows} == {
+        (a, w) for a in GRID["orbit.altitude_m"] for w in GRID["initial.spin_rate_rpm"]
+    }
+    member = sdk_client.runs.get(rows[3]["run_id"])
+    assert (member.sweep_id, member.member_index, member.state) == (sweep.id, 3, "succeeded")
+    assert member.scenario is not None
+    assert member.scenario["orbit"]["altitude_m"] == rows[3]["orbit.altitude_m"]
+    assert member.metrics()["precession_rate_deg_per_hr"] == rows[3]["precession_rate_deg_per_hr"]
+    # The aggregates are those of the members' own metrics.
+    assert sweep.aggregates is not None
+    for name in ("precession_rate_deg_per_hr", "spin_rate_mean_rpm"):
+        values = [r[name] for r in rows]
+        stats = sweep.aggregates[name]
+        assert (stats["count"], stats["min"], stats["max"]) == (4.0, min(values), max(values))
+    assert sweep.aggregates["duration_s"]["min"] == sweep.aggregates["duration_s"]["max"] == 600.0
+
+    text = sweep.members(as_="csv")
+    assert sweep.download_members(tmp_path / "members.csv").read_bytes() == text.encode()
+    assert text.splitlines()[0].startswith("index,run_id,state,initial.spin_rate_rpm,orbit.altitude_m,")
+    listed = sdk_client.sweeps.list()
+    assert listed[0].id == sweep.id and listed[0].aggregates is None
+
+
+def test_cancelling_a_sweep_cancels_its_queued_members(sdk_client: Client) -> None:
+    rates = [0.1 + 0.001 * i for i in range(6)]
+    sweep = sdk_client.sweeps.create(**long_run(), grid={"initial.spin_rate_rpm": rates})
+    assert sweep.cancel() is sweep and sweep.cancel_requested
+    sweep.wait(**WAIT)
+    # Two workers took at most one member each before the cancel: the others never ran.
+    assert sweep.state == "cancelled" and sweep.cancelled >= 4
+    assert sweep.completed + sweep.cancelled + sweep.failed == 6
+    states = [r["state"] for r in sweep.members()]
+    assert states.count("cancelled") == sweep.cancelled and set(states) <= {"succeeded", "cancelled"}
+
+
+def test_an_async_sweep(sdk_server: LiveServer) -> None:
+    async def go() -> None:
+        async with AsyncClient(base_url=sdk_server.url, timeout=30.0) as client:
+            sweep = await client.sweeps.create_and_wait(
+                **SHORT_RUN, monte_carlo={"count": 2, "seed": 7, "dispersions": [
+                    {"path": "spacecraft.inertia_kg_m2", "kind": "normal", "sigma": 0.01, "relative": True,
+                     "per_axis": True}]}, **WAIT,
+            )  # fmt: skip
+            assert (sweep.state, sweep.kind, sweep.seed, sweep.completed) == ("succeeded", "monte_carlo", 7, 2)
+            rows = await sweep.members()
+            inertias = [r["spacecraft.inertia_kg_m2"] for r in rows]
+            assert all(isinstance(v, list) and len(v) == 3 for v in inertias) and inertias[0] != inertias[1]
+            assert (await client.sweeps.get(sweep.id)).aggregates == sweep.aggregates
+
+    asyncio.run(go())

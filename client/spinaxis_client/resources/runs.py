@@ -3,15 +3,13 @@
 from __future__ import annotations
 
 import builtins
-import time
 import urllib.parse
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Literal, overload
 
 from spinaxis_client._base import AsyncAPIResource, RequestOptions, SyncAPIResource
-from spinaxis_client._constants import DEFAULT_POLL_INTERVAL
-from spinaxis_client._exceptions import RunCancelledError, RunFailedError, WaitTimeoutError
+from spinaxis_client._exceptions import RunCancelledError, RunFailedError
 from spinaxis_client._models import (
     AsyncRun,
     Run,
@@ -22,7 +20,7 @@ from spinaxis_client._models import (
     SpinaxisModel,
     TelemetrySeries,
 )
-from spinaxis_client._progress import make_progress
+from spinaxis_client._polling import poll, poll_async
 from spinaxis_client.pagination import AsyncPage, AsyncPaginator, SyncPage
 
 if TYPE_CHECKING:
@@ -112,13 +110,6 @@ def _finished(run: RunFields, raise_on_failure: bool) -> None:
         raise RunFailedError(run)
     if run.state == "cancelled":
         raise RunCancelledError(run)
-
-
-def _interval(poll_interval: float | None) -> float:
-    interval = DEFAULT_POLL_INTERVAL if poll_interval is None else float(poll_interval)
-    if interval < 0:
-        raise ValueError("poll_interval must be 0 or more seconds")
-    return interval
 
 
 class Runs(SyncAPIResource):
@@ -325,29 +316,11 @@ class Runs(SyncAPIResource):
         :class:`RunFailedError` or :class:`RunCancelledError` (unless ``raise_on_failure=False``)
         and :class:`WaitTimeoutError` after ``timeout`` seconds (the run goes on).
         """
-        interval = _interval(poll_interval)
-        deadline = None if timeout is None else time.monotonic() + timeout
         run_id = run.id if isinstance(run, RunFields) else run
-        bar = make_progress(progress, run_id)
-        current: Run | None = None
-        try:
-            while True:
-                current = self.get(run_id)
-                if bar is not None:
-                    bar.update(current)
-                if current.done:
-                    break
-                pause = interval
-                if deadline is not None:
-                    remaining = deadline - time.monotonic()
-                    if remaining <= 0:
-                        assert timeout is not None
-                        raise WaitTimeoutError(current, timeout)
-                    pause = min(interval, remaining)
-                self._client._sleep(pause)
-        finally:
-            if bar is not None:
-                bar.close(current)
+        current = poll(
+            lambda: self.get(run_id), self._client._sleep, label=run_id, kind="run", timeout=timeout,
+            poll_interval=poll_interval, progress=progress,
+        )  # fmt: skip
         _finished(current, raise_on_failure)
         return current
 
@@ -536,28 +509,10 @@ class AsyncRuns(AsyncAPIResource):
         raise_on_failure: bool = True,
     ) -> AsyncRun:
         """Poll until the run finishes (see :meth:`Runs.wait`)."""
-        interval = _interval(poll_interval)
-        deadline = None if timeout is None else time.monotonic() + timeout
         run_id = run.id if isinstance(run, RunFields) else run
-        bar = make_progress(progress, run_id)
-        current: AsyncRun | None = None
-        try:
-            while True:
-                current = await self.get(run_id)
-                if bar is not None:
-                    bar.update(current)
-                if current.done:
-                    break
-                pause = interval
-                if deadline is not None:
-                    remaining = deadline - time.monotonic()
-                    if remaining <= 0:
-                        assert timeout is not None
-                        raise WaitTimeoutError(current, timeout)
-                    pause = min(interval, remaining)
-                await self._client._sleep(pause)
-        finally:
-            if bar is not None:
-                bar.close(current)
+        current = await poll_async(
+            lambda: self.get(run_id), self._client._sleep, label=run_id, kind="run", timeout=timeout,
+            poll_interval=poll_interval, progress=progress,
+        )  # fmt: skip
         _finished(current, raise_on_failure)
         return current
