@@ -198,11 +198,35 @@ def alembic_config(url: str) -> Any:
     return cfg
 
 
+# pg_advisory_lock key held while migrations run ("spinaxis" in ASCII).
+MIGRATION_LOCK_KEY = 0x7370696E61786973
+
+
 def upgrade(url: str, revision: str = "head") -> None:
-    """Apply the migrations up to ``revision`` (creates the database file if needed)."""
+    """Apply the migrations up to ``revision`` (creates the database file if needed).
+
+    On PostgreSQL the migrations run under a session advisory lock: every `spinaxis worker` and
+    `serve` upgrades at start, and several starting together would otherwise create the same tables
+    at once (4 processes on a new database: at least one failed in each of 5 tries). The others
+    wait, then find the database at head. SQLite serialises the writers itself.
+    """
     from alembic import command
 
-    command.upgrade(alembic_config(url), revision)
+    if is_sqlite(url):
+        command.upgrade(alembic_config(url), revision)
+        return
+    engine = create_db_engine(url, busy_timeout_ms=0)  # lock_timeout 0: wait for the lock
+    try:
+        with engine.connect() as conn:
+            conn.execute(sa.text("SELECT pg_advisory_lock(:key)"), {"key": MIGRATION_LOCK_KEY})
+            conn.commit()
+            try:
+                command.upgrade(alembic_config(url), revision)
+            finally:
+                conn.execute(sa.text("SELECT pg_advisory_unlock(:key)"), {"key": MIGRATION_LOCK_KEY})
+                conn.commit()
+    finally:
+        engine.dispose()
 
 
 def head_revision() -> str:

@@ -15,8 +15,9 @@ from alembic.migration import MigrationContext
 
 from service.db import Database, alembic_config, current_revision, head_revision, upgrade
 from service.models import Base
-from tests.service._backends import Databases
+from tests.service._backends import Databases, PostgresServer
 
+ROOT = Path(__file__).resolve().parents[2]
 TABLES = {
     "runs", "run_attempts", "telemetry_chunks", "run_metrics", "run_events", "idempotency_keys", "workers",
     "service_meta", "sweeps", "api_keys", "alembic_version",
@@ -186,3 +187,23 @@ def test_a_sweeps_polls_and_claims_read_the_sweep_state_index(db_url: str) -> No
             index = "USING COVERING INDEX ix_runs_sweep_state" if covering else "USING INDEX ix_runs_sweep_state"
             assert index in plan and "TEMP B-TREE" not in plan, (name, plan)
     engine.dispose()
+
+
+def test_workers_starting_together_on_postgres_migrate_once(postgres_server: PostgresServer) -> None:
+    """Every `spinaxis worker` upgrades at start: four at once on a new database all succeed (without
+    the advisory lock, at least one of four failed on the tables the others were creating)."""
+    url = postgres_server.create(migrated=False)
+    code = f"from service.db import upgrade; upgrade({url!r})"
+    procs = [
+        subprocess.Popen([sys.executable, "-c", code], cwd=ROOT, stderr=subprocess.PIPE, text=True) for _ in range(4)
+    ]
+    outcomes = [(p.wait(timeout=120), p.stderr.read() if p.stderr else "") for p in procs]
+    assert [rc for rc, _ in outcomes] == [0, 0, 0, 0], [err[-400:] for rc, err in outcomes if rc]
+    engine = sa.create_engine(url)
+    try:
+        with engine.connect() as conn:
+            assert current_revision(conn) == head_revision()
+            locks = conn.execute(sa.text("SELECT count(*) FROM pg_locks WHERE locktype = 'advisory'")).scalar_one()
+    finally:
+        engine.dispose()
+    assert locks == 0  # released by every process
