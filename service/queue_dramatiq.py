@@ -12,17 +12,20 @@ process also registers itself in ``workers`` and runs the lease reconciler.
 
 from __future__ import annotations
 
+import datetime as dt
+import json
 import logging
 import os
 import secrets
 import socket
 import threading
+import time
 from typing import Any
 
 import sqlalchemy as sa
 import sqlalchemy.exc
 
-from service.db import Database
+from service.db import Database, utcnow
 from service.models import runs
 from service.queue import Job
 from service.settings import Settings
@@ -104,6 +107,49 @@ class DramatiqQueue:
         )
         self.broker.enqueue(message)
 
+    def held_run_ids(self) -> set[str]:
+        """The runs named by a message Redis still holds: waiting, delayed for a retry, or being
+        processed (Dramatiq keeps a message in its queue's ``.msgs`` hash until it is acknowledged)."""
+        base = f"{self.settings.redis_namespace}:{self.settings.dramatiq_queue_name}"
+        held: set[str] = set()
+        for key in (f"{base}.msgs", f"{base}.DQ.msgs"):
+            for _, data in self.broker.client.hscan_iter(key, count=1000):
+                try:
+                    message = json.loads(data)
+                except ValueError:
+                    continue
+                args = message.get("args") or []
+                if args:
+                    held.add(str(args[0]))
+                held.update(str(member[0]) for member in (message.get("kwargs") or {}).get("group") or [])
+        return held
+
+    def redeliver_stranded(self, older_than_s: float, *, limit: int = 10_000) -> list[Job]:
+        """Send again every run queued for more than ``older_than_s`` [s] that no message names.
+
+        The database holds every queued run, Redis only the messages: a Redis restart (it may keep
+        nothing on disk), a send that failed after the commit or a message Dramatiq gave up on leaves
+        a run queued that no worker will take. A second message for a run is harmless (only one
+        claim of an attempt wins). Returns the jobs sent.
+        """
+        cutoff = utcnow() - dt.timedelta(seconds=older_than_s)
+        with self.db.read() as conn:
+            rows = conn.execute(
+                sa.select(runs.c.id, runs.c.attempt)
+                .where(runs.c.state == "queued", runs.c.updated_at < cutoff)
+                .order_by(runs.c.seq)
+                .limit(limit)
+            ).all()
+        if not rows:
+            return []
+        held = self.held_run_ids()  # read after the runs: a message sent meanwhile is seen
+        lost = [Job(str(r.id), int(r.attempt) + 1) for r in rows if str(r.id) not in held]
+        for job in lost:
+            self._send(job, {})
+        if lost:
+            log.warning("%d queued run(s) had no message in Redis: sent again (first %s)", len(lost), lost[0].run_id)
+        return lost
+
     def close(self) -> None:
         self.broker.close()
 
@@ -166,13 +212,25 @@ class WorkerRuntime:
     def _reconcile_loop(self) -> None:
         from service.queue import reconcile
 
+        after = self.settings.dramatiq_redeliver_after_s
+        next_redeliver = time.monotonic() + after / 2
         while not self.stopping.wait(self.settings.reconcile_s):
             try:
                 reconcile(self.db, self.queue, max_attempts=self.settings.max_attempts)
+                if after > 0 and time.monotonic() >= next_redeliver:
+                    next_redeliver = time.monotonic() + after / 2
+                    self._redeliver(after)
             except sqlalchemy.exc.SQLAlchemyError as exc:
                 log.warning("reconcile failed: %s", exc)
             except Exception:  # the broker may be down for a while; keep reconciling
                 log.exception("reconcile failed")
+
+    def _redeliver(self, after_s: float) -> None:
+        """:meth:`DramatiqQueue.redeliver_stranded`, by one worker at a time (a Redis key held for
+        half the period), so that many workers do not each send the same runs again."""
+        key = f"{self.settings.redis_namespace}:{self.settings.dramatiq_queue_name}.redeliver"
+        if self.queue.broker.client.set(key, self.worker_id, nx=True, px=max(1, int(after_s * 500))):
+            self.queue.redeliver_stranded(after_s)
 
     def process(self, run_id: str, attempt: int, group: list[list[Any]] | None = None) -> str | None:
         from service.worker import process_run

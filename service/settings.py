@@ -92,6 +92,12 @@ class Settings(BaseSettings):
     dramatiq_heartbeat_timeout_s: float = Field(
         default=60.0, gt=0, description="Redis: messages of a worker silent this long are redelivered [s]"
     )
+    dramatiq_redeliver_after_s: float = Field(
+        default=60.0,
+        ge=0,
+        description="a run queued this long that no Redis message names is sent again (Redis restarted, "
+        "a send failed after the commit, Dramatiq gave up on the message) [s]; 0: never",
+    )
 
     # Storage.
     telemetry_chunk_samples: int = Field(

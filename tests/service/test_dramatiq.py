@@ -99,6 +99,100 @@ def test_messages_carry_only_ids_and_the_attempt(redis_namespace: str, databases
         assert m["options"]["time_limit"] == int((settings.run_time_limit_cap_s + 60.0) * 1000)
 
 
+def test_queued_runs_that_no_message_names_are_sent_again(redis_namespace: str, databases: Any) -> None:
+    """Redis keeps nothing here: after it restarts (its keys gone) the runs still queued in the
+    database are sent again once they are older than the setting; runs that a message (plain or
+    group) still names, and runs queued more recently, are not."""
+    import datetime as dt
+
+    import redis
+
+    from service.db import utcnow
+    from service.queue import Job
+    from service.queue_dramatiq import DramatiqQueue
+
+    url = databases.new()
+    settings = make_settings(url, redis_url=REDIS_URL, redis_namespace=f"{redis_namespace}-redeliver")
+    from fastapi.testclient import TestClient
+
+    from service.app import create_app
+
+    db = Database(url)
+    queue = DramatiqQueue(settings, db)
+    r = redis.Redis.from_url(REDIS_URL)
+    key = f"{settings.redis_namespace}:{settings.dramatiq_queue_name}.msgs"
+
+    def named() -> list[str]:
+        return sorted(json.loads(m)["args"][0] for m in r.hvals(key))
+
+    def age(run_ids: list[str], seconds: float) -> None:
+        with db.write() as conn:
+            conn.execute(
+                runs.update().where(runs.c.id.in_(run_ids)).values(updated_at=utcnow() - dt.timedelta(seconds=seconds))
+            )
+
+    try:
+        client = TestClient(create_app(settings, queue=queue, require_workers=False))
+        lost = sorted(client.post("/v1/runs", json=SHORT).json()["id"] for _ in range(2))
+        assert named() == lost
+        r.delete(*r.keys(f"{settings.redis_namespace}*"))  # Redis restarted
+        fresh = client.post("/v1/runs", json=SHORT).json()["id"]
+        r.delete(*r.keys(f"{settings.redis_namespace}*"))
+        grouped = sorted(client.post("/v1/runs", json=SHORT).json()["id"] for _ in range(2))
+        r.delete(*r.keys(f"{settings.redis_namespace}*"))
+        queue.enqueue_group([Job(grouped[0], 1), Job(grouped[1], 1)])  # one message names both
+        age([*lost, *grouped], 120.0)
+        age([fresh], 10.0)
+
+        sent = queue.redeliver_stranded(60.0)
+        assert sorted((j.run_id, j.attempt) for j in sent) == [(i, 1) for i in lost]
+        assert sorted(named()) == sorted([grouped[0], *lost])
+        assert queue.redeliver_stranded(60.0) == []  # each is named now
+        assert [j.run_id for j in queue.redeliver_stranded(5.0)] == [fresh]
+    finally:
+        keys = r.keys(f"{settings.redis_namespace}*")
+        if keys:
+            r.delete(*keys)
+        r.close()
+        queue.close()
+        db.dispose()
+
+
+def test_runs_left_without_messages_by_a_redis_restart_still_run(
+    tmp_path: Path, postgres_server: PostgresServer, redis_namespace: str
+) -> None:
+    """The API keeps running while Redis loses its messages: a worker started afterwards runs the
+    queued runs anyway (its reconciler sends them again), each exactly once."""
+    import redis
+
+    url = postgres_server.create()
+    namespace = f"{redis_namespace}-restart"
+    env = _env(url, namespace, SPINAXIS_DRAMATIQ_REDELIVER_AFTER_S="2")
+    api_env = {k: v for k, v in env.items() if k.startswith("SPINAXIS_") and k != "SPINAXIS_DATABASE_URL"}
+    db = Database(url)
+    r = redis.Redis.from_url(REDIS_URL)
+    worker = None
+    try:
+        with serve(url, 0, tmp_path, **api_env) as (client, _api):
+            ids = [client.post("/v1/runs", json=SHORT).json()["id"] for _ in range(3)]
+            keys = r.keys(f"{namespace}:*")
+            assert keys  # the messages were sent
+            r.delete(*keys)  # ... and Redis lost them
+            worker = _worker(env, tmp_path / "worker.log")
+            wait_for(lambda: all(client.get(f"/v1/runs/{i}").json()["state"] == "succeeded" for i in ids),
+                     timeout_s=120, interval_s=0.2)  # fmt: skip
+            with db.read() as conn:
+                attempts = conn.execute(
+                    sa.select(run_attempts.c.run_id, run_attempts.c.outcome).where(run_attempts.c.run_id.in_(ids))
+                ).all()
+            assert sorted(attempts) == sorted((i, "succeeded") for i in ids)
+    finally:
+        if worker is not None:
+            _stop(worker)
+        r.close()
+        db.dispose()
+
+
 def _worker(env: dict[str, str], log: Path) -> subprocess.Popen[bytes]:
     out = log.open("wb")
     return subprocess.Popen(
