@@ -21,7 +21,10 @@ RUN pip install . "psycopg[binary]>=3.1" "dramatiq[redis]>=1.16" \
     && chown spinaxis /var/cache/numba
 
 USER spinaxis
-# Compile the engine once into the numba cache at build time (workers then only load it).
+# Compile the engine once into the numba cache at build time (workers then only load it). Not from
+# /app: there `python -c` would import the source copy, and numba keys its cache by the source
+# file's path, so the installed copy that `spinaxis` runs would miss it and compile at every start.
+WORKDIR /home/spinaxis
 RUN python -c "from service.pool import warm_up; warm_up()"
 
 EXPOSE 8000

@@ -40,6 +40,7 @@ services:
     environment: *env
     command: ["spinaxis", "serve", "--host", "0.0.0.0", "--port", "8000", "--workers", "0"]
     ports: ["8000:8000"]
+    restart: unless-stopped
     depends_on:
       postgres: {condition: service_healthy}
       redis: {condition: service_healthy}
@@ -48,8 +49,11 @@ services:
   worker:
     build: {context: .., dockerfile: docker/Dockerfile}
     environment: *env
-    # One process per CPU of the container, one thread each (CPU-bound runs).
+    # One process per CPU of the container, one thread each (CPU-bound runs). When one process
+    # dies (an out-of-memory kill), Dramatiq stops the others and the container exits: restarted
+    # here. Their runs are not lost: those stopped are re-queued, the killed one's lease expires.
     command: ["spinaxis", "worker", "--processes", "2", "--threads", "1"]
+    restart: unless-stopped
     depends_on:
       postgres: {condition: service_healthy}
       redis: {condition: service_healthy}

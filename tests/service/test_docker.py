@@ -30,6 +30,8 @@ def _commands() -> list[list[str]]:
     compose = yaml.safe_load((DOCKER / "compose.yaml").read_text())
     assert {"api", "worker", "keys", "redis", "postgres"} <= set(compose["services"])
     assert compose["services"]["api"]["depends_on"]["keys"] == {"condition": "service_completed_successfully"}
+    # A worker container exits when one of its processes dies (Dramatiq stops the rest): restarted.
+    assert compose["services"]["worker"]["restart"] == compose["services"]["api"]["restart"] == "unless-stopped"
     for name in ("keys", "api", "worker"):
         env = compose["services"][name]["environment"]
         assert env["SPINAXIS_QUEUE"] == "dramatiq" and env["SPINAXIS_DATABASE_URL"].startswith("postgresql+psycopg://")
@@ -68,3 +70,18 @@ def test_a_fresh_venv_runs_the_entry_commands(tmp_path: Path) -> None:
         done = subprocess.run([str(where / "bin" / "python"), "-m", "service.cli.main", *command],
                               capture_output=True, text=True, timeout=60, cwd=tmp_path)  # fmt: skip
         assert done.returncode == 0, done.stderr
+
+
+def test_the_build_warms_the_installed_engine_not_the_source_copy() -> None:
+    """numba keys its cache by the source file's path: the warm-up must import the installed package
+    (what `spinaxis` runs), so it must not run in the directory the sources were copied into."""
+    workdir, copied, warmed_in = "/", set(), None
+    for line in (DOCKER / "Dockerfile").read_text().splitlines():
+        if line.startswith("WORKDIR "):
+            workdir = line.split(None, 1)[1].strip()
+        elif line.startswith("COPY ") and line.split()[-1].startswith("./engine"):
+            copied.add(workdir)
+        elif line.startswith("RUN ") and "warm_up()" in line:
+            warmed_in = workdir
+    assert copied == {"/app"} and warmed_in is not None
+    assert warmed_in not in copied and not warmed_in.startswith("/app")
