@@ -24,6 +24,42 @@ def test_worker_help_names_processes_and_threads() -> None:
     assert "--processes" in out and "--threads" in out
 
 
+def test_worker_execs_dramatiq_with_one_thread_prefetch_1_and_single_threaded_numerics(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    """`spinaxis worker` replaces itself with Dramatiq's CLI: the command line and environment it
+    hands over give one thread per process and prefetch 1, as Dramatiq itself reads them."""
+    import argparse
+    import os
+
+    from service.cli import worker
+
+    captured: dict[str, object] = {}
+
+    def fake_exec(file: str, argv: list[str], env: dict[str, str]) -> None:
+        captured.update(file=file, argv=argv, env=env)
+
+    monkeypatch.setattr(os, "execvpe", fake_exec)
+    monkeypatch.setenv("SPINAXIS_DATABASE_URL", f"sqlite:///{tmp_path / 'w.db'}")
+    args = argparse.Namespace(processes="3", threads="1", database_url=None, redis_url=None, no_migrate=True)
+    assert worker.run_worker(args) == 0
+    argv, env = captured["argv"], captured["env"]
+    assert isinstance(argv, list) and isinstance(env, dict)
+    assert argv[1:4] == ["-m", "dramatiq", worker.BROKER_MODULE]
+    assert argv[argv.index("--processes") + 1] == "3" and argv[argv.index("--threads") + 1] == "1"
+    assert argv[argv.index("--queues") + 1] == "spinaxis-runs"
+    probe = (
+        "import dramatiq.worker as w, numba; print(w.QUEUE_PREFETCH, w.DELAY_QUEUE_PREFETCH, numba.get_num_threads())"
+    )
+    out = subprocess.run([sys.executable, "-c", probe], env=env, capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == ["1", "1", "1"]
+    for name in ("--processes", "--threads"):
+        bad = argparse.Namespace(**{**vars(args), name.strip("-"): "0"})
+        with pytest.raises(worker.CLIError, match=f"{name}: must be in"):
+            worker.run_worker(bad)
+
+
 def test_sweep_refuses_an_invalid_file_in_one_line(tmp_path: Path) -> None:
     path = tmp_path / "bad.json"
     path.write_text(json.dumps({"preset": "gg-free-spin"}))
