@@ -58,16 +58,20 @@ def _read(data: Any, path: str) -> Any:
 def _draw(rng: np.random.Generator, d: Dispersion, base: Any) -> Any:
     """A dispersed value: the draw replaces the base, or scales it by (1 + draw) when relative.
 
-    For a vector field one draw serves every element unless ``per_axis``.
+    For a vector field one draw serves every element unless ``per_axis``: the same uniform value,
+    or the same standard-normal deviate about each element's own mean (its base value by default),
+    so that an absolute normal shifts every element by the same amount.
     """
+
+    def mean_of(b: float) -> float:
+        return (0.0 if d.relative else b) if d.mean is None else d.mean
 
     def sample(b: float) -> float:
         if d.kind == "uniform":
             assert d.low is not None and d.high is not None  # checked by the schema
             return float(rng.uniform(d.low, d.high))
         assert d.sigma is not None
-        mean = (0.0 if d.relative else b) if d.mean is None else d.mean
-        return float(rng.normal(mean, d.sigma))
+        return float(rng.normal(mean_of(b), d.sigma))
 
     def apply(b: float, v: float) -> float:
         return b * (1.0 + v) if d.relative else v
@@ -75,8 +79,12 @@ def _draw(rng: np.random.Generator, d: Dispersion, base: Any) -> Any:
     if isinstance(base, list):
         if d.per_axis:
             return [apply(float(b), sample(float(b))) for b in base]
-        shared = sample(float(base[0]))
-        return [apply(float(b), shared) for b in base]
+        if d.kind == "uniform":
+            shared = sample(float(base[0]))
+            return [apply(float(b), shared) for b in base]
+        assert d.sigma is not None
+        z = float(rng.standard_normal())  # rng.normal(m, s) is m + s * this deviate
+        return [apply(float(b), mean_of(float(b)) + d.sigma * z) for b in base]
     return apply(float(base), sample(float(base)))
 
 

@@ -151,3 +151,41 @@ def test_aggregate_equals_the_metric_by_metric_reference_bit_for_bit(seed: int) 
                 for name in want:  # == on floats, NaN equal to NaN
                     assert np.array_equal(list(got[name].values()), list(want[name].values()), equal_nan=True), name
                     assert list(got[name]) == list(want[name])
+
+
+def _inertias(dispersion: dict, count: int = 400) -> tuple[np.ndarray, np.ndarray]:
+    req = SweepCreate(preset="gg-free-spin", monte_carlo={"count": count, "seed": 3, "dispersions": [dispersion]})
+    base = np.array(base_scenario(req)["spacecraft"]["inertia_kg_m2"], dtype=float)
+    return base, np.array([m.params["spacecraft.inertia_kg_m2"] for m in expand(req)], dtype=float)
+
+
+def test_uniform_draws_stay_in_their_bounds_per_axis_or_shared():
+    """Absolute uniform draws lie in [low, high], each axis its own (per_axis) or one for all three;
+    relative ones scale each base value by 1 + a draw in [low, high]."""
+    path = "spacecraft.inertia_kg_m2"
+    _, own = _inertias({"path": path, "kind": "uniform", "low": 900.0, "high": 1100.0, "per_axis": True})
+    assert own.min() >= 900.0 and own.max() <= 1100.0 and own.max() - own.min() > 150.0
+    assert np.unique(own[:, 0]).size == len(own) and not np.allclose(own[:, 0], own[:, 1])
+    _, shared = _inertias({"path": path, "kind": "uniform", "low": 900.0, "high": 1100.0})
+    assert np.array_equal(shared[:, 0], shared[:, 1]) and np.array_equal(shared[:, 1], shared[:, 2])
+    base, scaled = _inertias({"path": path, "kind": "uniform", "low": -0.05, "high": 0.05, "relative": True})
+    factor = scaled / base - 1.0
+    assert factor.min() >= -0.05 - 1e-12 and factor.max() <= 0.05 + 1e-12
+    np.testing.assert_allclose(factor[:, 0], factor[:, 2], rtol=0, atol=1e-12)  # one draw for the vector
+
+
+def test_a_shared_normal_draw_shifts_or_scales_every_element_alike():
+    """Without per_axis one deviate serves the vector: an absolute normal moves each element by the
+    same offset about its own base value (not all to the first element's), a relative one scales
+    them by the same factor; the offsets have the asked sigma (3 standard errors)."""
+    path = "spacecraft.inertia_kg_m2"
+    base, moved = _inertias({"path": path, "kind": "normal", "sigma": 20.0}, count=2000)
+    offset = moved - base
+    np.testing.assert_allclose(offset[:, 1], offset[:, 0], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(offset[:, 2], offset[:, 0], rtol=0, atol=1e-9)
+    assert abs(offset[:, 0].mean()) < 3 * 20.0 / np.sqrt(2000)
+    assert abs(offset[:, 0].std(ddof=1) - 20.0) < 3 * 20.0 / np.sqrt(2 * 1999)
+    base, scaled = _inertias({"path": path, "kind": "normal", "sigma": 0.01, "relative": True})
+    ratio = scaled / base
+    np.testing.assert_allclose(ratio[:, 1], ratio[:, 0], rtol=1e-13)
+    assert 0.005 < (ratio[:, 0] - 1.0).std() < 0.015
