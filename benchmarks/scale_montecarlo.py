@@ -198,12 +198,14 @@ def run_once(
                 return _descendants(remote.pid) if remote is not None else _children(proc.pid)
 
             worker_cpu0 = {child: _cpu_s(child) for child in worker_pids()}
+            api_hwm = 0
             while True:
                 doc = client.get(location, params={}).json()
                 for child in worker_pids():
                     hwm[child] = max(hwm.get(child, 0), _hwm_kib(child))
                     cpu[child] = _cpu_s(child) - worker_cpu0.get(child, 0.0)
                 api_cpu = _cpu_s(proc.pid) - api_cpu0
+                api_hwm = max(api_hwm, _hwm_kib(proc.pid))
                 if doc["state"] not in ("queued", "running"):
                     break
                 time.sleep(0.5)
@@ -240,9 +242,12 @@ def run_once(
         "steps_per_member": steps,
         "ns_per_member_step": round(wall * workers / (members * steps) * 1e9, 1),
         "member_runs_per_s": round(members / wall, 2),
-        "member_runs_per_s_per_core": round(members / wall / workers, 2),
+        "member_runs_per_s_per_core": round(members / wall / workers, 2),  # a worker process per core
+        # Per core of the machine: a worker's storing thread and the API use the cores too.
+        "member_runs_per_s_per_machine_core": round(members / wall / (os.cpu_count() or 1), 2),
         "peak_rss_mib_per_worker": round(max(hwm.values(), default=0) / 1024, 1),
         "peak_rss_mib_all_workers": round(sum(hwm.values()) / 1024, 1),
+        "peak_rss_mib_api": round(api_hwm / 1024, 1),
         "database_mib": round(db_bytes / 2**20, 1),
         "cpu_s_workers": round(sum(cpu.values()), 2),
         "cpu_s_api": round(api_cpu, 2),

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -31,8 +32,10 @@ def test_the_benchmark_runs_a_small_sweep_and_reports_its_figures() -> None:
     assert report["ns_per_member_step"] == pytest.approx(wall * workers / (members * 24000.0) * 1e9, rel=0.02)
     assert report["member_runs_per_s"] == pytest.approx(members / wall, rel=0.02)
     assert report["member_runs_per_s_per_core"] == pytest.approx(members / wall / workers, rel=0.02)
+    cores = os.cpu_count() or 1
+    assert report["member_runs_per_s_per_machine_core"] == pytest.approx(members / wall / cores, rel=0.02)
     # The database holds at least the telemetry kept (7 channels of 1,201 doubles a member), and
     # not orders of magnitude more; a worker's memory is that of a Python process with the engine.
     raw_mib = members * report["channels"] * 1201 * 8 / 2**20
     assert report["channels"] == 7 and raw_mib < report["database_mib"] < raw_mib + 50.0
-    assert 50.0 < report["peak_rss_mib_per_worker"] < 4000.0
+    assert 50.0 < report["peak_rss_mib_per_worker"] < 4000.0 and 50.0 < report["peak_rss_mib_api"] < 4000.0
