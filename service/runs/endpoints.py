@@ -28,6 +28,7 @@ from service.problems import ProblemError, problem_openapi, validation_problem
 from service.runs import service
 from service.runs.telemetry import TelemetryQuery, parse_channels, telemetry_response
 from service.storage.results import read_events, read_metrics
+from service.sweeps.service import sweep_row
 
 router = APIRouter(prefix="/v1/runs", tags=["runs"])
 
@@ -115,7 +116,7 @@ def _states(raw: list[str] | None) -> list[str]:
     return sorted(set(names))
 
 
-@router.get("", response_model=RunList, summary="List runs", responses=problem_openapi(400, 422))
+@router.get("", response_model=RunList, summary="List runs", responses=problem_openapi(400, 404, 422))
 def list_runs(
     state: StateDep,
     principal: PrincipalDep,
@@ -125,9 +126,16 @@ def list_runs(
     ] = None,
     page_size: Annotated[int, Query(ge=0, description="default 50, at most 500 (larger is coerced)")] = 0,
     page_token: Annotated[str | None, Query(max_length=2000, description="next_page_token of the last page")] = None,
+    sweep_id: Annotated[str | None, Query(max_length=100, description="only the members of this sweep")] = None,
 ) -> Response:
-    """The caller's runs, newest first, with cursor pagination (``next_page_token`` is empty on the last page)."""
-    return _json(service.list_runs(state, principal, _states(state_filter), page_size, page_token or None))
+    """The caller's runs, newest first, with cursor pagination (``next_page_token`` is empty on the last page).
+
+    With ``sweep_id``, the members of that sweep only (404 unless the caller may see the sweep).
+    """
+    if sweep_id is not None:
+        sweep_row(state, principal, sweep_id)
+    names = _states(state_filter)
+    return _json(service.list_runs(state, principal, names, page_size, page_token or None, sweep_id))
 
 
 @router.get("/{run_id}", response_model=Run, summary="Get a run", responses=problem_openapi(404))

@@ -91,11 +91,15 @@ def list_runs(
     before_seq: int | None,
     limit: int,
     where: sa.ColumnElement[bool] | None = None,
+    sweep_id: str | None = None,
 ) -> list[RowMapping]:
-    """Newest first; ``before_seq`` continues after the last run of the previous page; ``where`` filters more."""
+    """Newest first; ``before_seq`` continues after the last run of the previous page; ``where`` filters
+    more; ``sweep_id``: only that sweep's members."""
     query = sa.select(*_SUMMARY_COLUMNS)
     if where is not None:
         query = query.where(where)
+    if sweep_id is not None:
+        query = query.where(_c.sweep_id == sweep_id)
     if states:
         query = query.where(_c.state.in_(states))
     if before_seq is not None:

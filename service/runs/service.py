@@ -120,9 +120,13 @@ def page_size(requested: int, default: int = PAGE_SIZE_DEFAULT, maximum: int = P
     return default if requested == 0 else min(requested, maximum)
 
 
-def list_runs(state: AppState, principal: Principal, states: list[str], size: int, token: str | None) -> dict[str, Any]:
-    """A page of the runs ``principal`` may see, newest first."""
+def list_runs(
+    state: AppState, principal: Principal, states: list[str], size: int, token: str | None, sweep_id: str | None = None
+) -> dict[str, Any]:
+    """A page of the runs ``principal`` may see, newest first; ``sweep_id``: only that sweep's members."""
     query: dict[str, Any] = {"state": sorted(states)}
+    if sweep_id is not None:
+        query["sweep_id"] = sweep_id
     if not principal.sees_all:
         query["owner"] = principal.owner  # a token of one owner is no good to another
     before = None
@@ -139,6 +143,7 @@ def list_runs(state: AppState, principal: Principal, states: list[str], size: in
             before_seq=before,
             limit=limit + 1,
             where=principal.only_own(runs.c.owner),
+            sweep_id=sweep_id,
         )
     more = len(rows) > limit
     rows = rows[:limit]

@@ -64,14 +64,15 @@ async def create_sweep(
     return Response(created.body, status_code=created.status_code, media_type="application/json", headers=headers)
 
 
-@router.get("", summary="List sweeps")
+@router.get("", summary="List sweeps", responses=problem_openapi(400, 422))
 def list_sweeps(
     state: StateDep,
     principal: PrincipalDep,
     page_size: Annotated[int, Query(ge=0, le=500, description="newest first; default 50")] = 0,
+    page_token: Annotated[str | None, Query(max_length=2000, description="next_page_token of the last page")] = None,
 ) -> Response:
-    """The caller's sweeps, newest first."""
-    return _json(service.list_sweeps(state, principal, page_size or 50))
+    """The caller's sweeps, newest first, without aggregates; ``next_page_token`` is empty on the last page."""
+    return _json(service.list_sweeps(state, principal, page_size or 50, page_token or None))
 
 
 @router.get("/{sweep_id}", summary="Get a sweep", responses=problem_openapi(404))

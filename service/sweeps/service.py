@@ -187,7 +187,7 @@ def _insert_sweep(
     return Created(202, doc, headers, replayed=False), rows
 
 
-def _sweep_row(state: AppState, principal: Principal, sweep_id: str) -> RowMapping:
+def sweep_row(state: AppState, principal: Principal, sweep_id: str) -> RowMapping:
     """The sweep row, or 404 (also for another owner's sweep)."""
     if not is_sweep_id(sweep_id):
         raise ProblemError("not-found", f"no sweep with id {sweep_id!r}")
@@ -217,7 +217,7 @@ def _aggregates(members: list[tuple[tuple[str, ...], array]]) -> dict[str, dict[
 def sweep_document(
     state: AppState, principal: Principal, sweep_id: str, *, with_aggregates: bool = True
 ) -> dict[str, Any]:
-    row = _sweep_row(state, principal, sweep_id)
+    row = sweep_row(state, principal, sweep_id)
     with state.db.read() as conn:
         counts = {
             str(s): int(n)
@@ -261,20 +261,34 @@ def _document(row: RowMapping, counts: dict[str, int], aggregates: dict[str, Any
     return doc
 
 
-def list_sweeps(state: AppState, principal: Principal, limit: int) -> dict[str, Any]:
-    """The sweeps ``principal`` may see, newest first."""
-    query = sa.select(sweeps.c.id)
+def list_sweeps(state: AppState, principal: Principal, limit: int, token: str | None) -> dict[str, Any]:
+    """A page of the sweeps ``principal`` may see, newest first (cursor pagination, as runs)."""
+    query: dict[str, Any] = {}
+    if not principal.sees_all:
+        query["owner"] = principal.owner  # a token of one owner is no good to another
+    select = sa.select(sweeps.c.id, sweeps.c.seq)
     own = principal.only_own(sweeps.c.owner)
     if own is not None:
-        query = query.where(own)
+        select = select.where(own)
+    if token:
+        before = state.tokens.decode(token, "sweeps", query).get("seq")
+        if not isinstance(before, int):
+            raise ProblemError("invalid-page-token", "the page_token is not one this service issued")
+        select = select.where(sweeps.c.seq < before)
     with state.db.read() as conn:
-        ids = conn.execute(query.order_by(sweeps.c.seq.desc()).limit(limit)).scalars().all()
-    return {"sweeps": [sweep_document(state, principal, str(i), with_aggregates=False) for i in ids]}
+        rows = conn.execute(select.order_by(sweeps.c.seq.desc()).limit(limit + 1)).all()
+    more = len(rows) > limit
+    rows = rows[:limit]
+    next_token = state.tokens.encode("sweeps", query, {"seq": int(rows[-1][1])}) if more and rows else ""
+    return {
+        "sweeps": [sweep_document(state, principal, str(r[0]), with_aggregates=False) for r in rows],
+        "next_page_token": next_token,
+    }
 
 
 def cancel_sweep(state: AppState, principal: Principal, sweep_id: str) -> dict[str, Any]:
     """Cancel every queued member (running members finish); later GETs report ``cancelled``."""
-    _sweep_row(state, principal, sweep_id)
+    sweep_row(state, principal, sweep_id)
     now = utcnow()
     with state.db.write() as conn:
         conn.execute(sweeps.update().where(sweeps.c.id == sweep_id).values(cancel_requested=True, updated_at=now))
@@ -294,7 +308,7 @@ def _cell(value: Any) -> Any:
 
 def runs_csv(state: AppState, principal: Principal, sweep_id: str) -> Iterator[str]:
     """One row per member: index, run_id, state, its parameters, its scalar metrics (empty if none)."""
-    _sweep_row(state, principal, sweep_id)
+    sweep_row(state, principal, sweep_id)
     with state.db.read() as conn:
         members = conn.execute(
             sa.select(runs.c.member_index, runs.c.id, runs.c.state, runs.c.member_params)

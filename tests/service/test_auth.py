@@ -256,6 +256,15 @@ def test_other_owners_runs_are_invisible_in_every_form(env: Env) -> None:
     assert first["next_page_token"]
     stolen = env.call("b", "GET", "/v1/runs", params={"page_size": 1, "page_token": first["next_page_token"]})
     assert_problem(stolen, 400, "invalid-page-token")
+    # Nor a's sweep as a filter of the list, nor a page of a's sweeps.
+    assert_problem(env.call("b", "GET", "/v1/runs", params={"sweep_id": env.sweep}), 404, "not-found")
+    listed = env.call("admin", "GET", "/v1/runs", params={"sweep_id": env.sweep, "page_size": 500}).json()["runs"]
+    assert member in {r["id"] for r in listed} and {r["sweep_id"] for r in listed} == {env.sweep}
+    env.new_sweep()
+    first = env.call("a", "GET", "/v1/sweeps", params={"page_size": 1}).json()
+    assert first["next_page_token"]
+    stolen = env.call("b", "GET", "/v1/sweeps", params={"page_size": 1, "page_token": first["next_page_token"]})
+    assert_problem(stolen, 400, "invalid-page-token")
     with env.db.read() as conn:
         owners = dict(conn.execute(sa.select(runs.c.id, runs.c.owner)).all())
         sweep_owner = conn.execute(sa.select(sweeps.c.owner).where(sweeps.c.id == env.sweep)).scalar_one()

@@ -170,7 +170,7 @@ def test_bad_sweeps_are_refused_naming_the_field(client: Any) -> None:
     too_long = {**GRID, "overrides": {"duration_s": 9e6}}  # the schema allows it, this service not
     assert_problem(client.post("/v1/sweeps", json=too_long), 422, "limit-exceeded")
     assert_problem(client.get("/v1/sweeps/nope"), 404, "not-found")
-    assert client.get("/v1/sweeps").json() == {"sweeps": []}
+    assert client.get("/v1/sweeps").json() == {"sweeps": [], "next_page_token": ""}
 
 
 def test_aggregates_follow_members_as_they_finish_and_when_one_is_deleted(client: Any, run_inline: Any) -> None:
@@ -239,3 +239,41 @@ def test_an_idempotency_key_makes_a_retried_sweep_one_sweep(client: Any, db: Any
     assert_problem(client.post("/v1/sweeps", json=GRID, headers={"Idempotency-Key": " x"}), 400,
                    "invalid-idempotency-key")  # fmt: skip
     assert _count(db, sweeps) == 2
+
+
+def test_sweeps_page_newest_first_and_runs_filter_by_sweep(client: Any) -> None:
+    made = [client.post("/v1/sweeps", json=GRID).json()["id"] for _ in range(5)]
+    plain = client.post("/v1/runs", json={"preset": "gg-free-spin", "overrides": {"duration_s": 60.0}}).json()["id"]
+    seen: list[str] = []
+    token = ""
+    while True:
+        page = client.get("/v1/sweeps", params={"page_size": 2, **({"page_token": token} if token else {})}).json()
+        assert len(page["sweeps"]) <= 2 and all("aggregates" not in s for s in page["sweeps"])
+        seen += [s["id"] for s in page["sweeps"]]
+        token = page["next_page_token"]
+        if not token:
+            break
+    assert seen == list(reversed(made))
+    runs_token = client.get("/v1/runs", params={"page_size": 1}).json()["next_page_token"]
+    assert_problem(client.get("/v1/sweeps", params={"page_token": runs_token}), 400, "invalid-page-token")
+    assert_problem(client.get("/v1/sweeps", params={"page_size": 501}), 422, "validation-error")
+
+    # One sweep's members, newest first, paged; a token of one sweep's list does not continue another's.
+    members: list[dict[str, Any]] = []
+    token = ""
+    while True:
+        params = {"sweep_id": made[1], "page_size": 3, **({"page_token": token} if token else {})}
+        page = client.get("/v1/runs", params=params).json()
+        members += page["runs"]
+        token = page["next_page_token"]
+        if token:
+            other = client.get("/v1/runs", params={**params, "page_token": token, "sweep_id": made[2]})
+            assert_problem(other, 400, "invalid-page-token")
+        else:
+            break
+    assert [m["member_index"] for m in members] == [3, 2, 1, 0]
+    assert {m["sweep_id"] for m in members} == {made[1]}
+    everything = {r["id"] for r in client.get("/v1/runs", params={"page_size": 500}).json()["runs"]}
+    assert plain in everything and plain not in {m["id"] for m in members} and len(everything) == 5 * 4 + 1
+    assert client.get("/v1/runs", params={"sweep_id": made[1], "state": "succeeded"}).json()["runs"] == []
+    assert_problem(client.get("/v1/runs", params={"sweep_id": "swp_nothing"}), 404, "not-found")
