@@ -177,12 +177,38 @@ def test_get_list_and_cancel_paths() -> None:
     sweep = client.sweeps.get(SWEEP_ID)
     assert sweep.aggregates == {"pulses_total": {"count": 1.0, "min": 3.0}}
     listed = client.sweeps.list(page_size=10)
-    assert [s.id for s in listed] == [SWEEP_ID] and listed[0].aggregates is None
-    assert router.requests[-1].url.params["page_size"] == "10"
+    assert [s.id for s in listed] == [SWEEP_ID] and listed.items[0].aggregates is None
+    assert router.requests[-1].url.params["page_size"] == "10" and not listed.has_next_page()
     assert sweep.cancel() is sweep and sweep.state == "cancelled" and sweep.cancelled == 3
     assert sweep.refresh().state == "running"  # the scripted GET again
     with pytest.raises(ValueError, match="expected a sweep id"):
         client.sweeps.get("")
+
+
+def test_sweeps_list_pages_on_and_runs_list_filters_by_sweep() -> None:
+    def sweeps_page(request: httpx.Request) -> httpx.Response:
+        token = request.url.params.get("page_token")
+        ids = {None: ["swp_c", "swp_b"], "tok1": ["swp_a"]}[token]
+        docs = [{**sweep_doc(), "id": i} for i in ids]
+        return ok({"sweeps": docs, "next_page_token": "tok1" if token is None else ""})
+
+    runs_page = Script(ok({"runs": [], "next_page_token": ""}))
+    router = Router({("GET", "/v1/sweeps"): sweeps_page, ("GET", "/v1/runs"): runs_page})
+    client, _ = sync_client(router)
+    page = client.sweeps.list(page_size=2)
+    assert [s.id for s in page.items] == ["swp_c", "swp_b"] and page.has_next_page()
+    assert [s.id for s in page] == ["swp_c", "swp_b", "swp_a"]
+    assert [r.url.params.get("page_token") for r in router.requests] == [None, "tok1"]
+    sweep = page.items[1]
+    assert list(client.runs.list(sweep=sweep, state="succeeded")) == []
+    params = router.requests[-1].url.params
+    assert params["sweep_id"] == "swp_b" and params["state"] == "succeeded"
+    client.runs.list(sweep="swp_a")
+    assert router.requests[-1].url.params["sweep_id"] == "swp_a"
+    client.runs.list()
+    assert "sweep_id" not in router.requests[-1].url.params
+    with pytest.raises(ValueError, match="expected a sweep id"):
+        client.runs.list(sweep="")
 
 
 def test_an_unknown_sweep_is_not_found() -> None:
@@ -207,7 +233,8 @@ def test_the_async_client_has_the_same_sweeps() -> None:
         assert await sweep.wait(poll_interval=0.25) is sweep and sweep.state == "succeeded" and sleeps == [0.25]
         rows = await sweep.members()
         assert [r["run_id"] for r in rows] == ["run_a", "run_b"]
-        assert [s.id for s in await client.sweeps.list()] == [SWEEP_ID]
+        assert [s.id for s in (await client.sweeps.list()).items] == [SWEEP_ID]
+        assert [s.id async for s in client.sweeps.list()] == [SWEEP_ID]
         assert (await sweep.cancel()).state == "succeeded"
         body = json.loads(client_requests(routes)[0].content)
         assert body["grid"] == [{"path": "orbit.altitude_m", "values": [4e5]}]

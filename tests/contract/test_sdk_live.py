@@ -261,8 +261,10 @@ def test_a_sweep_from_create_to_its_members(sdk_client: Client, tmp_path: Path) 
     text = sweep.members(as_="csv")
     assert sweep.download_members(tmp_path / "members.csv").read_bytes() == text.encode()
     assert text.splitlines()[0].startswith("index,run_id,state,initial.spin_rate_rpm,orbit.altitude_m,")
-    listed = sdk_client.sweeps.list()
+    listed = sdk_client.sweeps.list().items
     assert listed[0].id == sweep.id and listed[0].aggregates is None
+    members = list(sdk_client.runs.list(sweep=sweep, page_size=3))
+    assert sorted(m.member_index for m in members) == list(range(4)) and {m.sweep_id for m in members} == {sweep.id}
 
 
 def test_cancelling_a_sweep_cancels_its_queued_members(sdk_client: Client) -> None:

@@ -21,6 +21,7 @@ from spinaxis_client._models import (
     TelemetrySeries,
 )
 from spinaxis_client._polling import poll, poll_async
+from spinaxis_client._sweep_models import SweepFields
 from spinaxis_client.pagination import AsyncPage, AsyncPaginator, SyncPage
 
 if TYPE_CHECKING:
@@ -68,6 +69,15 @@ def run_body(scenario: object | None, preset: str | None, overrides: Mapping[str
     if overrides:
         body["overrides"] = dict(overrides)
     return body
+
+
+def _sweep_id(sweep: str | SweepFields | None) -> str | None:
+    if sweep is None:
+        return None
+    sweep_id = sweep.id if isinstance(sweep, SweepFields) else sweep
+    if not isinstance(sweep_id, str) or not sweep_id:
+        raise ValueError(f"expected a sweep id or a Sweep, got {sweep!r}")
+    return sweep_id
 
 
 def _names(value: str | Sequence[str] | None) -> builtins.list[str] | None:
@@ -153,9 +163,18 @@ class Runs(SyncAPIResource):
         """The run: state, progress, timestamps, error and its resolved scenario."""
         return self._bind(self._client.get(_run_path(run), Run))
 
-    def list(self, *, state: str | Sequence[str] | None = None, page_size: int | None = None) -> SyncPage[Run]:
-        """Runs, newest first; iterating the page fetches the following pages as needed."""
-        params = {"state": _names(state), "page_size": page_size}
+    def list(
+        self,
+        *,
+        state: str | Sequence[str] | None = None,
+        sweep: str | SweepFields | None = None,
+        page_size: int | None = None,
+    ) -> SyncPage[Run]:
+        """Runs, newest first; iterating the page fetches the following pages as needed.
+
+        ``state``: only runs in these states; ``sweep``: only the members of that sweep (id or Sweep).
+        """
+        params = {"state": _names(state), "sweep_id": _sweep_id(sweep), "page_size": page_size}
 
         def fetch(token: str | None) -> SyncPage[Run]:
             page = self._client.get("/v1/runs", _RunPage, params={**params, "page_token": token})
@@ -361,10 +380,14 @@ class AsyncRuns(AsyncAPIResource):
         return self._bind(await self._client.get(_run_path(run), AsyncRun))
 
     def list(
-        self, *, state: str | Sequence[str] | None = None, page_size: int | None = None
+        self,
+        *,
+        state: str | Sequence[str] | None = None,
+        sweep: str | SweepFields | None = None,
+        page_size: int | None = None,
     ) -> AsyncPaginator[AsyncRun]:
         """``await`` for the first page, or ``async for`` over every run (newest first)."""
-        params = {"state": _names(state), "page_size": page_size}
+        params = {"state": _names(state), "sweep_id": _sweep_id(sweep), "page_size": page_size}
 
         async def fetch(token: str | None) -> AsyncPage[AsyncRun]:
             page = await self._client.get("/v1/runs", _AsyncRunPage, params={**params, "page_token": token})

@@ -15,6 +15,7 @@ from spinaxis_client._base import AsyncAPIResource, RequestOptions, SyncAPIResou
 from spinaxis_client._models import SpinaxisModel, _require_pandas
 from spinaxis_client._polling import poll, poll_async
 from spinaxis_client._sweep_models import AsyncSweep, Sweep, SweepFields
+from spinaxis_client.pagination import AsyncPage, AsyncPaginator, SyncPage
 from spinaxis_client.resources.runs import _scenario_json
 
 __all__ = ["AsyncSweeps", "MembersFormat", "Sweeps", "member_records", "sweep_body"]
@@ -27,10 +28,12 @@ ProgressArg = bool | Callable[[SweepFields], Any]
 
 class _AsyncSweepList(SpinaxisModel):
     sweeps: builtins.list[AsyncSweep]
+    next_page_token: str = ""
 
 
 class _SyncSweepList(SpinaxisModel):
     sweeps: builtins.list[Sweep]
+    next_page_token: str = ""
 
 
 def _sweep_path(sweep: SweepRef, suffix: str = "") -> str:
@@ -163,10 +166,18 @@ class Sweeps(SyncAPIResource):
         """The sweep: state, member counts, progress and the aggregates of its members' metrics."""
         return self._bind(self._client.get(_sweep_path(sweep), Sweep))
 
-    def list(self, *, page_size: int | None = None) -> builtins.list[Sweep]:
-        """The newest ``page_size`` sweeps (the service's default 50, at most 500), without aggregates."""
-        page = self._client.get("/v1/sweeps", _SyncSweepList, params={"page_size": page_size})
-        return [self._bind(s) for s in page.sweeps]
+    def list(self, *, page_size: int | None = None) -> SyncPage[Sweep]:
+        """Sweeps, newest first, without aggregates; iterating the page fetches the following pages.
+
+        ``page_size``: sweeps a page (the service's default 50, at most 500).
+        """
+
+        def fetch(token: str | None) -> SyncPage[Sweep]:
+            params = {"page_size": page_size, "page_token": token}
+            page = self._client.get("/v1/sweeps", _SyncSweepList, params=params)
+            return SyncPage([self._bind(s) for s in page.sweeps], page.next_page_token, fetch)
+
+        return fetch(None)
 
     def cancel(self, sweep: SweepRef) -> Sweep:
         """Cancel the queued members at once; running members finish."""
@@ -258,9 +269,15 @@ class AsyncSweeps(AsyncAPIResource):
     async def get(self, sweep: SweepRef) -> AsyncSweep:
         return self._bind(await self._client.get(_sweep_path(sweep), AsyncSweep))
 
-    async def list(self, *, page_size: int | None = None) -> builtins.list[AsyncSweep]:
-        page = await self._client.get("/v1/sweeps", _AsyncSweepList, params={"page_size": page_size})
-        return [self._bind(s) for s in page.sweeps]
+    def list(self, *, page_size: int | None = None) -> AsyncPaginator[AsyncSweep]:
+        """``await`` for the first page, or ``async for`` over every sweep (newest first)."""
+
+        async def fetch(token: str | None) -> AsyncPage[AsyncSweep]:
+            params = {"page_size": page_size, "page_token": token}
+            page = await self._client.get("/v1/sweeps", _AsyncSweepList, params=params)
+            return AsyncPage([self._bind(s) for s in page.sweeps], page.next_page_token, fetch)
+
+        return AsyncPaginator(fetch)
 
     async def cancel(self, sweep: SweepRef) -> AsyncSweep:
         return self._bind(await self._client.post(_sweep_path(sweep, "/cancel"), AsyncSweep))
