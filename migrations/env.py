@@ -32,6 +32,14 @@ def run_migrations_offline() -> None:
 def run_migrations_online() -> None:
     url = config.get_main_option("sqlalchemy.url")
     assert url, "sqlalchemy.url is not set"
+    given = config.attributes.get("connection")
+    if given is not None:
+        # service.db.upgrade's connection, inside its transaction (which holds the migration lock):
+        # Alembic then opens no transaction of its own, and every migration commits with that one.
+        context.configure(connection=given, target_metadata=target_metadata, render_as_batch=True)
+        with context.begin_transaction():
+            context.run_migrations()
+        return
     engine = create_db_engine(url)
     try:
         with engine.connect() as connection:

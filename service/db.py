@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import datetime as dt
 import json
+import logging
 import sqlite3
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -22,6 +23,8 @@ import sqlalchemy as sa
 from sqlalchemy import event
 from sqlalchemy.engine import Connection, Engine
 from sqlalchemy.orm import Session
+
+log = logging.getLogger(__name__)
 
 _BEGIN_OPTION = "spinaxis_begin"
 CONNECT_TIMEOUT_S = 5
@@ -198,17 +201,19 @@ def alembic_config(url: str) -> Any:
     return cfg
 
 
-# pg_advisory_lock key held while migrations run ("spinaxis" in ASCII).
+# Advisory lock key held while migrations run ("spinaxis" in ASCII).
 MIGRATION_LOCK_KEY = 0x7370696E61786973
 
 
 def upgrade(url: str, revision: str = "head") -> None:
     """Apply the migrations up to ``revision`` (creates the database file if needed).
 
-    On PostgreSQL the migrations run under a session advisory lock: every `spinaxis worker` and
-    `serve` upgrades at start, and several starting together would otherwise create the same tables
-    at once (4 processes on a new database: at least one failed in each of 5 tries). The others
-    wait, then find the database at head. SQLite serialises the writers itself.
+    On PostgreSQL every migration runs in one transaction that first takes a transaction-level
+    advisory lock: every `spinaxis worker` and `serve` upgrades at start, and several starting
+    together would otherwise create the same tables at once (4 processes on a new database: at least
+    one failed in each of 5 tries). The others wait, then find the database at head. The lock goes
+    with the transaction, so a pooler in transaction mode (PgBouncer) or a process that dies cannot
+    leave it held. SQLite serialises the writers itself.
     """
     from alembic import command
 
@@ -217,14 +222,14 @@ def upgrade(url: str, revision: str = "head") -> None:
         return
     engine = create_db_engine(url, busy_timeout_ms=0)  # lock_timeout 0: wait for the lock
     try:
-        with engine.connect() as conn:
-            conn.execute(sa.text("SELECT pg_advisory_lock(:key)"), {"key": MIGRATION_LOCK_KEY})
-            conn.commit()
-            try:
-                command.upgrade(alembic_config(url), revision)
-            finally:
-                conn.execute(sa.text("SELECT pg_advisory_unlock(:key)"), {"key": MIGRATION_LOCK_KEY})
-                conn.commit()
+        with engine.begin() as conn:
+            key = {"key": MIGRATION_LOCK_KEY}
+            if not conn.execute(sa.text("SELECT pg_try_advisory_xact_lock(:key)"), key).scalar_one():
+                log.info("waiting for another process to finish migrating the database")
+                conn.execute(sa.text("SELECT pg_advisory_xact_lock(:key)"), key)
+            cfg = alembic_config(url)
+            cfg.attributes["connection"] = conn  # migrations/env.py runs them in this transaction
+            command.upgrade(cfg, revision)
     finally:
         engine.dispose()
 

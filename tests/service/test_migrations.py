@@ -5,6 +5,7 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -13,7 +14,7 @@ from alembic import command
 from alembic.autogenerate import compare_metadata
 from alembic.migration import MigrationContext
 
-from service.db import Database, alembic_config, current_revision, head_revision, upgrade
+from service.db import MIGRATION_LOCK_KEY, Database, alembic_config, current_revision, head_revision, upgrade
 from service.models import Base
 from tests.service._backends import Databases, PostgresServer
 
@@ -203,7 +204,45 @@ def test_workers_starting_together_on_postgres_migrate_once(postgres_server: Pos
     try:
         with engine.connect() as conn:
             assert current_revision(conn) == head_revision()
-            locks = conn.execute(sa.text("SELECT count(*) FROM pg_locks WHERE locktype = 'advisory'")).scalar_one()
+            held = sa.text(
+                "SELECT count(*) FROM pg_locks l JOIN pg_database d ON d.oid = l.database"
+                " WHERE l.locktype = 'advisory' AND d.datname = current_database()"
+                " AND ((l.classid::bigint << 32) | l.objid::bigint) = :key"
+            )
+            locks = conn.execute(held, {"key": MIGRATION_LOCK_KEY}).scalar_one()
     finally:
         engine.dispose()
     assert locks == 0  # released by every process
+
+
+def test_a_migration_waits_for_the_lock_and_the_lock_goes_with_its_transaction(
+    postgres_server: PostgresServer,
+) -> None:
+    """While another transaction holds the migration lock, upgrade() waits (and says so); once that
+    transaction ends the upgrade runs. A lock tied to a transaction cannot outlive it behind a
+    pooler in transaction mode, as a session lock would."""
+    url = postgres_server.create(migrated=False)
+    code = (
+        "import logging, sys; logging.basicConfig(level=logging.INFO, stream=sys.stderr); "
+        f"from service.db import upgrade; upgrade({url!r})"
+    )
+    engine = sa.create_engine(url)
+    try:
+        with engine.connect() as holder:
+            holder.execute(sa.text("SELECT pg_advisory_xact_lock(:key)"), {"key": MIGRATION_LOCK_KEY})
+            proc = subprocess.Popen([sys.executable, "-c", code], cwd=ROOT, stderr=subprocess.PIPE, text=True)
+            deadline = time.monotonic() + 60.0
+            waiting = sa.text("SELECT count(*) FROM pg_locks WHERE locktype = 'advisory' AND NOT granted")
+            while holder.execute(waiting).scalar_one() == 0:
+                assert proc.poll() is None and time.monotonic() < deadline, "upgrade() did not wait for the lock"
+                time.sleep(0.05)
+            with engine.connect() as probe:
+                assert current_revision(probe) is None  # nothing migrated while the lock is held
+            holder.rollback()  # the transaction ends, and its lock with it
+            _, err = proc.communicate(timeout=120)
+        assert proc.returncode == 0, err[-400:]
+        assert "waiting for another process to finish migrating" in err
+        with engine.connect() as conn:
+            assert current_revision(conn) == head_revision()
+    finally:
+        engine.dispose()
