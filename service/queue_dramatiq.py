@@ -124,22 +124,30 @@ class DramatiqQueue:
                 held.update(str(member[0]) for member in (message.get("kwargs") or {}).get("group") or [])
         return held
 
-    def redeliver_stranded(self, older_than_s: float, *, limit: int = 10_000) -> list[Job]:
+    def redeliver_stranded(self, older_than_s: float, *, page_size: int = 10_000) -> list[Job]:
         """Send again every run queued for more than ``older_than_s`` [s] that no message names.
 
         The database holds every queued run, Redis only the messages: a Redis restart (it may keep
         nothing on disk), a send that failed after the commit or a message Dramatiq gave up on leaves
         a run queued that no worker will take. A second message for a run is harmless (only one
-        claim of an attempt wins). Returns the jobs sent.
+        claim of an attempt wins). The queued runs are read ``page_size`` at a time, all of them:
+        after a Redis restart the backlog can be several owners' queues. Returns the jobs sent.
         """
         cutoff = utcnow() - dt.timedelta(seconds=older_than_s)
+        rows: list[Any] = []
         with self.db.read() as conn:
-            rows = conn.execute(
-                sa.select(runs.c.id, runs.c.attempt)
-                .where(runs.c.state == "queued", runs.c.updated_at < cutoff)
-                .order_by(runs.c.seq)
-                .limit(limit)
-            ).all()
+            after = -1
+            while True:
+                page = conn.execute(
+                    sa.select(runs.c.seq, runs.c.id, runs.c.attempt)
+                    .where(runs.c.state == "queued", runs.c.updated_at < cutoff, runs.c.seq > after)
+                    .order_by(runs.c.seq)
+                    .limit(page_size)
+                ).all()
+                rows += page
+                if len(page) < page_size:
+                    break
+                after = int(page[-1].seq)
         if not rows:
             return []
         held = self.held_run_ids()  # read after the runs: a message sent meanwhile is seen

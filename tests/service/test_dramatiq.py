@@ -144,7 +144,7 @@ def test_queued_runs_that_no_message_names_are_sent_again(redis_namespace: str, 
         age([*lost, *grouped], 120.0)
         age([fresh], 10.0)
 
-        sent = queue.redeliver_stranded(60.0)
+        sent = queue.redeliver_stranded(60.0, page_size=1)  # every page of the backlog, not the first
         assert sorted((j.run_id, j.attempt) for j in sent) == [(i, 1) for i in lost]
         assert sorted(named()) == sorted([grouped[0], *lost])
         assert queue.redeliver_stranded(60.0) == []  # each is named now
