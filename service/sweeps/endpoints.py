@@ -68,11 +68,11 @@ async def create_sweep(
 def list_sweeps(
     state: StateDep,
     principal: PrincipalDep,
-    page_size: Annotated[int, Query(ge=0, le=500, description="newest first; default 50")] = 0,
+    page_size: Annotated[int, Query(ge=0, description="default 50, at most 500 (larger is coerced)")] = 0,
     page_token: Annotated[str | None, Query(max_length=2000, description="next_page_token of the last page")] = None,
 ) -> Response:
     """The caller's sweeps, newest first, without aggregates; ``next_page_token`` is empty on the last page."""
-    return _json(service.list_sweeps(state, principal, page_size or 50, page_token or None))
+    return _json(service.list_sweeps(state, principal, page_size, page_token or None))
 
 
 @router.get("/{sweep_id}", summary="Get a sweep", responses=problem_openapi(404))

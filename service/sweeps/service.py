@@ -32,7 +32,7 @@ from service.ids import is_sweep_id, new_run_id, new_sweep_id
 from service.models import runs, sweeps
 from service.problems import ProblemError, run_error, validation_problem
 from service.queue import Job, enqueue_groups
-from service.runs.service import Created, check_queue_room
+from service.runs.service import Created, check_queue_room, page_size
 from service.runs.views import iso
 from service.scenarios.resolve import control_steps, preset_scenario, telemetry_samples
 from service.sweeps.batch import message_groups
@@ -261,8 +261,9 @@ def _document(row: RowMapping, counts: dict[str, int], aggregates: dict[str, Any
     return doc
 
 
-def list_sweeps(state: AppState, principal: Principal, limit: int, token: str | None) -> dict[str, Any]:
-    """A page of the sweeps ``principal`` may see, newest first (cursor pagination, as runs)."""
+def list_sweeps(state: AppState, principal: Principal, size: int, token: str | None) -> dict[str, Any]:
+    """A page of the sweeps ``principal`` may see, newest first (cursor pagination and page sizes as runs)."""
+    limit = page_size(size)
     query: dict[str, Any] = {}
     if not principal.sees_all:
         query["owner"] = principal.owner  # a token of one owner is no good to another

@@ -256,7 +256,9 @@ def test_sweeps_page_newest_first_and_runs_filter_by_sweep(client: Any) -> None:
     assert seen == list(reversed(made))
     runs_token = client.get("/v1/runs", params={"page_size": 1}).json()["next_page_token"]
     assert_problem(client.get("/v1/sweeps", params={"page_token": runs_token}), 400, "invalid-page-token")
-    assert_problem(client.get("/v1/sweeps", params={"page_size": 501}), 422, "validation-error")
+    assert len(client.get("/v1/sweeps", params={"page_size": 501}).json()["sweeps"]) == 5  # coerced to 500
+    assert len(client.get("/v1/sweeps", params={"page_size": 0}).json()["sweeps"]) == 5  # the default, 50
+    assert_problem(client.get("/v1/sweeps", params={"page_size": -1}), 422, "validation-error")
 
     # One sweep's members, newest first, paged; a token of one sweep's list does not continue another's.
     members: list[dict[str, Any]] = []
