@@ -33,7 +33,9 @@ def test_the_benchmark_runs_a_small_sweep_and_reports_its_figures() -> None:
     assert report["member_runs_per_s"] == pytest.approx(members / wall, rel=0.02)
     assert report["member_runs_per_s_per_core"] == pytest.approx(members / wall / workers, rel=0.02)
     cores = os.cpu_count() or 1
-    assert report["member_runs_per_s_per_machine_core"] == pytest.approx(members / wall / cores, rel=0.02)
+    # Reported to 2 decimals: on a machine of many cores the rounding alone exceeds 2 %.
+    per_core = report["member_runs_per_s_per_machine_core"]
+    assert per_core == pytest.approx(members / wall / cores, rel=0.02, abs=0.006)
     # The database holds at least the telemetry kept (7 channels of 1,201 doubles a member), and
     # not orders of magnitude more; a worker's memory is that of a Python process with the engine.
     raw_mib = members * report["channels"] * 1201 * 8 / 2**20
