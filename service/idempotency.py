@@ -9,12 +9,14 @@ response is stored in the same transaction as the resource it created. Then:
 
 Requests refused before execution (malformed or invalid bodies) do not consume the key. Keys are
 scoped by owner (the API key id; '' in open mode), method and path, so one owner's key never
-replays, blocks or reveals another's request, and pruned after ``idempotency_ttl_s``; an in-flight key older than
-``idempotency_in_flight_s`` is taken over (its request died).
+replays, blocks or reveals another's request, and pruned after ``idempotency_ttl_s``. An in-flight
+key older than ``idempotency_in_flight_s`` is taken over (its request died, or is that slow): the
+request that lost it can no longer store its response, and its transaction is refused with a 409.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import datetime as dt
 import hashlib
 import json
@@ -70,9 +72,16 @@ class KeyScope:
     method: str
     path: str
     owner: str = ""  # the API key id of the caller ('' in open mode)
+    claimed_at: dt.datetime | None = None  # when this request took the key (begin_request)
 
     def where(self) -> sa.ColumnElement[bool]:
         return sa.and_(_c.key == self.key, _c.method == self.method, _c.path == self.path, _c.owner == self.owner)
+
+    def claim(self, before: dt.datetime) -> sa.ColumnElement[bool]:
+        """The key's row while this request still holds it: in flight since ``claimed_at`` (without
+        one, any in-flight claim made by ``before``). A retry that took a stale key over has its own."""
+        since = _c.created_at == self.claimed_at if self.claimed_at is not None else _c.created_at <= before
+        return sa.and_(self.where(), _c.state == "in_flight", since)
 
 
 class IdempotencyStore:
@@ -83,6 +92,9 @@ class IdempotencyStore:
 
     def begin(self, scope: KeyScope, digest: str) -> StoredResponse | None:
         """Own the key (None) or get the response to replay; raise the 409/422 problems."""
+        return self._claim(scope, digest)[0]
+
+    def _claim(self, scope: KeyScope, digest: str) -> tuple[StoredResponse | None, dt.datetime | None]:
         # SQLite serializes writers (BEGIN IMMEDIATE); on PostgreSQL two first requests can both
         # see no row, and the second INSERT fails on the primary key: read again, it is there now.
         for _ in range(2):
@@ -100,9 +112,11 @@ class IdempotencyStore:
         if key is None:
             return None, None
         scope = KeyScope(check_key(key), method, path, owner)
-        return scope, self.begin(scope, request_hash(body))
+        stored, claimed_at = self._claim(scope, request_hash(body))
+        return dataclasses.replace(scope, claimed_at=claimed_at), stored
 
-    def _begin(self, scope: KeyScope, digest: str) -> StoredResponse | None:
+    def _begin(self, scope: KeyScope, digest: str) -> tuple[StoredResponse | None, dt.datetime | None]:
+        """(None, the claim's time) when this request now owns the key; (the response, None) to replay."""
         now = utcnow()
         with self.db.write() as conn:
             conn.execute(idempotency_keys.delete().where(_c.created_at < now - dt.timedelta(seconds=self.ttl_s)))
@@ -119,7 +133,7 @@ class IdempotencyStore:
                         created_at=now,
                     )
                 )
-                return None
+                return None, now
             if row["request_hash"] != digest:
                 raise ProblemError(
                     "idempotency-key-mismatch",
@@ -128,24 +142,30 @@ class IdempotencyStore:
             if row["state"] == "in_flight":
                 if row["created_at"] < now - dt.timedelta(seconds=self.in_flight_s):
                     conn.execute(idempotency_keys.update().where(scope.where()).values(created_at=now))
-                    return None
+                    return None, now
                 raise ProblemError(
                     "idempotency-conflict",
                     "a request with this Idempotency-Key is still in progress; retry shortly",
                     headers={"Retry-After": "1"},
                 )
-            return StoredResponse(
+            stored = StoredResponse(
                 status_code=int(row["status_code"]),
                 body=str(row["response_body"]),
                 headers=dict(row["response_headers"] or {}),
             )
+            return stored, None
 
     @staticmethod
     def complete(conn: Connection, scope: KeyScope, response: StoredResponse) -> None:
-        """Store the response (inside the transaction that created the resource)."""
-        conn.execute(
+        """Store the response (inside the transaction that created the resource).
+
+        Only while this request still holds the key: a request slower than ``in_flight_s`` may have
+        lost it to a retry, which then creates the resource itself. This one is refused (409) and its
+        transaction rolls back, so the key's one request creates one resource.
+        """
+        done = conn.execute(
             idempotency_keys.update()
-            .where(scope.where())
+            .where(scope.claim(utcnow()))
             .values(
                 state="done",
                 status_code=response.status_code,
@@ -154,6 +174,13 @@ class IdempotencyStore:
                 completed_at=utcnow(),
             )
         )
+        if done.rowcount != 1:
+            raise ProblemError(
+                "idempotency-conflict",
+                "this request took longer than its Idempotency-Key is held in flight, and a retry with the "
+                "same key took it over: that request's response stands; retry to get it",
+                headers={"Retry-After": "1"},
+            )
 
     def abandon(self, scope: KeyScope) -> None:
         """Free the key after the request failed before storing a response.
@@ -172,11 +199,9 @@ class IdempotencyStore:
             ).start()
 
     def _abandon(self, scope: KeyScope, before: dt.datetime) -> None:
-        # Only the claim this request made: a retry that took a stale key over has a later created_at.
+        # Only the claim this request made, not one a retry made when it took a stale key over.
         with self.db.write() as conn:
-            conn.execute(
-                idempotency_keys.delete().where(scope.where(), _c.state == "in_flight", _c.created_at <= before)
-            )
+            conn.execute(idempotency_keys.delete().where(scope.claim(before)))
 
     def _abandon_later(self, scope: KeyScope, before: dt.datetime) -> None:
         deadline = time.monotonic() + self.in_flight_s

@@ -7,11 +7,13 @@ import json
 import threading
 from typing import Any
 
+import pytest
 import sqlalchemy as sa
 
 from service.db import Database, utcnow
-from service.idempotency import IdempotencyStore, KeyScope, request_hash
+from service.idempotency import IdempotencyStore, KeyScope, StoredResponse, request_hash
 from service.models import idempotency_keys, runs
+from service.problems import ProblemError
 from tests.service.conftest import SHORT, assert_problem
 
 
@@ -157,6 +159,46 @@ def test_a_late_release_never_frees_a_key_a_retry_took_over(db: Database) -> Non
     with db.read() as conn:
         rows = conn.execute(sa.select(idempotency_keys.c.state).where(scope.where())).all()
     assert [r.state for r in rows] == ["in_flight"]  # still the retry's
+
+
+def test_a_request_that_lost_its_key_to_a_retry_creates_nothing(db: Database) -> None:
+    """A request slower than the in-flight limit loses its key to the client's retry: its completion
+    is refused (409, its transaction rolled back) and its release leaves the retry's claim alone."""
+    store = IdempotencyStore(db, ttl_s=3600, in_flight_s=30)
+    body = {"preset": "gg-free-spin"}
+    slow, stored = store.begin_request("slow-1", "POST", "/v1/runs", "", body)
+    assert stored is None and slow is not None and slow.claimed_at is not None
+    with db.write() as conn:  # its claim goes stale; the retry takes the key over
+        conn.execute(
+            idempotency_keys.update().where(slow.where()).values(created_at=utcnow() - dt.timedelta(seconds=60))
+        )
+    retry, stored = store.begin_request("slow-1", "POST", "/v1/runs", "", body)
+    assert stored is None and retry is not None and retry.claimed_at != slow.claimed_at
+
+    response = StoredResponse(202, '{"id": "run_slow"}', {"Location": "/v1/runs/run_slow"})
+    with pytest.raises(ProblemError) as refused:
+        with db.write() as conn:
+            # what the slow request created in its transaction, rolled back with it
+            conn.execute(
+                idempotency_keys.insert().values(
+                    key="witness",
+                    method="POST",
+                    path="/v1/runs",
+                    owner="",
+                    request_hash="-",
+                    state="in_flight",
+                    created_at=utcnow(),
+                )
+            )
+            store.complete(conn, slow, response)
+    assert refused.value.slug == "idempotency-conflict"
+    store.abandon(slow)  # what the service does after the refusal
+    with db.read() as conn:
+        assert conn.execute(sa.select(idempotency_keys.c.state).where(retry.where())).scalar_one() == "in_flight"
+        assert conn.execute(sa.select(idempotency_keys.c.key).where(idempotency_keys.c.key == "witness")).all() == []
+    with db.write() as conn:
+        store.complete(conn, retry, StoredResponse(202, '{"id": "run_retry"}', {}))
+    assert store.begin(retry, request_hash(body)) == StoredResponse(202, '{"id": "run_retry"}', {})
 
 
 def test_the_openapi_bounds_of_the_key_are_the_ones_the_service_enforces(client) -> None:
