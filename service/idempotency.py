@@ -5,7 +5,8 @@ response is stored in the same transaction as the resource it created. Then:
 
 - same key, same body: the stored response is replayed (``Idempotent-Replayed: true``);
 - same key, different body: 422 ``/problems/idempotency-key-mismatch``;
-- same key while the first request is still in flight: 409 ``/problems/idempotency-conflict``.
+- same key while the first request is still in flight: 409 ``/problems/idempotency-conflict``;
+- same key and body after the run it created was deleted: the key is free again, a new run is made.
 
 Requests refused before execution (malformed or invalid bodies) do not consume the key. Keys are
 scoped by owner (the API key id; '' in open mode), method and path, so one owner's key never
@@ -181,6 +182,11 @@ class IdempotencyStore:
                 "same key took it over: that request's response stands; retry to get it",
                 headers={"Retry-After": "1"},
             )
+
+    def forget(self, scope: KeyScope) -> None:
+        """Free a key whose request is done (the resource it created is gone)."""
+        with self.db.write() as conn:
+            conn.execute(idempotency_keys.delete().where(scope.where(), _c.state == "done"))
 
     def abandon(self, scope: KeyScope) -> None:
         """Free the key after the request failed before storing a response.

@@ -85,6 +85,12 @@ def create_run(
     scope, stored = state.idempotency.begin_request(
         idempotency_key, "POST", "/v1/runs", principal.idempotency_owner, body
     )
+    if stored is not None and scope is not None and _replays_a_deleted_run(state, stored):
+        # The run this key made was deleted since: a replay would point at nothing; the key is free.
+        state.idempotency.forget(scope)
+        scope, stored = state.idempotency.begin_request(
+            idempotency_key, "POST", "/v1/runs", principal.idempotency_owner, body
+        )
     if stored is not None:
         return Created(stored.status_code, stored.body, stored.headers, replayed=True)
     run_id = new_run_id()
@@ -113,6 +119,17 @@ def create_run(
         raise
     state.queue.enqueue(Job(run_id, 1))
     return Created(202, doc, headers, replayed=False)
+
+
+def _replays_a_deleted_run(state: AppState, stored: StoredResponse) -> bool:
+    try:
+        run_id = json.loads(stored.body).get("id") if stored.status_code == 202 else None
+    except (ValueError, AttributeError):
+        return False
+    if not isinstance(run_id, str):
+        return False
+    with state.db.read() as conn:
+        return repository.get_run(conn, run_id, with_scenario=False) is None
 
 
 def page_size(requested: int, default: int = PAGE_SIZE_DEFAULT, maximum: int = PAGE_SIZE_MAX) -> int:

@@ -107,6 +107,22 @@ def test_concurrent_requests_with_one_key_create_one_run(client: Any, db: Databa
             assert_problem(r, 409, "idempotency-conflict")
 
 
+def test_a_key_whose_run_was_deleted_makes_a_new_run(client: Any, db: Database) -> None:
+    """A replay would point at a run that is gone: the key is free again, and the retry makes one run."""
+    first = client.post("/v1/runs", json=SHORT, headers={"Idempotency-Key": "gone"})
+    assert client.delete(first.headers["location"]).status_code == 204
+    again = client.post("/v1/runs", json=SHORT, headers={"Idempotency-Key": "gone"})
+    assert again.status_code == 202 and "idempotent-replayed" not in again.headers
+    assert again.json()["id"] != first.json()["id"] and _count_runs(db) == 1
+    assert client.get(again.headers["location"]).status_code == 200
+    replay = client.post("/v1/runs", json=SHORT, headers={"Idempotency-Key": "gone"})
+    assert replay.headers["idempotent-replayed"] == "true" and replay.json()["id"] == again.json()["id"]
+    other = {"preset": "gg-free-spin", "overrides": {"duration_s": 1200.0}}
+    assert_problem(
+        client.post("/v1/runs", json=other, headers={"Idempotency-Key": "gone"}), 422, "idempotency-key-mismatch"
+    )
+
+
 def test_replays_are_stable_after_the_run_changes(client: Any, run_inline: Any) -> None:
     first = client.post("/v1/runs", json=SHORT, headers={"Idempotency-Key": "stable"})
     run_inline()
