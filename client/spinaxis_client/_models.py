@@ -48,6 +48,12 @@ class SpinaxisModel(BaseModel):
 
     model_config = ConfigDict(extra="allow", populate_by_name=True, protected_namespaces=())
 
+    def _assign(self, other: SpinaxisModel) -> None:
+        """Take every value of ``other`` (a fresher copy of the same run or sweep), in place."""
+        self.__dict__.update(other.__dict__)
+        object.__setattr__(self, "__pydantic_extra__", dict(other.__pydantic_extra__ or {}))
+        object.__setattr__(self, "__pydantic_fields_set__", set(other.__pydantic_fields_set__))
+
 
 # --- problems (RFC 9457) -------------------------------------------------------------------------
 
@@ -148,12 +154,6 @@ class RunFields(SpinaxisModel):
 
     def _progress_note(self) -> str:
         return f"{self.state}, t = {self.sim_time_s:.0f}/{self.duration_s:.0f} s"
-
-    def _assign(self, other: RunFields) -> None:
-        """Take every value of ``other`` (a fresher copy of the same run)."""
-        self.__dict__.update(other.__dict__)
-        object.__setattr__(self, "__pydantic_extra__", dict(other.__pydantic_extra__ or {}))
-        object.__setattr__(self, "__pydantic_fields_set__", set(other.__pydantic_fields_set__))
 
     def __repr_args__(self) -> Any:
         keep = ("id", "state", "progress", "scenario_name", "error")

@@ -58,12 +58,6 @@ class SweepFields(SpinaxisModel):
     def _progress_note(self) -> str:
         return f"{self.state}, {self.completed} succeeded, {self.failed} failed of {self.count}"
 
-    def _assign(self, other: SweepFields) -> None:
-        """Take every value of ``other`` (a fresher copy of the same sweep)."""
-        self.__dict__.update(other.__dict__)
-        object.__setattr__(self, "__pydantic_extra__", dict(other.__pydantic_extra__ or {}))
-        object.__setattr__(self, "__pydantic_fields_set__", set(other.__pydantic_fields_set__))
-
     def __repr_args__(self) -> Any:
         keep = ("id", "name", "state", "count", "completed", "failed")
         return [(k, v) for k, v in super().__repr_args__() if k in keep]
