@@ -267,7 +267,7 @@ def list_sweeps(state: AppState, principal: Principal, size: int, token: str | N
     query: dict[str, Any] = {}
     if not principal.sees_all:
         query["owner"] = principal.owner  # a token of one owner is no good to another
-    select = sa.select(sweeps.c.id, sweeps.c.seq)
+    select = sa.select(sweeps)
     own = principal.only_own(sweeps.c.owner)
     if own is not None:
         select = select.where(own)
@@ -277,14 +277,21 @@ def list_sweeps(state: AppState, principal: Principal, size: int, token: str | N
             raise ProblemError("invalid-page-token", "the page_token is not one this service issued")
         select = select.where(sweeps.c.seq < before)
     with state.db.read() as conn:
-        rows = conn.execute(select.order_by(sweeps.c.seq.desc()).limit(limit + 1)).all()
-    more = len(rows) > limit
-    rows = rows[:limit]
-    next_token = state.tokens.encode("sweeps", query, {"seq": int(rows[-1][1])}) if more and rows else ""
-    return {
-        "sweeps": [sweep_document(state, principal, str(r[0]), with_aggregates=False) for r in rows],
-        "next_page_token": next_token,
-    }
+        rows = conn.execute(select.order_by(sweeps.c.seq.desc()).limit(limit + 1)).mappings().all()
+        more = len(rows) > limit
+        rows = rows[:limit]
+        # The page's member counts in one statement (ix_runs_sweep_state), not one per sweep.
+        counts: dict[str, dict[str, int]] = {str(r["id"]): {} for r in rows}
+        if counts:
+            by_state = (
+                sa.select(runs.c.sweep_id, runs.c.state, sa.func.count())
+                .where(runs.c.sweep_id.in_(list(counts)))
+                .group_by(runs.c.sweep_id, runs.c.state)
+            )
+            for sweep_id, run_state, n in conn.execute(by_state).all():
+                counts[str(sweep_id)][str(run_state)] = int(n)
+    next_token = state.tokens.encode("sweeps", query, {"seq": int(rows[-1]["seq"])}) if more and rows else ""
+    return {"sweeps": [_document(r, counts[str(r["id"])], None) for r in rows], "next_page_token": next_token}
 
 
 def cancel_sweep(state: AppState, principal: Principal, sweep_id: str) -> dict[str, Any]:

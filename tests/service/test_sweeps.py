@@ -279,3 +279,21 @@ def test_sweeps_page_newest_first_and_runs_filter_by_sweep(client: Any) -> None:
     assert plain in everything and plain not in {m["id"] for m in members} and len(everything) == 5 * 4 + 1
     assert client.get("/v1/runs", params={"sweep_id": made[1], "state": "succeeded"}).json()["runs"] == []
     assert_problem(client.get("/v1/runs", params={"sweep_id": "swp_nothing"}), 404, "not-found")
+
+
+def test_the_list_shows_each_sweep_as_its_own_document_does(client: Any, run_inline: Any) -> None:
+    """The page's counts come from one grouped query: each listed sweep equals its GET, aggregates aside."""
+    done = client.post("/v1/sweeps", json=GRID).json()["id"]
+    run_inline()  # the oldest queued member, with its siblings: this sweep succeeds
+    cancelled = client.post("/v1/sweeps", json=GRID).json()["id"]
+    client.post(f"/v1/sweeps/{cancelled}/cancel")
+    queued = client.post("/v1/sweeps", json=MC).json()["id"]
+    listed = {s["id"]: s for s in client.get("/v1/sweeps").json()["sweeps"]}
+    assert list(listed) == [queued, cancelled, done]
+    states = {}
+    for sweep_id, doc in listed.items():
+        full = client.get(f"/v1/sweeps/{sweep_id}").json()
+        full.pop("aggregates")
+        assert doc == full, sweep_id
+        states[sweep_id] = (doc["state"], doc["completed"], doc["cancelled"], doc["queued"])
+    assert states == {done: ("succeeded", 4, 0, 0), cancelled: ("cancelled", 0, 4, 0), queued: ("queued", 0, 0, 3)}
