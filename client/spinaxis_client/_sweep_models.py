@@ -64,7 +64,10 @@ class SweepFields(SpinaxisModel):
 
 
 class SweepList(SpinaxisModel):
+    """A page of ``GET /v1/sweeps`` (``next_page_token`` is empty on the last page)."""
+
     sweeps: list[SweepFields]
+    next_page_token: str = ""
 
 
 def _unbound() -> RuntimeError:
