@@ -8,6 +8,7 @@ kept in test-artifacts/dashboard/.
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 from typing import Any
 
@@ -347,9 +348,39 @@ def test_sweep_page_draws_the_members_of_a_real_sweep(
     assert row.get_attribute("data-member") == str(len(SWEEP_RATES) - 1)
     assert "failed" in row.inner_text() and "spin_rate_rpm" in row.inner_text()
     run_id = row.locator("a").inner_text()
-    assert live_server.run(run_id)["state"] == "failed"
+    failed = live_server.run(run_id)
+    assert failed["state"] == "failed"
+    # Its error, as the sweep's list of failed runs gives it (one request, not one per member).
+    assert row.locator("td.error").inner_text() == f"{failed['error']['title']}: {failed['error']['detail']}"
+    listed = [u for u in log.requests if "/v1/runs?" in u]
+    assert len(listed) == 1 and f"sweep_id={sweep}" in listed[0] and "state=failed" in listed[0], listed
+    assert not [u for u in log.requests if "/v1/runs/run_" in u]
     assert live_server.client.get(str(pg.get_attribute("#dl-csv", "href"))).status_code == 200
     _shot(pg, artifacts, "sweep.png")
+    _clean(log, live_server)
+
+
+def test_sweep_failures_read_every_page(page: tuple[Any, PageLog], live_server: LiveServer, sweep: str) -> None:
+    """The failed members' errors come from every page of the sweep's failed runs: here the list
+    answers an empty first page with a page token, and the failed member is on the second."""
+    pg, log = page
+    asked: list[str] = []
+
+    def two_pages(route: Any) -> None:
+        url = route.request.url
+        asked.append(url)
+        if "page_token=" not in url:
+            route.fulfill(status=200, content_type="application/json", body='{"runs": [], "next_page_token": "p2"}')
+        else:
+            route.fulfill(response=route.fetch(url=url.replace("page_token=p2", "")))
+
+    pg.route(re.compile(r".*/v1/runs\?.*"), two_pages)
+    _open(pg, live_server, f"/sweeps/{sweep}")
+    row = pg.locator("#failures-table tbody tr").first
+    run = live_server.run(row.locator("a").inner_text())
+    assert row.locator("td.error").inner_text() == f"{run['error']['title']}: {run['error']['detail']}"
+    assert len(asked) == 2 and "page_token=p2" in asked[1], asked
+    assert all(f"sweep_id={sweep}" in u and "state=failed" in u and "page_size=500" in u for u in asked), asked
     _clean(log, live_server)
 
 

@@ -76,17 +76,28 @@ function isFailure(row) {
   return error >= 0 && Boolean(row[error]);
 }
 
-const FAILURE_DETAILS = 50; // the error of the first failed members is asked of GET /v1/runs/{id}
+const FAILURE_PAGE = 500; // failed members a request lists (the API's largest page)
 
-async function failureDetail(runId) {
-  if (!runId || !runId.startsWith("run_")) return "";
+// Every failed member's error, from the sweep's failed runs a page at a time
+// (GET /v1/runs?sweep_id=...&state=failed): a map of run id -> "title: detail".
+async function failureDetails() {
+  const details = new Map();
+  let token = "";
   try {
-    const run = await getJSON(`/v1/runs/${encodeURIComponent(runId)}`);
-    const e = run.error || {};
-    return [e.title, e.detail].filter(Boolean).join(": ");
+    do {
+      const query = new URLSearchParams({ sweep_id: sweepId, state: "failed", page_size: String(FAILURE_PAGE) });
+      if (token) query.set("page_token", token);
+      const page = await getJSON(`/v1/runs?${query}`);
+      for (const run of page.runs || []) {
+        const e = run.error || {};
+        details.set(run.id, [e.title, e.detail].filter(Boolean).join(": "));
+      }
+      token = page.next_page_token || "";
+    } while (token);
   } catch (err) {
-    return "";
+    // The table still lists the members, without their errors.
   }
+  return details;
 }
 
 async function renderFailures() {
@@ -99,7 +110,8 @@ async function renderFailures() {
   if (!failed.length) return;
   const cols = table.header.filter((c) => !table.metrics.includes(c));
   const runCol = table.header.indexOf("run_id");
-  const details = await Promise.all(failed.map((row, i) => (i < FAILURE_DETAILS && runCol >= 0 ? failureDetail(row[runCol]) : "")));
+  const errors = runCol >= 0 ? await failureDetails() : new Map();
+  const details = failed.map((row) => (runCol >= 0 ? errors.get(row[runCol]) || "" : ""));
   t.tHead.append(h("tr", {}, ...cols.map((c) => h("th", { text: c })), h("th", { text: "error" })));
   failed.forEach((row, i) => {
     const cells = cols.map((c) => {
