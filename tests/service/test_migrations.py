@@ -8,6 +8,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 import sqlalchemy as sa
 from alembic import command
@@ -244,5 +245,78 @@ def test_a_migration_waits_for_the_lock_and_the_lock_goes_with_its_transaction(
         assert "waiting for another process to finish migrating" in err
         with engine.connect() as conn:
             assert current_revision(conn) == head_revision()
+    finally:
+        engine.dispose()
+
+
+def test_telemetry_chunks_on_postgres_are_compressed_with_lz4(postgres_server: PostgresServer) -> None:
+    """0005: chunks written after it are LZ4-compressed (pglz cost 4 times the CPU for about the same
+    size) and read back bit for bit; its downgrade returns the column to the server's default."""
+    from service.storage.results import prepare_results, write_results
+    from service.storage.telemetry import TelemetryReader
+
+    url = postgres_server.create(migrated=True)
+    n = 12_001
+    t = np.arange(n) * 1.0  # [s] compresses well
+    omega = np.cos(np.arange(n) * 1e-3)  # smooth, barely compressible, as the measured channels
+    prepared = prepare_results(
+        "run_lz4", telemetry={"t": t, "omega_z": omega}, events=[], metrics={}, chunk_samples=4096
+    )
+    engine = sa.create_engine(url)
+    column = sa.text(
+        "SELECT attcompression FROM pg_attribute WHERE attrelid = 'telemetry_chunks'::regclass AND attname = 'data'"
+    )
+    try:
+        with engine.begin() as conn:
+            assert conn.execute(column).scalar_one() == "l"
+            conn.execute(
+                sa.text(
+                    "INSERT INTO runs (id, state, created_at, updated_at, scenario, scenario_name, duration_s, "
+                    "attempt, lost_attempts, progress, cancel_requested, results_stored, service_version) VALUES "
+                    "('run_lz4', 'succeeded', now(), now(), '{}', 'lz4', 12000.0, 1, 0, 1.0, false, true, 'x')"
+                )
+            )
+            write_results(conn, "run_lz4", 1, prepared)
+        with engine.connect() as conn:
+            methods = conn.execute(
+                sa.text("SELECT channel, pg_column_compression(data) FROM telemetry_chunks WHERE run_id = 'run_lz4'")
+            ).all()
+            reader = TelemetryReader(conn, "run_lz4")
+            back = reader.read(["t", "omega_z"], reader.window(0.0, float(n)))
+        assert {m for ch, m in methods if ch == "t"} == {"lz4"}, methods
+        assert {m for _, m in methods} <= {"lz4", None}  # None: stored as is, not worth compressing
+        np.testing.assert_array_equal(back["t"], t)
+        np.testing.assert_array_equal(back["omega_z"], omega)
+        command.downgrade(alembic_config(url), "0004")
+        with engine.connect() as conn:
+            assert conn.execute(column).scalar_one() == ""
+    finally:
+        engine.dispose()
+
+
+def test_a_server_that_refuses_lz4_keeps_pglz_and_migrates_on(
+    postgres_server: PostgresServer, caplog: pytest.LogCaptureFixture
+) -> None:
+    """0005's ALTER failing (here: the table set aside, as a server without LZ4 refuses the method)
+    logs a warning and leaves the migration's transaction whole: the upgrade still reaches head."""
+    url = postgres_server.create(migrated=False)
+    upgrade(url, "0004")
+    engine = sa.create_engine(url)
+    try:
+        with engine.begin() as conn:
+            conn.execute(sa.text("ALTER TABLE telemetry_chunks RENAME TO telemetry_chunks_aside"))
+        with caplog.at_level("WARNING"):
+            upgrade(url)
+        assert "telemetry chunks stay compressed with pglz" in caplog.text
+        with engine.begin() as conn:
+            assert current_revision(conn) == head_revision()
+            conn.execute(sa.text("ALTER TABLE telemetry_chunks_aside RENAME TO telemetry_chunks"))
+            method = conn.execute(
+                sa.text(
+                    "SELECT attcompression FROM pg_attribute"
+                    " WHERE attrelid = 'telemetry_chunks'::regclass AND attname = 'data'"
+                )
+            ).scalar_one()
+        assert method == ""
     finally:
         engine.dispose()
