@@ -5,7 +5,8 @@ from __future__ import annotations
 from typing import Any
 
 from fastapi import APIRouter, FastAPI
-from fastapi.responses import Response
+from fastapi.openapi.docs import get_swagger_ui_html, get_swagger_ui_oauth2_redirect_html
+from fastapi.responses import HTMLResponse, Response
 from fastapi.routing import APIRoute
 
 from schemas.api import Problem, RunCreate
@@ -22,6 +23,10 @@ from service.scenarios import endpoints as scenario_endpoints
 from service.settings import Settings
 from service.sweeps import endpoints as sweep_endpoints
 from service.version import service_version
+
+DOCS_URL = "/v1/docs"
+# Swagger UI, vendored with the dashboard (its vendor.json records it): the docs work offline.
+SWAGGER_UI_ASSETS = "/dashboard/static/vendor/swagger-ui"
 
 API_DESCRIPTION = """\
 Simulation service for the periodic attitude control of a slowly spinning spacecraft.
@@ -114,7 +119,7 @@ def create_app(
         version=service_version(),
         description=API_DESCRIPTION,
         openapi_url="/v1/openapi.json",
-        docs_url="/v1/docs",
+        docs_url=None,  # served below from the vendored Swagger UI, not from a CDN
         redoc_url=None,
         generate_unique_id_function=_unique_id,
     )
@@ -148,6 +153,21 @@ def create_app(
         return app.openapi_schema
 
     app.openapi = openapi  # type: ignore[method-assign]
+
+    @app.get(DOCS_URL, include_in_schema=False)
+    def swagger_ui() -> HTMLResponse:
+        return get_swagger_ui_html(
+            openapi_url="/v1/openapi.json",
+            title=f"{app.title} - Swagger UI",
+            oauth2_redirect_url=app.swagger_ui_oauth2_redirect_url,
+            swagger_js_url=f"{SWAGGER_UI_ASSETS}/swagger-ui-bundle.js",
+            swagger_css_url=f"{SWAGGER_UI_ASSETS}/swagger-ui.css",
+            swagger_favicon_url=f"{SWAGGER_UI_ASSETS}/favicon-32x32.png",
+        )
+
+    @app.get(str(app.swagger_ui_oauth2_redirect_url), include_in_schema=False)
+    def swagger_ui_redirect() -> HTMLResponse:
+        return get_swagger_ui_oauth2_redirect_html()
 
     @app.get("/", include_in_schema=False)
     def root() -> Response:

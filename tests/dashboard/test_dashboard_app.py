@@ -117,6 +117,26 @@ def test_vendored_uplot_matches_its_record() -> None:
     assert f"(v{record['version']})" in head
 
 
+def test_vendored_swagger_ui_matches_its_record() -> None:
+    record = json.loads((STATIC_DIR / "vendor" / "vendor.json").read_text())["swagger-ui"]
+    assert record["version"] == "5.36.0"
+    for name, digest in record["files"].items():
+        assert hashlib.sha256((STATIC_DIR / "vendor" / name).read_bytes()).hexdigest() == digest, name
+
+
+def test_api_docs_load_nothing_from_outside(client: TestClient) -> None:
+    """GET /v1/docs names only the vendored Swagger UI (no CDN), and the service serves each file."""
+    html = client.get("/v1/docs").text
+    assets = re.findall(r'(?:src|href)="([^"]+)"', html) + re.findall(r"url: '([^']+)'", html)
+    assert "/v1/openapi.json" in assets and len(assets) == 4, assets
+    assert all(a.startswith("/") and not a.startswith("//") for a in assets), assets
+    assert not re.search(r"https?://", html), html
+    for asset in assets:
+        response = client.get(asset)
+        assert response.status_code == 200, asset
+    assert client.get("/docs/oauth2-redirect").status_code == 200
+
+
 def test_missing_static_file_is_a_problem(client: TestClient) -> None:
     _assert_problem(client.get("/dashboard/static/js/nope.js"), 404, "not-found")
 

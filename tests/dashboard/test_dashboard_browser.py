@@ -384,6 +384,20 @@ def test_sweep_failures_read_every_page(page: tuple[Any, PageLog], live_server: 
     _clean(log, live_server)
 
 
+def test_api_docs_render_offline(page: tuple[Any, PageLog], live_server: LiveServer) -> None:
+    """The Swagger UI at /v1/docs renders the OpenAPI 3.1 description from the vendored files alone."""
+    pg, log = page
+    pg.goto(live_server.base_url + "/v1/docs")
+    pg.wait_for_selector(".swagger-ui .info .title", timeout=30_000)
+    assert pg.inner_text(".swagger-ui .info .title").startswith("spinaxis")
+    spec = live_server.client.get("/v1/openapi.json").json()
+    operations = sum(len(item) for item in spec["paths"].values())
+    pg.wait_for_function(f"document.querySelectorAll('.opblock').length >= {operations}", timeout=30_000)
+    assert pg.locator(".opblock-summary-path", has_text="/v1/sweeps/{sweep_id}/runs.csv").count() == 1
+    assert any(u.endswith("/dashboard/static/vendor/swagger-ui/swagger-ui-bundle.js") for u in log.requests)
+    _clean(log, live_server)
+
+
 def test_unknown_sweep_says_so(page: tuple[Any, PageLog], live_server: LiveServer) -> None:
     pg, log = page
     _open(pg, live_server, "/sweeps/run_00000000000000000000000000", loaded="unavailable")
