@@ -263,9 +263,7 @@ def test_telemetry_chunks_on_postgres_are_compressed_with_lz4(postgres_server: P
         "run_lz4", telemetry={"t": t, "omega_z": omega}, events=[], metrics={}, chunk_samples=4096
     )
     engine = sa.create_engine(url)
-    column = sa.text(
-        "SELECT attcompression FROM pg_attribute WHERE attrelid = 'telemetry_chunks'::regclass AND attname = 'data'"
-    )
+    column = _COMPRESSION
     try:
         with engine.begin() as conn:
             assert conn.execute(column).scalar_one() == "l"
@@ -294,29 +292,71 @@ def test_telemetry_chunks_on_postgres_are_compressed_with_lz4(postgres_server: P
         engine.dispose()
 
 
+# A server built without LZ4 refuses the method with SQLSTATE 0A000; an event trigger of the test's
+# own database answers 0005's ALTER the same way (the connecting role is a superuser).
+_REFUSE_LZ4 = """
+CREATE FUNCTION refuse_lz4() RETURNS event_trigger LANGUAGE plpgsql AS $$ BEGIN
+  RAISE EXCEPTION 'compression method lz4 not supported' USING ERRCODE = 'feature_not_supported';
+END $$;
+CREATE EVENT TRIGGER refuse_lz4 ON ddl_command_start WHEN TAG IN ('ALTER TABLE') EXECUTE FUNCTION refuse_lz4();
+"""
+_COMPRESSION = sa.text(
+    "SELECT attcompression FROM pg_attribute WHERE attrelid = 'telemetry_chunks'::regclass AND attname = 'data'"
+)
+
+
 def test_a_server_that_refuses_lz4_keeps_pglz_and_migrates_on(
     postgres_server: PostgresServer, caplog: pytest.LogCaptureFixture
 ) -> None:
-    """0005's ALTER failing (here: the table set aside, as a server without LZ4 refuses the method)
-    logs a warning and leaves the migration's transaction whole: the upgrade still reaches head."""
+    """0005 refused as a server without LZ4 refuses it: a warning, and the migration's one
+    transaction goes on to head (the refused ALTER inside a savepoint)."""
     url = postgres_server.create(migrated=False)
     upgrade(url, "0004")
     engine = sa.create_engine(url)
     try:
         with engine.begin() as conn:
-            conn.execute(sa.text("ALTER TABLE telemetry_chunks RENAME TO telemetry_chunks_aside"))
+            conn.exec_driver_sql(_REFUSE_LZ4)
         with caplog.at_level("WARNING"):
             upgrade(url)
-        assert "telemetry chunks stay compressed with pglz" in caplog.text
+        assert "telemetry chunks stay compressed with pglz: compression method lz4 not supported" in caplog.text
         with engine.begin() as conn:
             assert current_revision(conn) == head_revision()
-            conn.execute(sa.text("ALTER TABLE telemetry_chunks_aside RENAME TO telemetry_chunks"))
-            method = conn.execute(
-                sa.text(
-                    "SELECT attcompression FROM pg_attribute"
-                    " WHERE attrelid = 'telemetry_chunks'::regclass AND attname = 'data'"
-                )
-            ).scalar_one()
-        assert method == ""
+            assert conn.execute(_COMPRESSION).scalar_one() == ""
+            conn.exec_driver_sql("DROP EVENT TRIGGER refuse_lz4")
     finally:
         engine.dispose()
+
+
+def test_any_other_error_of_0005_fails_the_upgrade(postgres_server: PostgresServer) -> None:
+    """Only the refusal of LZ4 is forgiven: a timeout (here the ALTER waits behind a reader) fails
+    the upgrade and migrates nothing, so that the next start tries again."""
+    url = postgres_server.create(migrated=False)
+    upgrade(url, "0004")
+    engine = sa.create_engine(url)
+    try:
+        with engine.connect() as reader:
+            reader.execute(sa.text("SELECT count(*) FROM telemetry_chunks")).scalar_one()  # holds its lock
+            with pytest.raises(sa.exc.OperationalError, match="statement timeout"):
+                upgrade(url + "?options=-c%20statement_timeout%3D1000")
+            reader.rollback()
+        with engine.connect() as conn:
+            assert current_revision(conn) == "0004"
+            assert conn.execute(_COMPRESSION).scalar_one() == ""
+        upgrade(url)
+        with engine.connect() as conn:
+            assert current_revision(conn) == head_revision()
+            assert conn.execute(_COMPRESSION).scalar_one() == "l"
+    finally:
+        engine.dispose()
+
+
+def test_0005_offline_writes_the_alter_for_postgres(tmp_path: Path) -> None:
+    """`alembic upgrade --sql` for PostgreSQL writes 0005's statement; for SQLite nothing."""
+    from contextlib import redirect_stdout
+    from io import StringIO
+
+    for url, expected in (("postgresql+psycopg://u@h/db", True), (f"sqlite:///{tmp_path / 'x.db'}", False)):
+        out = StringIO()
+        with redirect_stdout(out):
+            command.upgrade(alembic_config(url), "0004:0005", sql=True)
+        assert ("ALTER TABLE telemetry_chunks ALTER COLUMN data SET COMPRESSION lz4" in out.getvalue()) is expected
