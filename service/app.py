@@ -154,7 +154,8 @@ def create_app(
 
     app.openapi = openapi  # type: ignore[method-assign]
 
-    @app.get(DOCS_URL, include_in_schema=False)
+    # GET and HEAD, as the routes FastAPI would have added (uptime and link checkers send HEAD).
+    @app.api_route(DOCS_URL, methods=["GET", "HEAD"], include_in_schema=False)
     def swagger_ui() -> HTMLResponse:
         return get_swagger_ui_html(
             openapi_url="/v1/openapi.json",
@@ -165,7 +166,7 @@ def create_app(
             swagger_favicon_url=f"{SWAGGER_UI_ASSETS}/favicon-32x32.png",
         )
 
-    @app.get(str(app.swagger_ui_oauth2_redirect_url), include_in_schema=False)
+    @app.api_route(str(app.swagger_ui_oauth2_redirect_url), methods=["GET", "HEAD"], include_in_schema=False)
     def swagger_ui_redirect() -> HTMLResponse:
         return get_swagger_ui_oauth2_redirect_html()
 

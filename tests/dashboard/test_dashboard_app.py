@@ -135,6 +135,9 @@ def test_api_docs_load_nothing_from_outside(client: TestClient) -> None:
         response = client.get(asset)
         assert response.status_code == 200, asset
     assert client.get("/docs/oauth2-redirect").status_code == 200
+    for path in ("/v1/docs", "/docs/oauth2-redirect"):
+        head = client.head(path)
+        assert head.status_code == 200 and head.content == b"", path
 
 
 def test_missing_static_file_is_a_problem(client: TestClient) -> None:
