@@ -384,6 +384,24 @@ def test_sweep_failures_read_every_page(page: tuple[Any, PageLog], live_server: 
     _clean(log, live_server)
 
 
+def test_sweep_failures_read_at_most_ten_pages(page: tuple[Any, PageLog], live_server: LiveServer, sweep: str) -> None:
+    """A list that never ends (a page token on every page) is read ten pages deep, then the page
+    shows its failed members without their errors instead of asking forever."""
+    pg, log = page
+    asked: list[str] = []
+
+    def endless(route: Any) -> None:
+        asked.append(route.request.url)
+        route.fulfill(status=200, content_type="application/json", body='{"runs": [], "next_page_token": "more"}')
+
+    pg.route(re.compile(r".*/v1/runs\?.*"), endless)
+    _open(pg, live_server, f"/sweeps/{sweep}")
+    rows = pg.locator("#failures-table tbody tr")
+    assert rows.count() == 1 and rows.first.locator("td.error").inner_text() == ""
+    assert len(asked) == 10, asked
+    _clean(log, live_server)
+
+
 def test_api_docs_render_offline(page: tuple[Any, PageLog], live_server: LiveServer) -> None:
     """The Swagger UI at /v1/docs renders the OpenAPI 3.1 description from the vendored files alone."""
     pg, log = page

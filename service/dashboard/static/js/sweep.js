@@ -77,12 +77,17 @@ function isFailure(row) {
 }
 
 const FAILURE_PAGE = 500; // failed members a request lists (the API's largest page)
+const FAILURE_PAGES = 10; // at most 5,000 errors are read; the table lists every failed member
+let failureErrors = { count: -1, errors: new Map() }; // read again only when the failures change
 
-// Every failed member's error, from the sweep's failed runs a page at a time
-// (GET /v1/runs?sweep_id=...&state=failed): a map of run id -> "title: detail".
-async function failureDetails() {
-  const details = new Map();
+// The failed members' errors, from the sweep's failed runs a page at a time
+// (GET /v1/runs?sweep_id=...&state=failed): a map of run id -> "title: detail". A page that cannot
+// be read ends the walk; the members listed so far keep their errors.
+async function failureDetails(count) {
+  if (failureErrors.count === count) return failureErrors.errors;
+  const errors = new Map();
   let token = "";
+  let pages = 0;
   try {
     do {
       const query = new URLSearchParams({ sweep_id: sweepId, state: "failed", page_size: String(FAILURE_PAGE) });
@@ -90,18 +95,23 @@ async function failureDetails() {
       const page = await getJSON(`/v1/runs?${query}`);
       for (const run of page.runs || []) {
         const e = run.error || {};
-        details.set(run.id, [e.title, e.detail].filter(Boolean).join(": "));
+        errors.set(run.id, [e.title, e.detail].filter(Boolean).join(": "));
       }
       token = page.next_page_token || "";
-    } while (token);
+      pages += 1;
+    } while (token && pages < FAILURE_PAGES);
+    failureErrors = { count, errors };
   } catch (err) {
-    // The table still lists the members, without their errors.
+    // Not kept: the next poll tries again.
   }
-  return details;
+  return errors;
 }
 
 async function renderFailures() {
   const failed = table.rows.filter(isFailure);
+  const runCol = table.header.indexOf("run_id");
+  // The errors first: the table is redrawn at once, never left empty while they are read.
+  const errors = runCol >= 0 && failed.length ? await failureDetails(failed.length) : new Map();
   const t = $("#failures-table");
   clear(t.tHead);
   clear(t.tBodies[0]);
@@ -109,8 +119,6 @@ async function renderFailures() {
   t.dataset.rows = String(failed.length);
   if (!failed.length) return;
   const cols = table.header.filter((c) => !table.metrics.includes(c));
-  const runCol = table.header.indexOf("run_id");
-  const errors = runCol >= 0 ? await failureDetails() : new Map();
   const details = failed.map((row) => (runCol >= 0 ? errors.get(row[runCol]) || "" : ""));
   t.tHead.append(h("tr", {}, ...cols.map((c) => h("th", { text: c })), h("th", { text: "error" })));
   failed.forEach((row, i) => {
