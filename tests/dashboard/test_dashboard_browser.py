@@ -402,6 +402,48 @@ def test_sweep_failures_read_at_most_ten_pages(page: tuple[Any, PageLog], live_s
     _clean(log, live_server)
 
 
+def test_sweep_failure_errors_follow_a_member_that_fails_later(
+    page: tuple[Any, PageLog], live_server: LiveServer, sweep: str
+) -> None:
+    """While the sweep runs, a member still running when the errors were read shows its error once
+    it has failed: the errors are read again when the failed members change, not their count."""
+    pg, log = page
+    calls = {"sweep": 0, "csv": 0, "list": 0}
+
+    def sweep_doc(route: Any) -> None:  # the first poll sees the sweep running, then as it is
+        calls["sweep"] += 1
+        real = route.fetch()
+        doc = real.json()
+        if calls["sweep"] == 1:
+            doc["state"] = "running"
+        route.fulfill(response=real, json=doc)
+
+    def members(route: Any) -> None:  # the failed member is still running at the first poll
+        calls["csv"] += 1
+        real = route.fetch()
+        route.fulfill(
+            response=real, body=real.text() if calls["csv"] > 1 else real.text().replace(",failed,", ",running,")
+        )
+
+    def failed_runs(route: Any) -> None:  # and not yet in the list of failed runs
+        calls["list"] += 1
+        if calls["list"] == 1:
+            route.fulfill(status=200, content_type="application/json", body='{"runs": [], "next_page_token": ""}')
+        else:
+            route.fulfill(response=route.fetch())
+
+    pg.route(re.compile(rf".*/v1/sweeps/{sweep}$"), sweep_doc)
+    pg.route(re.compile(rf".*/v1/sweeps/{sweep}/runs\.csv$"), members)
+    pg.route(re.compile(r".*/v1/runs\?.*"), failed_runs)
+    _open(pg, live_server, f"/sweeps/{sweep}")
+    cell = pg.locator("#failures-table tbody tr td.error").first
+    pg.wait_for_selector("#failures-table tbody td.error:not(:empty)", timeout=15_000)
+    run = live_server.run(pg.locator("#failures-table tbody tr a").first.inner_text())
+    assert cell.inner_text() == f"{run['error']['title']}: {run['error']['detail']}"
+    assert calls["list"] == 2 and calls["csv"] >= 2, calls
+    _clean(log, live_server)
+
+
 def test_api_docs_render_offline(page: tuple[Any, PageLog], live_server: LiveServer) -> None:
     """The Swagger UI at /v1/docs renders the OpenAPI 3.1 description from the vendored files alone."""
     pg, log = page

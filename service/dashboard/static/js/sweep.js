@@ -78,13 +78,22 @@ function isFailure(row) {
 
 const FAILURE_PAGE = 500; // failed members a request lists (the API's largest page)
 const FAILURE_PAGES = 10; // at most 5,000 errors are read; the table lists every failed member
-let failureErrors = { count: -1, errors: new Map() }; // read again only when the failures change
+let failureErrors = { key: null, errors: new Map() }; // read again only when the failed members change
+
+// The members in state "failed" (their run ids), as runs.csv lists them: null when it cannot tell.
+function failedKey() {
+  const state = table.header.indexOf("state");
+  const runCol = table.header.indexOf("run_id");
+  if (state < 0 || runCol < 0) return null;
+  return table.rows.filter((row) => row[state] === "failed").map((row) => row[runCol]).join(",");
+}
 
 // The failed members' errors, from the sweep's failed runs a page at a time
 // (GET /v1/runs?sweep_id=...&state=failed): a map of run id -> "title: detail". A page that cannot
-// be read ends the walk; the members listed so far keep their errors.
-async function failureDetails(count) {
-  if (failureErrors.count === count) return failureErrors.errors;
+// be read ends the walk with the errors read so far, and is not kept: the next poll of a running
+// sweep, or a reload, reads them again.
+async function failureDetails(key) {
+  if (key !== null && failureErrors.key === key) return failureErrors.errors;
   const errors = new Map();
   let token = "";
   let pages = 0;
@@ -100,9 +109,9 @@ async function failureDetails(count) {
       token = page.next_page_token || "";
       pages += 1;
     } while (token && pages < FAILURE_PAGES);
-    failureErrors = { count, errors };
+    failureErrors = { key, errors };
   } catch (err) {
-    // Not kept: the next poll tries again.
+    // Not kept (see above).
   }
   return errors;
 }
@@ -111,7 +120,7 @@ async function renderFailures() {
   const failed = table.rows.filter(isFailure);
   const runCol = table.header.indexOf("run_id");
   // The errors first: the table is redrawn at once, never left empty while they are read.
-  const errors = runCol >= 0 && failed.length ? await failureDetails(failed.length) : new Map();
+  const errors = runCol >= 0 && failed.length ? await failureDetails(failedKey()) : new Map();
   const t = $("#failures-table");
   clear(t.tHead);
   clear(t.tBodies[0]);
