@@ -9,7 +9,8 @@ CPU that the workers share; with LZ4 2.9 ms, stored in 0.456 against 0.449 MB (b
 Only values written from now on are compressed with LZ4; chunks already stored stay as they are
 and read the same. A server before PostgreSQL 14, or one that refuses LZ4 (built without it),
 keeps pglz and the migration logs a warning; any other error fails the migration as usual. The
-ALTER takes the table's lock for an instant, after the readers open at the time (start-up). With
+ALTER changes no stored row, but waits for the transactions that have the table open and holds
+back those that come after it until it is done (once, at a start after the upgrade). With
 ``alembic upgrade --sql`` the statement is written out for PostgreSQL (14 or later assumed).
 
 Revision ID: 0005
@@ -64,7 +65,8 @@ def upgrade() -> None:
         with op.get_bind().begin_nested():
             op.execute(_ALTER.format(method="lz4"))
     except sa.exc.DBAPIError as exc:
-        if getattr(exc.orig, "sqlstate", None) != _NOT_SUPPORTED:
+        code = getattr(exc.orig, "sqlstate", None) or getattr(exc.orig, "pgcode", None)  # psycopg 3, psycopg2
+        if code != _NOT_SUPPORTED:
             raise
         log.warning("telemetry chunks stay compressed with pglz: %s", str(exc.orig).strip().splitlines()[0])
 
