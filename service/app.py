@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import AsyncIterator
+from contextlib import asynccontextmanager
 from typing import Any
 
 from fastapi import APIRouter, FastAPI
@@ -113,7 +115,21 @@ def create_app(
     db: Database | None = None,
     require_workers: bool = True,
 ) -> FastAPI:
-    """The API over ``settings.database_url`` (already migrated); ``queue`` wakes the workers."""
+    """The API over ``settings.database_url`` (already migrated); ``queue`` wakes the workers.
+
+    A database the app opens itself (no ``db``) is closed when the app shuts down; one passed in
+    stays its owner's.
+    """
+    database = db or Database(settings.database_url, busy_timeout_ms=settings.sqlite_busy_timeout_ms)
+
+    @asynccontextmanager
+    async def lifespan(_: FastAPI) -> AsyncIterator[None]:
+        try:
+            yield
+        finally:
+            if db is None:
+                database.dispose()  # its pooled connections, not left for the garbage collector
+
     app = FastAPI(
         title="spinaxis",
         version=service_version(),
@@ -122,8 +138,8 @@ def create_app(
         docs_url=None,  # served below from the vendored Swagger UI, not from a CDN
         redoc_url=None,
         generate_unique_id_function=_unique_id,
+        lifespan=lifespan,
     )
-    database = db or Database(settings.database_url, busy_timeout_ms=settings.sqlite_busy_timeout_ms)
     app.state.spinaxis = AppState(
         settings=settings, db=database, queue=queue or NullQueue(), require_workers=require_workers
     )

@@ -17,6 +17,7 @@ from schemas.telemetry import CHANNELS
 from service.db import Database, utcnow
 from service.models import run_attempts, run_events, run_metrics, runs, telemetry_chunks
 from service.runs import repository
+from service.settings import Settings
 from tests.service.conftest import SHORT, assert_problem
 
 
@@ -341,3 +342,21 @@ def test_the_fast_run_read_matches_the_general_view(
         summary = json.loads(reader.document(run_id, with_scenario=False) or "null")
         assert summary == run_document(row, with_scenario=False)
     assert reader.document("run_00000000000000000000000000") is None
+
+
+def test_the_app_closes_the_database_it_opened_and_only_that(settings: Settings, db: Database) -> None:
+    """Shutting the app down closes the pooled connections of the database it opened (each test's
+    app left one open per database until the garbage collector came: a PostgreSQL server ran out of
+    connections under the parallel suite), and leaves a database passed in to its owner."""
+    from fastapi.testclient import TestClient
+
+    from service.app import create_app
+
+    own = create_app(settings, require_workers=False)
+    with TestClient(own) as c:
+        assert c.get("/v1/runs").status_code == 200
+        assert own.state.spinaxis.db.engine.pool.checkedin() >= 1
+    assert own.state.spinaxis.db.engine.pool.checkedin() == 0
+    with TestClient(create_app(settings, db=db, require_workers=False)) as c:
+        assert c.get("/v1/runs").status_code == 200
+    assert db.engine.pool.checkedin() >= 1
