@@ -402,13 +402,13 @@ def test_sweep_failures_read_at_most_ten_pages(page: tuple[Any, PageLog], live_s
     _clean(log, live_server)
 
 
-def test_sweep_failure_errors_follow_a_member_that_fails_later(
+def test_sweep_failures_list_only_failed_members_as_they_fail(
     page: tuple[Any, PageLog], live_server: LiveServer, sweep: str
 ) -> None:
-    """While the sweep runs, a member still running when the errors were read shows its error once
-    it has failed: the errors are read again when the failed members change, not their count."""
+    """While the sweep runs, a running member is not a failure; once it has failed, the next poll
+    lists it with its error (read then, since the failed members changed)."""
     pg, log = page
-    calls = {"sweep": 0, "csv": 0, "list": 0}
+    calls = {"sweep": 0, "csv": 0}
 
     def sweep_doc(route: Any) -> None:  # the first poll sees the sweep running, then as it is
         calls["sweep"] += 1
@@ -418,29 +418,23 @@ def test_sweep_failure_errors_follow_a_member_that_fails_later(
             doc["state"] = "running"
         route.fulfill(response=real, json=doc)
 
-    def members(route: Any) -> None:  # the failed member is still running at the first poll
+    def members(route: Any) -> None:  # the member that fails is still running at the first poll
         calls["csv"] += 1
         real = route.fetch()
-        route.fulfill(
-            response=real, body=real.text() if calls["csv"] > 1 else real.text().replace(",failed,", ",running,")
-        )
-
-    def failed_runs(route: Any) -> None:  # and not yet in the list of failed runs
-        calls["list"] += 1
-        if calls["list"] == 1:
-            route.fulfill(status=200, content_type="application/json", body='{"runs": [], "next_page_token": ""}')
-        else:
-            route.fulfill(response=route.fetch())
+        body = real.text() if calls["csv"] > 1 else real.text().replace(",failed,", ",running,")
+        route.fulfill(response=real, body=body)
 
     pg.route(re.compile(rf".*/v1/sweeps/{sweep}$"), sweep_doc)
     pg.route(re.compile(rf".*/v1/sweeps/{sweep}/runs\.csv$"), members)
-    pg.route(re.compile(r".*/v1/runs\?.*"), failed_runs)
     _open(pg, live_server, f"/sweeps/{sweep}")
-    cell = pg.locator("#failures-table tbody tr td.error").first
+    assert pg.locator("#failures-table tbody tr").count() == 0 and pg.locator("#failures-empty").is_visible()
+    assert not [u for u in log.requests if "/v1/runs?" in u]  # no failed member: no errors to read
     pg.wait_for_selector("#failures-table tbody td.error:not(:empty)", timeout=15_000)
-    run = live_server.run(pg.locator("#failures-table tbody tr a").first.inner_text())
-    assert cell.inner_text() == f"{run['error']['title']}: {run['error']['detail']}"
-    assert calls["list"] == 2 and calls["csv"] >= 2, calls
+    rows = pg.locator("#failures-table tbody tr")
+    run = live_server.run(rows.first.locator("a").inner_text())
+    assert rows.count() == 1 and run["state"] == "failed"
+    assert rows.first.locator("td.error").inner_text() == f"{run['error']['title']}: {run['error']['detail']}"
+    assert len([u for u in log.requests if "/v1/runs?" in u]) == 1 and calls["csv"] >= 2, calls
     _clean(log, live_server)
 
 

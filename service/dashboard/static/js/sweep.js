@@ -69,10 +69,12 @@ function drawScatter() {
   if (x && y) scatterChart($("#chart-scatter"), { xs: column(x), ys: column(y), xLabel: x, yLabel: y });
 }
 
+// A member that failed: its state says so (a queued, running or cancelled member has not failed),
+// or, in a table without states, its error does.
 function isFailure(row) {
   const state = table.header.indexOf("state");
+  if (state >= 0) return row[state] === "failed";
   const error = table.header.findIndex((c) => c === "error" || c === "error_type" || c === "error_title");
-  if (state >= 0 && row[state] && row[state] !== "succeeded") return true;
   return error >= 0 && Boolean(row[error]);
 }
 
