@@ -64,6 +64,11 @@ def _assert_chart(pg: Any, chart_id: str, min_points: int = 2, min_ink: int = 15
     return int(points)
 
 
+def _error_text(run: dict[str, Any]) -> str:
+    """A failed run's error as the sweep page shows it."""
+    return f"{run['error']['title']}: {run['error']['detail']}"
+
+
 def _shot(pg: Any, artifacts: Path, name: str) -> None:
     pg.screenshot(path=str(artifacts / name), full_page=True)
 
@@ -351,7 +356,7 @@ def test_sweep_page_draws_the_members_of_a_real_sweep(
     failed = live_server.run(run_id)
     assert failed["state"] == "failed"
     # Its error, as the sweep's list of failed runs gives it (one request, not one per member).
-    assert row.locator("td.error").inner_text() == f"{failed['error']['title']}: {failed['error']['detail']}"
+    assert row.locator("td.error").inner_text() == _error_text(failed)
     listed = [u for u in log.requests if "/v1/runs?" in u]
     assert len(listed) == 1 and f"sweep_id={sweep}" in listed[0] and "state=failed" in listed[0], listed
     assert not [u for u in log.requests if "/v1/runs/run_" in u]
@@ -378,7 +383,7 @@ def test_sweep_failures_read_every_page(page: tuple[Any, PageLog], live_server: 
     _open(pg, live_server, f"/sweeps/{sweep}")
     row = pg.locator("#failures-table tbody tr").first
     run = live_server.run(row.locator("a").inner_text())
-    assert row.locator("td.error").inner_text() == f"{run['error']['title']}: {run['error']['detail']}"
+    assert row.locator("td.error").inner_text() == _error_text(run)
     assert len(asked) == 2 and "page_token=p2" in asked[1], asked
     assert all(f"sweep_id={sweep}" in u and "state=failed" in u and "page_size=500" in u for u in asked), asked
     _clean(log, live_server)
@@ -433,7 +438,7 @@ def test_sweep_failures_list_only_failed_members_as_they_fail(
     rows = pg.locator("#failures-table tbody tr")
     run = live_server.run(rows.first.locator("a").inner_text())
     assert rows.count() == 1 and run["state"] == "failed"
-    assert rows.first.locator("td.error").inner_text() == f"{run['error']['title']}: {run['error']['detail']}"
+    assert rows.first.locator("td.error").inner_text() == _error_text(run)
     assert len([u for u in log.requests if "/v1/runs?" in u]) == 1 and calls["csv"] >= 2, calls
     _clean(log, live_server)
 

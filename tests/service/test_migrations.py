@@ -249,6 +249,19 @@ def test_a_migration_waits_for_the_lock_and_the_lock_goes_with_its_transaction(
         engine.dispose()
 
 
+# A server built without LZ4 refuses the method with SQLSTATE 0A000; an event trigger of the test's
+# own database answers 0005's ALTER the same way (the connecting role is a superuser).
+_REFUSE_LZ4 = """
+CREATE FUNCTION refuse_lz4() RETURNS event_trigger LANGUAGE plpgsql AS $$ BEGIN
+  RAISE EXCEPTION 'compression method lz4 not supported' USING ERRCODE = 'feature_not_supported';
+END $$;
+CREATE EVENT TRIGGER refuse_lz4 ON ddl_command_start WHEN TAG IN ('ALTER TABLE') EXECUTE FUNCTION refuse_lz4();
+"""
+_COMPRESSION = sa.text(
+    "SELECT attcompression FROM pg_attribute WHERE attrelid = 'telemetry_chunks'::regclass AND attname = 'data'"
+)
+
+
 def test_telemetry_chunks_on_postgres_are_compressed_with_lz4(postgres_server: PostgresServer) -> None:
     """0005: chunks written after it are LZ4-compressed (pglz cost 4 times the CPU for about the same
     size) and read back bit for bit; its downgrade returns the column to the server's default."""
@@ -263,10 +276,9 @@ def test_telemetry_chunks_on_postgres_are_compressed_with_lz4(postgres_server: P
         "run_lz4", telemetry={"t": t, "omega_z": omega}, events=[], metrics={}, chunk_samples=4096
     )
     engine = sa.create_engine(url)
-    column = _COMPRESSION
     try:
         with engine.begin() as conn:
-            assert conn.execute(column).scalar_one() == "l"
+            assert conn.execute(_COMPRESSION).scalar_one() == "l"
             conn.execute(
                 sa.text(
                     "INSERT INTO runs (id, state, created_at, updated_at, scenario, scenario_name, duration_s, "
@@ -287,22 +299,9 @@ def test_telemetry_chunks_on_postgres_are_compressed_with_lz4(postgres_server: P
         np.testing.assert_array_equal(back["omega_z"], omega)
         command.downgrade(alembic_config(url), "0004")
         with engine.connect() as conn:
-            assert conn.execute(column).scalar_one() == ""
+            assert conn.execute(_COMPRESSION).scalar_one() == ""
     finally:
         engine.dispose()
-
-
-# A server built without LZ4 refuses the method with SQLSTATE 0A000; an event trigger of the test's
-# own database answers 0005's ALTER the same way (the connecting role is a superuser).
-_REFUSE_LZ4 = """
-CREATE FUNCTION refuse_lz4() RETURNS event_trigger LANGUAGE plpgsql AS $$ BEGIN
-  RAISE EXCEPTION 'compression method lz4 not supported' USING ERRCODE = 'feature_not_supported';
-END $$;
-CREATE EVENT TRIGGER refuse_lz4 ON ddl_command_start WHEN TAG IN ('ALTER TABLE') EXECUTE FUNCTION refuse_lz4();
-"""
-_COMPRESSION = sa.text(
-    "SELECT attcompression FROM pg_attribute WHERE attrelid = 'telemetry_chunks'::regclass AND attname = 'data'"
-)
 
 
 def test_a_server_that_refuses_lz4_keeps_pglz_and_migrates_on(
