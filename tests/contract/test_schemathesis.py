@@ -28,7 +28,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.contract.conftest import FULL
+from tests.contract.conftest import FULL, ContractDatabases
 from tests.contract.live import ROOT, LiveServer, start_server
 from tests.contract.openapi_dump import OPENAPI_PATH
 
@@ -42,7 +42,7 @@ DEFAULT_SEED = 20261214
 
 
 @pytest.fixture(scope="module")
-def st_server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[LiveServer]:
+def st_server(tmp_path_factory: pytest.TempPathFactory, contract_db: ContractDatabases) -> Iterator[LiveServer]:
     """Its own server and database: fuzzing creates, cancels and deletes runs at random."""
     # Small limits keep fuzzed runs and sweeps cheap (and are part of what is fuzzed: limit-exceeded).
     limits = {
@@ -50,7 +50,8 @@ def st_server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[LiveServer]:
         "SPINAXIS_MAX_TELEMETRY_SAMPLES": "50000",
         "SPINAXIS_MAX_SWEEP_MEMBERS": "20",
     }
-    server = start_server(tmp_path_factory.mktemp("schemathesis-server"), workers=1, env=limits)
+    directory = tmp_path_factory.mktemp("schemathesis-server")
+    server = start_server(directory, workers=1, env=limits, database_url=contract_db.new(directory, migrated=False))
     try:
         yield server
     finally:

@@ -24,7 +24,7 @@ from spinaxis_client import (
     TooManyQueuedRunsError,
 )
 
-from tests.contract.conftest import SHORT_RUN
+from tests.contract.conftest import SHORT_RUN, ContractDatabases
 
 BASE = "http://testserver"
 
@@ -52,16 +52,15 @@ class Keyed:
 
 
 @pytest.fixture
-def keyed(tmp_path: Path) -> Iterator[Keyed]:
+def keyed(tmp_path: Path, contract_db: ContractDatabases) -> Iterator[Keyed]:
     from fastapi.testclient import TestClient
 
     from service.app import create_app
     from service.auth import create_key
-    from service.db import Database, upgrade
+    from service.db import Database
     from service.settings import Settings
 
-    url = f"sqlite:///{tmp_path / 'spinaxis.db'}"
-    upgrade(url)
+    url = contract_db.new(tmp_path, migrated=True)
     db = Database(url)
     keys = {who: create_key(db, who)[1] for who in ("a", "b")}
     db.dispose()
@@ -155,7 +154,9 @@ def test_the_async_client_sends_the_key_and_raises_the_same_errors(keyed: Keyed)
 
 
 @pytest.fixture(scope="module")
-def keyed_server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[tuple[Any, dict[str, str]]]:
+def keyed_server(
+    tmp_path_factory: pytest.TempPathFactory, contract_db: ContractDatabases
+) -> Iterator[tuple[Any, dict[str, str]]]:
     """A live ``spinaxis serve`` (one worker) whose database got two keys from ``spinaxis keys create`` first."""
     import os
     import subprocess
@@ -164,16 +165,17 @@ def keyed_server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[tuple[Any
     from tests.contract.live import ROOT, start_server
 
     directory = tmp_path_factory.mktemp("keyed-server")
+    database_url = contract_db.new(directory, migrated=False)
     env = {k: v for k, v in os.environ.items() if not k.startswith("SPINAXIS_")}
     keys = {}
     for who in ("a", "b"):
         made = subprocess.run(
             [sys.executable, "-m", "service.cli.main", "keys", "create", "--name", who,
-             "--database-url", f"sqlite:///{directory / 'spinaxis.db'}"],
+             "--database-url", database_url],
             cwd=ROOT, env=env, capture_output=True, text=True, timeout=120, check=True,
         )  # fmt: skip
         keys[who] = made.stdout.strip()
-    server = start_server(directory, workers=1)
+    server = start_server(directory, workers=1, database_url=database_url)
     try:
         yield server, keys
     finally:

@@ -1,4 +1,5 @@
-"""The SDK against a live ``spinaxis serve`` (real HTTP, SQLite, two local workers): whole lives of runs.
+"""The SDK against a live ``spinaxis serve`` (real HTTP, two local workers, SQLite or PostgreSQL as the
+session asks): whole lives of runs.
 
 Short runs are ``gg-free-spin`` for 600 s (601 samples, well under a second of work); the long run
 for cancellation is ``celestial-scan`` for 5e6 s with sparse telemetry (10+ s of work, cancelled
@@ -29,8 +30,9 @@ from spinaxis_client import (
     ValidationError,
 )
 
-from tests.contract.conftest import CLIENT_DIR, SHORT_RUN, long_run
+from tests.contract.conftest import CLIENT_DIR, SHORT_RUN, InProcess, long_run
 from tests.contract.live import LiveServer
+from tests.service._backends import backend
 
 WAIT: dict[str, Any] = {"timeout": 120.0, "poll_interval": 0.1}
 
@@ -93,6 +95,28 @@ def test_a_run_from_create_to_delete(sdk_client: Client, tmp_path: Path, capsys:
         sdk_client.runs.get(run.id)
     with pytest.raises(NotFoundError):
         run.metrics()
+
+
+def test_the_suite_stores_on_the_backend_it_was_asked_for(
+    sdk_client: Client, sdk_server: LiveServer, inproc: InProcess
+) -> None:
+    """SPINAXIS_TEST_DATABASE chooses the store of the live server and the in-process app: a run
+    the live server finished is a row of that database, read back there with its state."""
+    import sqlalchemy as sa
+
+    from service.models import runs
+
+    dialect = "postgresql" if backend() == "postgres" else "sqlite"
+    for url in (sdk_server.database_url, str(inproc.settings.database_url)):
+        assert sa.make_url(url).get_backend_name() == dialect, url
+    run = sdk_client.runs.create(**SHORT_RUN).wait(**WAIT)
+    engine = sa.create_engine(sdk_server.database_url)
+    try:
+        with engine.connect() as conn:
+            state = conn.execute(sa.select(runs.c.state).where(runs.c.id == run.id)).scalar_one()
+    finally:
+        engine.dispose()
+    assert engine.dialect.name == dialect and state == "succeeded"
 
 
 def test_events_and_runs_paginate(sdk_client: Client) -> None:
