@@ -30,7 +30,7 @@ if str(CLIENT_DIR) not in sys.path:
 import spinaxis_client  # noqa: E402
 
 from tests.contract.live import LiveServer, start_server  # noqa: E402
-from tests.service._backends import PostgresServer, backend, postgres_missing  # noqa: E402
+from tests.service._backends import Databases, session_databases  # noqa: E402
 
 if not Path(spinaxis_client.__file__).resolve().is_relative_to(CLIENT_DIR):
     raise RuntimeError(
@@ -58,54 +58,22 @@ def pytest_configure(config: pytest.Config) -> None:
     config.addinivalue_line("filterwarnings", "ignore:.*httpx2.*")
 
 
-class ContractDatabases:
-    """New database URLs of the backend under test: a SQLite file in a folder, or a PostgreSQL
-    database of this session's."""
-
-    def __init__(self, server: PostgresServer | None) -> None:
-        self.server = server
-
-    def new(self, directory: Path, *, migrated: bool) -> str:
-        """A database for one server or app; ``migrated=False`` leaves it empty (a server migrates it)."""
-        if self.server is not None:
-            return self.server.create(migrated=migrated)
-        from service.db import upgrade
-
-        directory.mkdir(parents=True, exist_ok=True)
-        url = f"sqlite:///{directory / 'spinaxis.db'}"
-        if migrated:
-            upgrade(url)
-        return url
+@pytest.fixture(scope="session")
+def databases(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Databases]:
+    """New database URLs of the backend under test, for each server and app of the suite."""
+    with session_databases(tmp_path_factory.mktemp("databases")) as made:
+        yield made
 
 
 @pytest.fixture(scope="session")
-def contract_db() -> Iterator[ContractDatabases]:
-    """This session's database backend (SPINAXIS_TEST_DATABASE=sqlite|postgres)."""
-    kind = backend()
-    if kind not in ("sqlite", "postgres"):
-        raise pytest.UsageError(f"SPINAXIS_TEST_DATABASE must be sqlite or postgres, not {kind!r}")
-    if kind == "sqlite":
-        yield ContractDatabases(None)
-        return
-    missing = postgres_missing()
-    if missing is not None:
-        pytest.skip(f"PostgreSQL needed: {missing}")
-    server = PostgresServer()
-    try:
-        yield ContractDatabases(server)
-    finally:
-        server.drop_all()
-
-
-@pytest.fixture(scope="session")
-def sdk_server(tmp_path_factory: pytest.TempPathFactory, contract_db: ContractDatabases) -> Iterator[LiveServer]:
+def sdk_server(tmp_path_factory: pytest.TempPathFactory, databases: Databases) -> Iterator[LiveServer]:
     """One live server for the SDK tests: 2 local workers, long runs allowed (for cancellation)."""
     # One member per task: a sweep's members are then queued one by one, and some are still queued
     # when the sweep is cancelled (a worker otherwise claims up to 64 together).
     env = {"SPINAXIS_MAX_DURATION_S": "5e6", "SPINAXIS_SWEEP_BATCH_MEMBERS": "1"}
-    directory = tmp_path_factory.mktemp("sdk-server")
-    database_url = contract_db.new(directory, migrated=False)
-    server = start_server(directory, workers=2, env=env, database_url=database_url)
+    server = start_server(
+        tmp_path_factory.mktemp("sdk-server"), workers=2, env=env, database_url=databases.new(migrated=False)
+    )
     try:
         yield server
     finally:
@@ -139,13 +107,13 @@ class InProcess:
 
 
 @pytest.fixture
-def inproc(tmp_path: Path, contract_db: ContractDatabases) -> Iterator[InProcess]:
+def inproc(databases: Databases) -> Iterator[InProcess]:
     from fastapi.testclient import TestClient
 
     from service.app import create_app
     from service.settings import Settings
 
-    settings = Settings(database_url=contract_db.new(tmp_path, migrated=True), workers=0)
+    settings = Settings(database_url=databases.new(), workers=0)
     app = create_app(settings, require_workers=False)
     with TestClient(app, raise_server_exceptions=False) as http:
         yield InProcess(settings=settings, app=app, http=http)

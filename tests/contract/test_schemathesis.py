@@ -28,9 +28,10 @@ from pathlib import Path
 
 import pytest
 
-from tests.contract.conftest import FULL, ContractDatabases
+from tests.contract.conftest import FULL
 from tests.contract.live import ROOT, LiveServer, start_server
 from tests.contract.openapi_dump import OPENAPI_PATH
+from tests.service._backends import Databases
 
 pytestmark = pytest.mark.skipif(
     importlib.util.find_spec("schemathesis") is None,
@@ -42,7 +43,7 @@ DEFAULT_SEED = 20261214
 
 
 @pytest.fixture(scope="module")
-def st_server(tmp_path_factory: pytest.TempPathFactory, contract_db: ContractDatabases) -> Iterator[LiveServer]:
+def st_server(tmp_path_factory: pytest.TempPathFactory, databases: Databases) -> Iterator[LiveServer]:
     """Its own server and database: fuzzing creates, cancels and deletes runs at random."""
     # Small limits keep fuzzed runs and sweeps cheap (and are part of what is fuzzed: limit-exceeded).
     limits = {
@@ -51,7 +52,7 @@ def st_server(tmp_path_factory: pytest.TempPathFactory, contract_db: ContractDat
         "SPINAXIS_MAX_SWEEP_MEMBERS": "20",
     }
     directory = tmp_path_factory.mktemp("schemathesis-server")
-    server = start_server(directory, workers=1, env=limits, database_url=contract_db.new(directory, migrated=False))
+    server = start_server(directory, workers=1, env=limits, database_url=databases.new(migrated=False))
     try:
         yield server
     finally:

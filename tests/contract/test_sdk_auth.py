@@ -10,7 +10,6 @@ from __future__ import annotations
 import asyncio
 from collections.abc import Iterator
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 import httpx
@@ -24,7 +23,8 @@ from spinaxis_client import (
     TooManyQueuedRunsError,
 )
 
-from tests.contract.conftest import SHORT_RUN, ContractDatabases
+from tests.contract.conftest import SHORT_RUN
+from tests.service._backends import Databases
 
 BASE = "http://testserver"
 
@@ -52,7 +52,7 @@ class Keyed:
 
 
 @pytest.fixture
-def keyed(tmp_path: Path, contract_db: ContractDatabases) -> Iterator[Keyed]:
+def keyed(databases: Databases) -> Iterator[Keyed]:
     from fastapi.testclient import TestClient
 
     from service.app import create_app
@@ -60,7 +60,7 @@ def keyed(tmp_path: Path, contract_db: ContractDatabases) -> Iterator[Keyed]:
     from service.db import Database
     from service.settings import Settings
 
-    url = contract_db.new(tmp_path, migrated=True)
+    url = databases.new()
     db = Database(url)
     keys = {who: create_key(db, who)[1] for who in ("a", "b")}
     db.dispose()
@@ -155,7 +155,7 @@ def test_the_async_client_sends_the_key_and_raises_the_same_errors(keyed: Keyed)
 
 @pytest.fixture(scope="module")
 def keyed_server(
-    tmp_path_factory: pytest.TempPathFactory, contract_db: ContractDatabases
+    tmp_path_factory: pytest.TempPathFactory, databases: Databases
 ) -> Iterator[tuple[Any, dict[str, str]]]:
     """A live ``spinaxis serve`` (one worker) whose database got two keys from ``spinaxis keys create`` first."""
     import os
@@ -165,7 +165,7 @@ def keyed_server(
     from tests.contract.live import ROOT, start_server
 
     directory = tmp_path_factory.mktemp("keyed-server")
-    database_url = contract_db.new(directory, migrated=False)
+    database_url = databases.new(migrated=False)
     env = {k: v for k, v in os.environ.items() if not k.startswith("SPINAXIS_")}
     keys = {}
     for who in ("a", "b"):

@@ -29,10 +29,11 @@ from spinaxis_client import (
     TelemetrySeries,
     ValidationError,
 )
+from sqlalchemy import make_url
 
 from tests.contract.conftest import CLIENT_DIR, SHORT_RUN, InProcess, long_run
 from tests.contract.live import LiveServer
-from tests.service._backends import backend
+from tests.service._backends import expected_dialect, stored_run_state
 
 WAIT: dict[str, Any] = {"timeout": 120.0, "poll_interval": 0.1}
 
@@ -102,21 +103,10 @@ def test_the_suite_stores_on_the_backend_it_was_asked_for(
 ) -> None:
     """SPINAXIS_TEST_DATABASE chooses the store of the live server and the in-process app: a run
     the live server finished is a row of that database, read back there with its state."""
-    import sqlalchemy as sa
-
-    from service.models import runs
-
-    dialect = "postgresql" if backend() == "postgres" else "sqlite"
     for url in (sdk_server.database_url, str(inproc.settings.database_url)):
-        assert sa.make_url(url).get_backend_name() == dialect, url
+        assert make_url(url).get_backend_name() == expected_dialect(), url
     run = sdk_client.runs.create(**SHORT_RUN).wait(**WAIT)
-    engine = sa.create_engine(sdk_server.database_url)
-    try:
-        with engine.connect() as conn:
-            state = conn.execute(sa.select(runs.c.state).where(runs.c.id == run.id)).scalar_one()
-    finally:
-        engine.dispose()
-    assert engine.dialect.name == dialect and state == "succeeded"
+    assert stored_run_state(sdk_server.database_url, run.id) == (expected_dialect(), "succeeded")
 
 
 def test_events_and_runs_paginate(sdk_client: Client) -> None:

@@ -1,5 +1,8 @@
-"""Fixtures of the dashboard tests: a live server (uvicorn on a free 127.0.0.1 port, a migrated SQLite
-file, one real worker process) with the dashboard mounted, real runs, and headless Chromium.
+"""Fixtures of the dashboard tests: a live server (uvicorn on a free 127.0.0.1 port, a migrated
+database, one real worker process) with the dashboard mounted, real runs, and headless Chromium.
+
+``SPINAXIS_TEST_DATABASE=postgres`` puts the servers and apps on PostgreSQL databases of their own
+(tests/service/_backends.py), as the service suite.
 
 Browser tests skip with the reason when Debian's chromium or Playwright's Python package is missing;
 Playwright's own browser downloads are never used (``executable_path`` is the system chromium).
@@ -20,8 +23,8 @@ from typing import Any
 import httpx
 import pytest
 
-from service.db import upgrade
 from service.settings import Settings
+from tests.service._backends import Databases, session_databases
 
 ROOT = Path(__file__).resolve().parents[2]
 ARTIFACTS = ROOT / "test-artifacts" / "dashboard"
@@ -141,16 +144,14 @@ def serve(app: Any) -> tuple[str, Callable[[], None]]:
     return f"http://127.0.0.1:{port}", stop
 
 
-def start_live_server(directory: Path, workers: int = 1) -> LiveServer:
-    """Migrate a database in ``directory``, start the workers and serve the app on a free port."""
+def start_live_server(database_url: str, workers: int = 1) -> LiveServer:
+    """Start the workers on a migrated database and serve the app on a free port."""
     from service.app import create_app
     from service.dashboard import mount_dashboard
     from service.pool import WorkerPool
 
-    url = f"sqlite:///{directory / 'spinaxis.db'}"
-    upgrade(url)
     settings = Settings(
-        database_url=url,
+        database_url=database_url,
         workers=workers,
         lease_s=5.0,
         heartbeat_s=0.1,
@@ -181,8 +182,15 @@ def start_live_server(directory: Path, workers: int = 1) -> LiveServer:
 
 
 @pytest.fixture(scope="session")
-def live_server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[LiveServer]:
-    live = start_live_server(tmp_path_factory.mktemp("dashboard"))
+def databases(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Databases]:
+    """New migrated databases of the backend under test."""
+    with session_databases(tmp_path_factory.mktemp("databases")) as made:
+        yield made
+
+
+@pytest.fixture(scope="session")
+def live_server(databases: Databases) -> Iterator[LiveServer]:
+    live = start_live_server(databases.new())
     try:
         yield live
     finally:

@@ -18,23 +18,22 @@ from fastapi.testclient import TestClient
 from engine.secular import normalized_secular_torque
 from service.dashboard import STATIC_DIR, mount_dashboard
 from service.dashboard.pages import PAGES_DIR
-from service.db import upgrade
 from service.settings import Settings
+from tests.dashboard.conftest import LiveServer, Runs
+from tests.service._backends import Databases, expected_dialect, stored_run_state
 
 PAGES = ("/runs/run_00000000000000000000000000", "/sweeps/sweep_1", "/analysis/secular")
 
 
-def _app(tmp_path: Path) -> FastAPI:
+def _app(databases: Databases) -> FastAPI:
     from service.app import create_app
 
-    url = f"sqlite:///{tmp_path / 'spinaxis.db'}"
-    upgrade(url)
-    return create_app(Settings(database_url=url, workers=0), require_workers=False)
+    return create_app(Settings(database_url=databases.new(), workers=0), require_workers=False)
 
 
 @pytest.fixture
-def app(tmp_path: Path) -> FastAPI:
-    app = _app(tmp_path)
+def app(databases: Databases) -> FastAPI:
+    app = _app(databases)
     mount_dashboard(app)
     return app
 
@@ -56,14 +55,19 @@ def _assert_problem(response: Any, status: int, slug: str) -> dict[str, Any]:
     return body
 
 
-def test_mount_is_idempotent(tmp_path: Path) -> None:
-    app = _app(tmp_path)
+def test_mount_is_idempotent(databases: Databases) -> None:
+    app = _app(databases)
     mount_dashboard(app)
     routes = len(app.router.routes)
     mount_dashboard(app)
     assert len(app.router.routes) == routes
     with TestClient(app) as c:
         assert c.get("/analysis/secular").status_code == 200
+
+
+def test_the_live_server_stores_on_the_backend_asked_for(live_server: LiveServer, runs: Runs) -> None:
+    """SPINAXIS_TEST_DATABASE chooses the live server's store: its finished scan run is a row there."""
+    assert stored_run_state(live_server.settings.database_url, runs.scan) == (expected_dialect(), "succeeded")
 
 
 def test_home_is_html_for_browsers_and_json_for_api_clients(client: TestClient) -> None:

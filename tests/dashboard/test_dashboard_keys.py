@@ -11,18 +11,18 @@ import pytest
 
 from service.settings import Settings
 from tests.dashboard.conftest import PageLog, serve, wait_for
+from tests.service._backends import Databases
 
 
 @pytest.fixture(scope="module")
-def keyed(tmp_path_factory: pytest.TempPathFactory) -> Iterator[tuple[str, str, str]]:
+def keyed(databases: Databases) -> Iterator[tuple[str, str, str]]:
     """A keyed service (no workers) holding one queued run of the key's owner: (url, key, run id)."""
     from service.app import create_app
     from service.auth import create_key
     from service.dashboard import mount_dashboard
-    from service.db import Database, upgrade
+    from service.db import Database
 
-    url = f"sqlite:///{tmp_path_factory.mktemp('keyed') / 'spinaxis.db'}"
-    upgrade(url)
+    url = databases.new()
     db = Database(url)
     _, key = create_key(db, "browser")
     db.dispose()

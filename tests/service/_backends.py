@@ -12,7 +12,11 @@ from __future__ import annotations
 import itertools
 import os
 import secrets
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
+
+import pytest
 
 ADMIN_URL = os.environ.get("SPINAXIS_TEST_PG_ADMIN", "postgresql://postgres@127.0.0.1:5432/postgres")
 REDIS_URL = os.environ.get("SPINAXIS_TEST_REDIS_URL", "redis://127.0.0.1:6379/0")
@@ -118,3 +122,43 @@ class Databases:
         if migrated:
             upgrade(url)
         return url
+
+
+@contextmanager
+def session_databases(tmp: Path) -> Iterator[Databases]:
+    """One pytest session's databases of the backend under test (SPINAXIS_TEST_DATABASE=sqlite|postgres,
+    SQLite files under ``tmp``); skips without a PostgreSQL server, and drops what it created."""
+    kind = backend()
+    if kind not in ("sqlite", "postgres"):
+        raise pytest.UsageError(f"SPINAXIS_TEST_DATABASE must be sqlite or postgres, not {kind!r}")
+    if kind == "sqlite":
+        yield Databases(kind, tmp, None)
+        return
+    missing = postgres_missing()
+    if missing is not None:
+        pytest.skip(f"PostgreSQL needed: {missing}")
+    server = PostgresServer()
+    try:
+        yield Databases(kind, tmp, server)
+    finally:
+        server.drop_all()
+
+
+def expected_dialect() -> str:
+    """The SQLAlchemy dialect name of the backend under test."""
+    return "postgresql" if backend() == "postgres" else "sqlite"
+
+
+def stored_run_state(database_url: str, run_id: str) -> tuple[str, str]:
+    """(dialect name, state) of run ``run_id`` read straight from the database at ``database_url``."""
+    import sqlalchemy as sa
+
+    from service.models import runs
+
+    engine = sa.create_engine(database_url)
+    try:
+        with engine.connect() as conn:
+            state = conn.execute(sa.select(runs.c.state).where(runs.c.id == run_id)).scalar_one()
+    finally:
+        engine.dispose()
+    return engine.dialect.name, str(state)
