@@ -407,6 +407,37 @@ def test_sweep_failures_read_at_most_ten_pages(page: tuple[Any, PageLog], live_s
     _clean(log, live_server)
 
 
+def test_a_finished_sweeps_failures_are_read_again_after_a_failed_page(
+    page: tuple[Any, PageLog], live_server: LiveServer, sweep: str
+) -> None:
+    """On a finished sweep (the page polls it no more), a list of failed runs that cannot be read
+    leaves the error empty with a note that says so, and is read again a few seconds later: the
+    error then shows and the note goes."""
+    pg, log = page
+    asked: list[str] = []
+
+    def flaky(route: Any) -> None:
+        asked.append(route.request.url)
+        if len(asked) == 1:
+            problem = '{"type": "about:blank", "title": "Service Unavailable", "status": 503, "detail": "try later"}'
+            route.fulfill(status=503, content_type="application/problem+json", body=problem)
+        else:
+            route.fulfill(response=route.fetch())
+
+    pg.route(re.compile(r".*/v1/runs\?.*"), flaky)
+    _open(pg, live_server, f"/sweeps/{sweep}")
+    note = pg.locator("#failures-note")
+    rows = pg.locator("#failures-table tbody tr")
+    assert note.is_visible() and "could not be read" in note.inner_text(), note.inner_text()
+    assert "Trying again in 5 s" in note.inner_text(), note.inner_text()
+    assert rows.count() == 1 and rows.first.locator("td.error").inner_text() == ""
+    pg.wait_for_selector("#failures-table tbody td.error:not(:empty)", timeout=15_000)
+    run = live_server.run(rows.first.locator("a").inner_text())
+    assert rows.first.locator("td.error").inner_text() == _error_text(run)
+    assert not note.is_visible() and len(asked) == 2, asked
+    _clean(log, live_server, expected=("503",))
+
+
 def test_sweep_failures_list_only_failed_members_as_they_fail(
     page: tuple[Any, PageLog], live_server: LiveServer, sweep: str
 ) -> None:

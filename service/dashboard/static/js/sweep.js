@@ -80,7 +80,10 @@ function isFailure(row) {
 
 const FAILURE_PAGE = 500; // failed members a request lists (the API's largest page)
 const FAILURE_PAGES = 10; // at most 5,000 errors are read; the table lists every failed member
+const FAILURE_RETRY_MS = [5000, 10000, 20000, 40000, 60000]; // a finished sweep's errors, read again
 let failureErrors = { key: null, errors: new Map() }; // read again only when the failed members change
+let failureRetry = { timer: null, attempt: 0 };
+let sweepActive = true; // the last poll saw the sweep queued or running (its next poll reads again)
 
 // The members in state "failed" (their run ids), as runs.csv lists them: null when it cannot tell.
 function failedKey() {
@@ -91,11 +94,11 @@ function failedKey() {
 }
 
 // The failed members' errors, from the sweep's failed runs a page at a time
-// (GET /v1/runs?sweep_id=...&state=failed): a map of run id -> "title: detail". A page that cannot
-// be read ends the walk with the errors read so far, and is not kept: the next poll of a running
-// sweep, or a reload, reads them again.
+// (GET /v1/runs?sweep_id=...&state=failed): {errors: run id -> "title: detail", problem}. A page
+// that cannot be read ends the walk with the errors read so far and its problem, and is not kept:
+// the next poll of a running sweep reads them again, and a finished sweep's page tries again later.
 async function failureDetails(key) {
-  if (key !== null && failureErrors.key === key) return failureErrors.errors;
+  if (key !== null && failureErrors.key === key) return { errors: failureErrors.errors, problem: null };
   const errors = new Map();
   let token = "";
   let pages = 0;
@@ -113,16 +116,43 @@ async function failureDetails(key) {
     } while (token && pages < FAILURE_PAGES);
     failureErrors = { key, errors };
   } catch (err) {
-    // Not kept (see above).
+    return { errors, problem: describeError(err) }; // not kept (see above)
   }
-  return errors;
+  return { errors, problem: null };
+}
+
+// Says which errors are missing and, on a finished sweep, reads them again a little later (the
+// page does not poll it any more); a read that succeeds hides the note and ends the retries.
+function noteFailureProblem(problem) {
+  clearTimeout(failureRetry.timer);
+  failureRetry.timer = null;
+  const note = $("#failures-note");
+  if (problem === null) {
+    failureRetry.attempt = 0;
+    show(note, false);
+    return;
+  }
+  let text = `Some failed members' errors could not be read: ${problem.replace(/\.$/, "")}.`;
+  if (sweepActive) {
+    text += " They are read again at the next update.";
+  } else if (failureRetry.attempt < FAILURE_RETRY_MS.length) {
+    const wait = FAILURE_RETRY_MS[failureRetry.attempt];
+    failureRetry.attempt += 1;
+    text += ` Trying again in ${wait / 1000} s.`;
+    failureRetry.timer = setTimeout(renderFailures, wait);
+  } else {
+    text += " Reload the page to try again.";
+  }
+  note.textContent = text;
+  show(note, true);
 }
 
 async function renderFailures() {
   const failed = table.rows.filter(isFailure);
   const runCol = table.header.indexOf("run_id");
   // The errors first: the table is redrawn at once, never left empty while they are read.
-  const errors = runCol >= 0 && failed.length ? await failureDetails(failedKey()) : new Map();
+  const { errors, problem } = runCol >= 0 && failed.length ? await failureDetails(failedKey()) : { errors: new Map(), problem: null };
+  noteFailureProblem(problem);
   const t = $("#failures-table");
   clear(t.tHead);
   clear(t.tBodies[0]);
@@ -177,6 +207,7 @@ async function load() {
     }
     return;
   }
+  sweepActive = ACTIVE_STATES.has(sweep.state);
   renderSummary(sweep);
   renderAggregates(sweep.aggregates);
   try {
