@@ -438,6 +438,73 @@ def test_a_finished_sweeps_failures_are_read_again_after_a_failed_page(
     _clean(log, live_server, expected=("503",))
 
 
+def test_a_finished_sweeps_failures_are_retried_five_times_then_left_to_a_reload(
+    page: tuple[Any, PageLog], live_server: LiveServer, sweep: str
+) -> None:
+    """A list of failed runs that never answers is asked again after 5, 10, 20, 40 and 60 s on the
+    page's clock (run ahead by the test), not before, and then no more: the note says to reload."""
+    from playwright.sync_api import expect
+
+    pg, log = page
+    asked: list[str] = []
+
+    def down(route: Any) -> None:
+        asked.append(route.request.url)
+        route.fulfill(status=503, content_type="application/problem+json", body='{"title": "Service Unavailable"}')
+
+    pg.clock.install()
+    pg.route(re.compile(r".*/v1/runs\?.*"), down)
+    _open(pg, live_server, f"/sweeps/{sweep}")
+    note = pg.locator("#failures-note")
+    for n, wait_s in enumerate((5, 10, 20, 40, 60), start=1):
+        # Each wait starts once the failed read is handled (the note then names it).
+        expect(note).to_contain_text(f"Trying again in {wait_s} s")
+        assert len(asked) == n, asked
+        pg.clock.run_for(wait_s * 1000 - 1000)
+        expect(note).to_contain_text(f"Trying again in {wait_s} s")
+        assert len(asked) == n, asked  # not before its time
+        pg.clock.run_for(2000)
+    expect(note).to_contain_text("Reload the page to try again")
+    pg.clock.run_for(600_000)
+    expect(note).to_contain_text("Reload the page to try again")
+    assert len(asked) == 6 and pg.locator("#failures-table tbody tr").count() == 1
+    _clean(log, live_server, expected=("503",))
+
+
+def test_a_lost_poll_of_a_running_sweep_is_tried_again(
+    page: tuple[Any, PageLog], live_server: LiveServer, sweep: str
+) -> None:
+    """A running sweep's poll that fails leaves the page as it was, says so and polls again: once the
+    sweep answers (finished), the note goes and its failed member shows its error."""
+    from playwright.sync_api import expect
+
+    pg, log = page
+    calls = {"sweep": 0}
+
+    def sweep_doc(route: Any) -> None:  # running, then a 503, then the sweep as it is
+        calls["sweep"] += 1
+        if calls["sweep"] == 2:
+            route.fulfill(status=503, content_type="application/problem+json", body='{"title": "Service Unavailable"}')
+            return
+        real = route.fetch()
+        doc = real.json()
+        if calls["sweep"] == 1:
+            doc["state"] = "running"
+        route.fulfill(response=real, json=doc)
+
+    pg.route(re.compile(rf".*/v1/sweeps/{sweep}$"), sweep_doc)
+    _open(pg, live_server, f"/sweeps/{sweep}")
+    error = pg.locator("#sweep-error")
+    expect(error).to_contain_text("Lost the sweep: Service Unavailable; retrying.", timeout=15_000)
+    assert pg.locator("#results").is_visible() and pg.locator("#sweep-facts").inner_text()  # the page is kept
+    expect(error).to_be_hidden(timeout=15_000)
+    pg.wait_for_selector("#failures-table tbody td.error:not(:empty)", timeout=15_000)
+    run = live_server.run(pg.locator("#failures-table tbody tr a").first.inner_text())
+    assert pg.locator("#failures-table tbody td.error").first.inner_text() == _error_text(run)
+    assert calls["sweep"] == 3, calls
+    _clean(log, live_server, expected=("503",))
+
+
 def test_sweep_failures_list_only_failed_members_as_they_fail(
     page: tuple[Any, PageLog], live_server: LiveServer, sweep: str
 ) -> None:

@@ -84,6 +84,7 @@ const FAILURE_RETRY_MS = [5000, 10000, 20000, 40000, 60000]; // a finished sweep
 let failureErrors = { key: null, errors: new Map() }; // read again only when the failed members change
 let failureRetry = { timer: null, attempt: 0 };
 let sweepActive = true; // the last poll saw the sweep queued or running (its next poll reads again)
+let loadedOnce = false; // a poll that fails after the first load is tried again
 
 // The members in state "failed" (their run ids), as runs.csv lists them: null when it cannot tell.
 function failedKey() {
@@ -132,14 +133,18 @@ function noteFailureProblem(problem) {
     show(note, false);
     return;
   }
-  let text = `Some failed members' errors could not be read: ${problem.replace(/\.$/, "")}.`;
+  const intro = `Some failed members' errors could not be read: ${String(problem).replace(/\.$/, "")}.`;
+  let text = intro;
   if (sweepActive) {
     text += " They are read again at the next update.";
   } else if (failureRetry.attempt < FAILURE_RETRY_MS.length) {
     const wait = FAILURE_RETRY_MS[failureRetry.attempt];
     failureRetry.attempt += 1;
     text += ` Trying again in ${wait / 1000} s.`;
-    failureRetry.timer = setTimeout(renderFailures, wait);
+    failureRetry.timer = setTimeout(() => {
+      note.textContent = `${intro} Reading them again…`;
+      renderFailures().catch((err) => noteFailureProblem(describeError(err)));
+    }, wait);
   } else {
     text += " Reload the page to try again.";
   }
@@ -200,24 +205,34 @@ async function load() {
     sweep = await getJSON(sweepURL);
   } catch (err) {
     if (err instanceof ApiError && err.status === 404) unavailable(`No sweep with id ${sweepId} on this server.`);
-    else {
+    else if (loadedOnce) {
+      // The page stays as it was, and says so; a running sweep's updates go on once it answers.
+      $("#sweep-error").textContent = `Lost the sweep: ${describeError(err)}; retrying.`;
+      show($("#sweep-error"), true);
+      setTimeout(load, POLL_MS * 2);
+    } else {
       $("#sweep-error").textContent = describeError(err);
       show($("#sweep-error"), true);
       document.body.dataset.loaded = "error";
     }
     return;
   }
+  loadedOnce = true;
+  show($("#sweep-error"), false);
   sweepActive = ACTIVE_STATES.has(sweep.state);
   renderSummary(sweep);
   renderAggregates(sweep.aggregates);
+  let membersRead = true;
   try {
     await loadMembers(sweep);
   } catch (err) {
-    $("#sweep-error").textContent = `Members unavailable: ${describeError(err)}`;
+    membersRead = false;
+    $("#sweep-error").textContent = `Members unavailable: ${describeError(err)}; retrying.`;
     show($("#sweep-error"), true);
   }
   document.body.dataset.loaded = "true";
-  if (ACTIVE_STATES.has(sweep.state)) setTimeout(load, POLL_MS);
+  // A finished sweep whose members could not be read is read again too.
+  if (ACTIVE_STATES.has(sweep.state) || !membersRead) setTimeout(load, membersRead ? POLL_MS : POLL_MS * 2);
 }
 
 $("#hist-metric").addEventListener("change", drawHistogram);
