@@ -1,5 +1,5 @@
-"""A real ``spinaxis serve`` in a subprocess: uvicorn on a free 127.0.0.1 port, local workers, a
-SQLite file in its folder or the database it is given (tests/contract/conftest.py, ``contract_db``).
+"""A real ``spinaxis serve`` in a subprocess: uvicorn on a free 127.0.0.1 port, local workers, on the
+database it is given (the session's SQLite or PostgreSQL, tests/contract/conftest.py ``databases``).
 
 The server applies the migrations itself, prints ``listening on http://HOST:PORT`` (port 0 picks a
 free one) and answers ``/readyz`` with 200 once a worker has compiled the engine and registered.
@@ -68,14 +68,12 @@ def start_server(
     directory: Path,
     *,
     workers: int,
+    database_url: str,
     env: dict[str, str] | None = None,
     ready_timeout_s: float = 300.0,
-    database_url: str | None = None,
 ) -> LiveServer:
-    """Start ``spinaxis serve`` with its log in ``directory`` and return once it is ready; its
-    database is ``database_url``, by default a new SQLite file in ``directory``."""
+    """Start ``spinaxis serve`` on ``database_url`` with its log in ``directory``; return once it is ready."""
     directory.mkdir(parents=True, exist_ok=True)
-    database_url = database_url or f"sqlite:///{directory / 'spinaxis.db'}"
     log_path = directory / "server.log"
     child_env = {k: v for k, v in os.environ.items() if not k.startswith("SPINAXIS_") or k in _ENGINE_KNOBS}
     child_env.update(BASE_ENV)

@@ -1,4 +1,4 @@
-"""Retries and idempotency against the real app (real SQLite) behind a transport that injects failures.
+"""Retries and idempotency against the real app (the session's database) behind a transport that injects failures.
 
 The transport forwards each request to the app, then may lose the response ("timeout after
 commit": the run is stored, the client never hears of it), or fails before the app sees the

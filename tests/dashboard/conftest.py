@@ -173,6 +173,7 @@ def start_live_server(database_url: str, workers: int = 1) -> LiveServer:
     def stop() -> None:
         stop_server()
         pool.stop()
+        app.state.spinaxis.db.dispose()  # served with lifespan="off": its shutdown never runs
 
     live = LiveServer(base_url=base_url, settings=settings, stop=stop)
     if not pool.wait_ready(timeout_s=240.0):  # the first worker compiles the engine (or loads its cache)

@@ -36,6 +36,7 @@ def keyed(databases: Databases) -> Iterator[tuple[str, str, str]]:
         yield base_url, key, response.json()["id"]
     finally:
         stop()
+        app.state.spinaxis.db.dispose()  # served with lifespan="off": its shutdown never runs
 
 
 def test_the_home_page_asks_for_a_key_refuses_a_bad_one_and_lists_the_runs_with_a_good_one(

@@ -12,6 +12,7 @@ from __future__ import annotations
 import itertools
 import os
 import secrets
+import warnings
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -96,7 +97,7 @@ class PostgresServer:
             try:
                 self._admin(f'DROP DATABASE IF EXISTS "{name}" WITH (FORCE)')
             except Exception as exc:  # pragma: no cover - reported, never hides a test failure
-                print(f"could not drop test database {name}: {exc}")
+                warnings.warn(f"could not drop test database {name}: {exc}", stacklevel=1)
         self.created.clear()
 
 
