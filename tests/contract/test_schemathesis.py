@@ -1,9 +1,8 @@
 """schemathesis, a tool we did not write, drives a live server over every operation of openapi.json.
 
 Real HTTP to ``spinaxis serve`` (uvicorn on a free 127.0.0.1 port, one local worker, the session's
-SQLite or PostgreSQL), all
-four phases (examples, coverage, fuzzing, stateful with links inferred from ``Location``) and
-every check except the two that judge how strictly *requests* are validated
+SQLite or PostgreSQL), all four phases (examples, coverage, fuzzing, stateful with links inferred
+from ``Location``) and every check except the two that judge how strictly *requests* are validated
 (``positive_data_acceptance``: a fuzzer cannot forge an opaque page token nor know the rules the
 schema cannot state, such as "exactly one of preset or scenario"; ``negative_data_rejection``:
 pydantic's lax coercion of e.g. ``"yes"`` to a boolean). On top: problem+json on every 4xx/5xx
