@@ -6,7 +6,12 @@ noise seed), run by engine.sim.batch.simulate_many in one process with 1 and 2 e
 threads' time, ns per member-step (wall x threads / (members x steps)), peak RSS. The thread count
 must be set before numba starts, so each count runs in its own process.
 
+By default every result stays in memory to the end. With ``--stream`` each is taken as it finishes
+(engine.sim.batch.simulate_each) and its telemetry dropped, its metrics kept: what a worker does
+once it has stored a member.
+
     python benchmarks/scale_engine.py --members 1000 --threads 1,2
+    python benchmarks/scale_engine.py --members 1000 --threads 2 --stream  # results handed on
     python benchmarks/scale_engine.py --members 1000 --threads 2 --noise   # noisy sensors
 """
 
@@ -25,9 +30,9 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parent.parent
 
 
-def _one(members: int, channels: str, noise: bool) -> dict[str, float]:
+def _one(members: int, channels: str, noise: bool, stream: bool) -> dict[str, float]:
     from benchmarks.scale_montecarlo import sweep_body
-    from engine.sim.batch import simulate_many
+    from engine.sim.batch import simulate_each, simulate_many
     from engine.sweeps import base_scenario, expand
     from schemas.sweeps import SweepCreate
 
@@ -36,7 +41,13 @@ def _one(members: int, channels: str, noise: bool) -> dict[str, float]:
     simulate_many(scenarios[:2])  # compile / load the cached kernels outside the timing
     gc.freeze()  # as a worker does after its warm-up (service.pool.warm_up)
     t0 = time.perf_counter()
-    results = simulate_many(scenarios)
+    if stream:
+        results = []
+        for result in simulate_each(scenarios):
+            result.telemetry = {}
+            results.append(result)
+    else:
+        results = simulate_many(scenarios)
     wall = time.perf_counter() - t0
     assert all(r.status == "succeeded" for r in results), [r.error for r in results if r.error][:1]
     steps = scenarios[0].duration_s / scenarios[0].step_s
@@ -63,16 +74,18 @@ def main() -> None:
     parser.add_argument("--threads", default="1,2", help="comma-separated numba thread counts")
     parser.add_argument("--channels", default=MC_CHANNELS, help="recorded channels, comma-separated ('' = all 39)")
     parser.add_argument("--noise", action="store_true", help="noisy sun sensors and gyros (scale_montecarlo.NOISE)")
+    parser.add_argument("--stream", action="store_true", help="drop each result's telemetry as it finishes")
     parser.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.child:
-        print(json.dumps({**_one(args.members, args.channels, args.noise), "noise": args.noise}), flush=True)
+        result = _one(args.members, args.channels, args.noise, args.stream)
+        print(json.dumps({**result, "noise": args.noise, "stream": args.stream}), flush=True)
         return
     for n in [int(t) for t in args.threads.split(",")]:
         env = {**os.environ, "NUMBA_NUM_THREADS": str(n)}
         cmd = [sys.executable, "-m", "benchmarks.scale_engine", "--child", "--members", str(args.members)]
-        subprocess.run([*cmd, "--channels", args.channels, *(["--noise"] if args.noise else [])], cwd=REPO, env=env,
-                       check=True)  # fmt: skip
+        flags = [*(["--noise"] if args.noise else []), *(["--stream"] if args.stream else [])]
+        subprocess.run([*cmd, "--channels", args.channels, *flags], cwd=REPO, env=env, check=True)
 
 
 if __name__ == "__main__":
