@@ -505,6 +505,55 @@ def test_a_lost_poll_of_a_running_sweep_is_tried_again(
     _clean(log, live_server, expected=("503",))
 
 
+def test_a_hung_poll_of_a_running_sweep_is_given_up_and_tried_again(
+    page: tuple[Any, PageLog], live_server: LiveServer, sweep: str
+) -> None:
+    """A running sweep's poll that never answers holds the page 30 s on its clock (run ahead by the
+    test), not a second less: the page then says it lost the sweep, polls again 4 s later and shows
+    the sweep once it answers."""
+    from playwright.sync_api import expect
+
+    pg, log = page
+    calls = {"sweep": 0}
+
+    def sweep_doc(route: Any) -> None:  # running, then no answer at all, then the sweep as it is
+        calls["sweep"] += 1
+        if calls["sweep"] == 2:
+            return  # the request stays open until the page gives it up
+        real = route.fetch()
+        doc = real.json()
+        if calls["sweep"] == 1:
+            doc["state"] = "running"
+        route.fulfill(response=real, json=doc)
+
+    def wait_calls(n: int) -> None:
+        for _ in range(200):
+            if calls["sweep"] >= n:
+                return
+            pg.wait_for_timeout(25)
+        raise AssertionError(f"poll {n} never came: {calls}")
+
+    pg.clock.install()
+    pg.route(re.compile(rf".*/v1/sweeps/{sweep}$"), sweep_doc)
+    _open(pg, live_server, f"/sweeps/{sweep}")
+    error = pg.locator("#sweep-error")
+    pg.clock.run_for(2_000)  # the page's poll interval: the poll that hangs
+    wait_calls(2)
+    pg.clock.run_for(29_000)
+    assert not error.is_visible() and calls["sweep"] == 2, calls
+    pg.clock.run_for(1_500)
+    expect(error).to_contain_text(f"Lost the sweep: No answer from /v1/sweeps/{sweep} within 30 s; retrying.")
+    assert calls["sweep"] == 2 and pg.locator("#sweep-facts").inner_text()  # the page is kept
+    pg.clock.run_for(4_000)
+    wait_calls(3)
+    expect(error).to_be_hidden()
+    pg.wait_for_selector("#failures-table tbody td.error:not(:empty)", timeout=15_000)
+    assert calls["sweep"] == 3, calls
+    aborted = [e for e in log.errors if "ERR_ABORTED" in e]
+    assert len(aborted) == 1 and f"/v1/sweeps/{sweep}" in aborted[0], log.errors  # the hung poll, given up
+    _clean(log, live_server, expected=("ERR_ABORTED",))
+
+
 def test_sweep_failures_list_only_failed_members_as_they_fail(
     page: tuple[Any, PageLog], live_server: LiveServer, sweep: str
 ) -> None:

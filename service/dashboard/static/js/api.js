@@ -110,15 +110,39 @@ async function read(response, url) {
   return body;
 }
 
-export async function getJSON(url, { signal } = {}) {
-  const response = await fetch(url, { headers: { Accept: "application/json", ...authHeaders() }, signal });
-  return read(response, url);
+// A GET not answered in full (headers and body) within this long is given up with an error, so
+// that one hung request does not hold a page's poll or retry: its caller handles the error as any
+// other lost request and asks again.
+export const REQUEST_TIMEOUT_MS = 30_000;
+
+async function get(url, headers, signal) {
+  const controller = new AbortController();
+  let timedOut = false;
+  const timer = setTimeout(() => {
+    timedOut = true;
+    controller.abort();
+  }, REQUEST_TIMEOUT_MS);
+  const forward = () => controller.abort();
+  if (signal && signal.aborted) controller.abort();
+  else if (signal) signal.addEventListener("abort", forward, { once: true });
+  try {
+    const response = await fetch(url, { headers, signal: controller.signal });
+    return await read(response, url);
+  } catch (error) {
+    if (timedOut) throw new Error(`No answer from ${url} within ${REQUEST_TIMEOUT_MS / 1000} s`);
+    throw error;
+  } finally {
+    clearTimeout(timer);
+    if (signal) signal.removeEventListener("abort", forward);
+  }
 }
 
-export async function getText(url, { signal } = {}) {
-  const headers = { Accept: "text/csv, text/plain, application/json", ...authHeaders() };
-  const response = await fetch(url, { headers, signal });
-  return read(response, url);
+export function getJSON(url, { signal } = {}) {
+  return get(url, { Accept: "application/json", ...authHeaders() }, signal);
+}
+
+export function getText(url, { signal } = {}) {
+  return get(url, { Accept: "text/csv, text/plain, application/json", ...authHeaders() }, signal);
 }
 
 export async function postJSON(url, data, headers = {}) {
