@@ -2,20 +2,27 @@
 
 ``SPINAXIS_TEST_DATABASE=postgres`` runs the service tests on PostgreSQL. The session creates one
 template database ``spinaxis_test_<random>`` (migrated once) and clones it for each test
-(``spinaxis_test_<random>_<n>``); it drops every database it created at the end and never touches
-any other. ``SPINAXIS_TEST_PG_ADMIN`` is the server's maintenance connection (default
-``postgresql://postgres@127.0.0.1:5432/postgres``).
+(``spinaxis_test_<random>_<n>``); it drops every database it created at the end.
+
+A session that dies before its end (SIGTERM, SIGKILL) cannot drop its databases, so each session
+holds a PostgreSQL advisory lock named after its prefix for as long as it lives, and before it
+creates its first database drops those of every other session whose lock is free: their owner is
+gone, since the server releases a lock when its connection closes. A live session's databases,
+and any database not named like these, are never touched. ``SPINAXIS_TEST_PG_ADMIN`` is the
+server's maintenance connection (default ``postgresql://postgres@127.0.0.1:5432/postgres``).
 """
 
 from __future__ import annotations
 
 import itertools
 import os
+import re
 import secrets
 import warnings
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -54,14 +61,73 @@ def redis_missing() -> str | None:
     return None
 
 
+# A session's databases: its template "spinaxis_test_<8 hex>" and the clones "<template>_<n>".
+_SESSION_DB = re.compile(r"^spinaxis_test_([0-9a-f]{8})(?:_[0-9]+)?$")
+_LOCK_SPACE = 0x53504158  # the first key of the sessions' advisory locks ("SPAX")
+
+
+def _lock_key(token: str) -> int:
+    """The second key of a session's advisory lock: its 8 hex digits as a signed 32-bit integer."""
+    value = int(token, 16)
+    return value - (1 << 32) if value >= 1 << 31 else value
+
+
+def _try_lock(conn: Any, token: str) -> bool:
+    """Take the advisory lock of session ``token`` on ``conn`` if nobody holds it."""
+    row = conn.execute("SELECT pg_try_advisory_lock(%s, %s)", (_LOCK_SPACE, _lock_key(token))).fetchone()
+    return bool(row and row[0])
+
+
 class PostgresServer:
-    """Creates this session's databases (and only drops those)."""
+    """Creates this session's databases (and only drops those, or those of sessions that died)."""
 
     def __init__(self) -> None:
-        self.prefix = f"spinaxis_test_{secrets.token_hex(4)}"
+        self.token = secrets.token_hex(4)
+        self.prefix = f"spinaxis_test_{self.token}"
         self.created: list[str] = []
+        self.dropped_stale: list[str] = []
         self._n = itertools.count(1)
         self._template: str | None = None
+        self._owner: Any = None  # the connection that holds this session's lock
+
+    def _claim(self) -> None:
+        """Take this session's lock (kept until drop_all), then drop the databases of dead sessions."""
+        import psycopg
+
+        if self._owner is not None:
+            return
+        owner = psycopg.connect(ADMIN_URL, connect_timeout=5, autocommit=True)
+        while not _try_lock(owner, self.token):
+            self.token = secrets.token_hex(4)  # a live session's name: take another (nothing made yet)
+            self.prefix = f"spinaxis_test_{self.token}"
+        self._owner = owner
+        self.drop_stale()
+
+    def drop_stale(self) -> list[str]:
+        """Drop the databases of the sessions whose lock nobody holds; returns their names."""
+        import psycopg
+
+        with psycopg.connect(ADMIN_URL, connect_timeout=5, autocommit=True) as conn:
+            names = [row[0] for row in conn.execute("SELECT datname FROM pg_database ORDER BY datname")]
+            by_token: dict[str, list[str]] = {}
+            for name in names:
+                match = _SESSION_DB.match(name)
+                if match and match.group(1) != self.token:
+                    by_token.setdefault(match.group(1), []).append(name)
+            dropped: list[str] = []
+            for token, stale in by_token.items():
+                if not _try_lock(conn, token):
+                    continue  # its session is alive
+                try:
+                    for name in sorted(stale, reverse=True):  # the clones, then their template
+                        conn.execute(f'DROP DATABASE IF EXISTS "{name}" WITH (FORCE)')
+                        dropped.append(name)
+                except Exception as exc:  # pragma: no cover - another session dropping them too
+                    warnings.warn(f"could not drop stale test database: {exc}", stacklevel=1)
+                finally:
+                    conn.execute("SELECT pg_advisory_unlock(%s, %s)", (_LOCK_SPACE, _lock_key(token)))
+        self.dropped_stale.extend(dropped)
+        return dropped
 
     def _admin(self, sql: str) -> None:
         import psycopg
@@ -79,6 +145,7 @@ class PostgresServer:
         """A new database of this session: a clone of the migrated template, or empty."""
         from service.db import upgrade
 
+        self._claim()
         if migrated and self._template is None:
             self._template = self.prefix
             self._admin(f'CREATE DATABASE "{self._template}"')
@@ -99,6 +166,9 @@ class PostgresServer:
             except Exception as exc:  # pragma: no cover - reported, never hides a test failure
                 warnings.warn(f"could not drop test database {name}: {exc}", stacklevel=1)
         self.created.clear()
+        if self._owner is not None:
+            self._owner.close()  # releases the lock: nothing of this session is left
+            self._owner = None
 
 
 class Databases:
