@@ -283,10 +283,11 @@ def _worker_of(url: str, run_id: str) -> tuple[str, int]:
 
 
 DIVERGING = {"preset": "sun-acquisition", "overrides": {"max_rate_deg_s": 0.5}}
-TIME_LIMITS = {  # 1 s of wall time per run: a short run needs milliseconds, long_run(4e6) several seconds
+TIME_LIMITS = {  # 1 s of wall time per run: a short run needs milliseconds, long_run(1e7) 2 to 4 s
     "SPINAXIS_RUN_TIME_LIMIT_BASE_S": "1.0",
     "SPINAXIS_RUN_TIME_LIMIT_PER_SIM_S": "0",
     "SPINAXIS_RUN_TIME_LIMIT_CAP_S": "1.0",
+    "SPINAXIS_MAX_DURATION_S": "1e7",
 }
 
 
@@ -321,7 +322,8 @@ def test_a_numerical_blow_up_fails_the_run_and_the_worker_takes_the_next(one_wor
 
 
 def test_a_run_over_its_time_limit_fails_and_the_worker_takes_the_next(one_worker: Any) -> None:
-    failed = _fails_then_the_next_succeeds(one_worker, long_run(4e6))
+    # The longest run a scenario may ask for: 4e6 s took 0.9 s on one machine, inside the limit.
+    failed = _fails_then_the_next_succeeds(one_worker, long_run(1e7))
     assert failed["error"]["type"] == "/problems/time-limit-exceeded"
     assert "wall-time limit of 1 s" in failed["error"]["detail"]
     assert failed["telemetry"] is None and failed["progress"] < 1
