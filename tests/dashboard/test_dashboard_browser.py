@@ -452,7 +452,8 @@ def test_a_finished_sweeps_failures_are_retried_five_times_then_left_to_a_reload
         asked.append(route.request.url)
         route.fulfill(status=503, content_type="application/problem+json", body='{"title": "Service Unavailable"}')
 
-    pg.clock.install()
+    pg.clock.install(time=1_000_000)
+    pg.clock.pause_at(1_001_000)  # the page's time stands still but for run_for: exact margins
     pg.route(re.compile(r".*/v1/runs\?.*"), down)
     _open(pg, live_server, f"/sweeps/{sweep}")
     note = pg.locator("#failures-note")
@@ -533,7 +534,9 @@ def test_a_hung_poll_of_a_running_sweep_is_given_up_and_tried_again(
             pg.wait_for_timeout(25)
         raise AssertionError(f"poll {n} never came: {calls}")
 
-    pg.clock.install()
+    # The page's time stands still but for the test's run_for: the margins below are exact.
+    pg.clock.install(time=1_000_000)
+    pg.clock.pause_at(1_001_000)
     pg.route(re.compile(rf".*/v1/sweeps/{sweep}$"), sweep_doc)
     _open(pg, live_server, f"/sweeps/{sweep}")
     error = pg.locator("#sweep-error")

@@ -110,9 +110,10 @@ async function read(response, url) {
   return body;
 }
 
-// A GET not answered in full (headers and body) within this long is given up with an error, so
-// that one hung request does not hold a page's poll or retry: its caller handles the error as any
-// other lost request and asks again.
+// A GET whose answer has not begun (no status and headers) within this long is given up with an
+// error, so that one hung request does not hold a page's poll or retry: its caller handles the
+// error as any other lost request and asks again. The body, once it comes, may take its time
+// (a large sweep's runs.csv on a slow link).
 export const REQUEST_TIMEOUT_MS = 30_000;
 
 async function get(url, headers, signal) {
@@ -122,17 +123,23 @@ async function get(url, headers, signal) {
     timedOut = true;
     controller.abort();
   }, REQUEST_TIMEOUT_MS);
-  const forward = () => controller.abort();
-  if (signal && signal.aborted) controller.abort();
+  const forward = () => controller.abort(signal.reason);
+  if (signal && signal.aborted) forward();
   else if (signal) signal.addEventListener("abort", forward, { once: true });
   try {
-    const response = await fetch(url, { headers, signal: controller.signal });
+    let response;
+    try {
+      response = await fetch(url, { headers, signal: controller.signal });
+    } catch (error) {
+      if (timedOut && error && error.name === "AbortError") {
+        throw new Error(`No answer from ${url} within ${REQUEST_TIMEOUT_MS / 1000} s`, { cause: error });
+      }
+      throw error;
+    } finally {
+      clearTimeout(timer);
+    }
     return await read(response, url);
-  } catch (error) {
-    if (timedOut) throw new Error(`No answer from ${url} within ${REQUEST_TIMEOUT_MS / 1000} s`);
-    throw error;
   } finally {
-    clearTimeout(timer);
     if (signal) signal.removeEventListener("abort", forward);
   }
 }
