@@ -5,11 +5,14 @@ template database ``spinaxis_test_<random>`` (migrated once) and clones it for e
 (``spinaxis_test_<random>_<n>``); it drops every database it created at the end.
 
 A session that dies before its end (SIGTERM, SIGKILL) cannot drop its databases, so each session
-holds a PostgreSQL advisory lock named after its prefix for as long as it lives, and before it
-creates its first database drops those of every other session whose lock is free: their owner is
-gone, since the server releases a lock when its connection closes. A live session's databases,
-and any database not named like these, are never touched. ``SPINAXIS_TEST_PG_ADMIN`` is the
-server's maintenance connection (default ``postgresql://postgres@127.0.0.1:5432/postgres``).
+holds a PostgreSQL advisory lock named after its prefix for as long as it lives, on a connection to
+the maintenance database (advisory locks belong to one database: sessions that share a server
+share ``SPINAXIS_TEST_PG_ADMIN``). It marks each database it creates with a comment naming its
+prefix, and before its first database drops the marked databases of every other session whose
+lock is free: their owner is gone, since the server releases a lock when its connection closes.
+A live session's databases, and any database without such a mark (an older checkout's included),
+are never touched. ``SPINAXIS_TEST_PG_ADMIN`` is the server's maintenance connection (default
+``postgresql://postgres@127.0.0.1:5432/postgres``).
 """
 
 from __future__ import annotations
@@ -72,6 +75,11 @@ def _lock_key(token: str) -> int:
     return value - (1 << 32) if value >= 1 << 31 else value
 
 
+def _mark(token: str) -> str:
+    """The comment on each database of session ``token``."""
+    return f"spinaxis test session {token}"
+
+
 def _try_lock(conn: Any, token: str) -> bool:
     """Take the advisory lock of session ``token`` on ``conn`` if nobody holds it."""
     row = conn.execute("SELECT pg_try_advisory_lock(%s, %s)", (_LOCK_SPACE, _lock_key(token))).fetchone()
@@ -91,28 +99,43 @@ class PostgresServer:
         self._owner: Any = None  # the connection that holds this session's lock
 
     def _claim(self) -> None:
-        """Take this session's lock (kept until drop_all), then drop the databases of dead sessions."""
+        """Hold this session's lock (until drop_all), then drop the databases of dead sessions."""
         import psycopg
 
         if self._owner is not None:
+            try:
+                self._owner.execute("SELECT 1")
+            except psycopg.Error as exc:
+                raise RuntimeError(
+                    f"lost the connection that holds test session {self.prefix}'s lock ({exc}): another session "
+                    "may take its databases for a dead session's"
+                ) from exc
             return
-        owner = psycopg.connect(ADMIN_URL, connect_timeout=5, autocommit=True)
-        while not _try_lock(owner, self.token):
-            self.token = secrets.token_hex(4)  # a live session's name: take another (nothing made yet)
-            self.prefix = f"spinaxis_test_{self.token}"
+        # Keepalives: a connection the network dropped is noticed, and reported by the check above.
+        owner = psycopg.connect(ADMIN_URL, connect_timeout=5, autocommit=True, keepalives=1, keepalives_idle=30)
+        try:
+            while not _try_lock(owner, self.token):
+                self.token = secrets.token_hex(4)  # a live session's name: take another (nothing made yet)
+                self.prefix = f"spinaxis_test_{self.token}"
+        except BaseException:
+            owner.close()
+            raise
         self._owner = owner
-        self.drop_stale()
+        try:
+            self.drop_stale()
+        except Exception as exc:  # pragma: no cover - cleaning up after others never fails a test
+            warnings.warn(f"could not look for stale test databases: {exc}", stacklevel=1)
 
     def drop_stale(self) -> list[str]:
-        """Drop the databases of the sessions whose lock nobody holds; returns their names."""
+        """Drop the marked databases of the sessions whose lock nobody holds; returns their names."""
         import psycopg
 
         with psycopg.connect(ADMIN_URL, connect_timeout=5, autocommit=True) as conn:
-            names = [row[0] for row in conn.execute("SELECT datname FROM pg_database ORDER BY datname")]
+            rows = conn.execute("SELECT datname, shobj_description(oid, 'pg_database') FROM pg_database").fetchall()
             by_token: dict[str, list[str]] = {}
-            for name in names:
+            for name, comment in rows:
                 match = _SESSION_DB.match(name)
-                if match and match.group(1) != self.token:
+                if match and match.group(1) != self.token and comment == _mark(match.group(1)):
                     by_token.setdefault(match.group(1), []).append(name)
             dropped: list[str] = []
             for token, stale in by_token.items():
@@ -122,7 +145,7 @@ class PostgresServer:
                     for name in sorted(stale, reverse=True):  # the clones, then their template
                         conn.execute(f'DROP DATABASE IF EXISTS "{name}" WITH (FORCE)')
                         dropped.append(name)
-                except Exception as exc:  # pragma: no cover - another session dropping them too
+                except Exception as exc:  # pragma: no cover - e.g. a prepared transaction holds one
                     warnings.warn(f"could not drop stale test database: {exc}", stacklevel=1)
                 finally:
                     conn.execute("SELECT pg_advisory_unlock(%s, %s)", (_LOCK_SPACE, _lock_key(token)))
@@ -148,15 +171,17 @@ class PostgresServer:
         self._claim()
         if migrated and self._template is None:
             self._template = self.prefix
-            self._admin(f'CREATE DATABASE "{self._template}"')
-            self.created.append(self._template)
+            self._make(self._template, "")
             upgrade(self.url(self._template))
         name = f"{self.prefix}_{next(self._n)}"
         assert name.startswith("spinaxis_test_")
-        template = f' TEMPLATE "{self._template}"' if migrated else ""
+        self._make(name, f' TEMPLATE "{self._template}"' if migrated else "")
+        return self.url(name)
+
+    def _make(self, name: str, template: str) -> None:
         self._admin(f'CREATE DATABASE "{name}"{template}')
         self.created.append(name)
-        return self.url(name)
+        self._admin(f"COMMENT ON DATABASE \"{name}\" IS '{_mark(self.token)}'")
 
     def drop_all(self) -> None:
         for name in reversed(self.created):

@@ -322,7 +322,7 @@ def test_a_numerical_blow_up_fails_the_run_and_the_worker_takes_the_next(one_wor
 
 
 def test_a_run_over_its_time_limit_fails_and_the_worker_takes_the_next(one_worker: Any) -> None:
-    # The longest run a scenario may ask for: 4e6 s took 0.9 s on one machine, inside the limit.
+    # The longest run a scenario may ask for: 4e6 s took 0.77 s in the engine alone on one machine.
     failed = _fails_then_the_next_succeeds(one_worker, long_run(1e7))
     assert failed["error"]["type"] == "/problems/time-limit-exceeded"
     assert "wall-time limit of 1 s" in failed["error"]["detail"]

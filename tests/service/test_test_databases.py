@@ -1,5 +1,5 @@
 """The test sessions' own PostgreSQL databases: a dead session's are dropped by the next one, a live
-session's and any other database never (tests/service/_backends.py)."""
+session's and any unmarked database never (tests/service/_backends.py)."""
 
 from __future__ import annotations
 
@@ -44,15 +44,17 @@ def test_a_killed_sessions_databases_are_dropped_by_the_next_and_a_live_ones_kep
     postgres_server.create(migrated=False)  # this session's own: alive, kept
     mine = set(postgres_server.created)
     child = subprocess.Popen([sys.executable, "-c", CHILD], cwd=REPO, stdout=subprocess.PIPE, text=True)
-    unrelated = ""
+    unrelated: list[str] = []
     try:
         assert child.stdout is not None
         token = child.stdout.readline().strip()
         assert len(token) == 8, token
         theirs = {f"spinaxis_test_{token}_1", f"spinaxis_test_{token}_2"}
         assert theirs <= _databases()
-        unrelated = f"spinaxis_test_{token}_extra"  # named like them, but not a session's database
-        _admin(f'CREATE DATABASE "{unrelated}"')
+        # Named like a session's database but not one (no mark: an older checkout's, say), and not even named so.
+        unrelated = [f"spinaxis_test_{token}_9", f"spinaxis_test_{token}_extra"]
+        for name in unrelated:
+            _admin(f'CREATE DATABASE "{name}"')
 
         # While the child lives, another session leaves its databases alone.
         assert not set(PostgresServer().drop_stale()) & (theirs | mine)
@@ -61,19 +63,19 @@ def test_a_killed_sessions_databases_are_dropped_by_the_next_and_a_live_ones_kep
         child.kill()  # SIGKILL: no teardown runs, nothing is dropped
         child.wait(timeout=10)
         assert theirs <= _databases()
-        dropped: set[str] = set()
-        for _ in range(100):  # the server closes the dead connection, and its lock, within moments
-            dropped |= set(PostgresServer().drop_stale())
-            if theirs <= dropped:
+        # The server closes the dead connection, and frees its lock, within moments. Another session
+        # starting meanwhile (pytest-xdist) may be the one that drops them.
+        for _ in range(100):
+            PostgresServer().drop_stale()
+            if not theirs & _databases():
                 break
             time.sleep(0.1)
-        assert theirs <= dropped, dropped
         left = _databases()
-        assert not theirs & left
-        assert mine <= left and unrelated in left
+        assert not theirs & left, left
+        assert mine <= left and set(unrelated) <= left
     finally:
         if child.poll() is None:
             child.kill()
             child.wait(timeout=10)
-        if unrelated:
-            _admin(f'DROP DATABASE IF EXISTS "{unrelated}" WITH (FORCE)')
+        for name in unrelated:
+            _admin(f'DROP DATABASE IF EXISTS "{name}" WITH (FORCE)')
