@@ -6,9 +6,9 @@ noise seed), run by engine.sim.batch.simulate_many in one process with 1 and 2 e
 threads' time, ns per member-step (wall x threads / (members x steps)), peak RSS. The thread count
 must be set before numba starts, so each count runs in its own process.
 
-By default every result stays in memory to the end. With ``--stream`` each is taken as it finishes
-(engine.sim.batch.simulate_each) and its telemetry dropped, its metrics kept: what a worker does
-once it has stored a member.
+By default every result stays in memory to the end. With ``--stream`` each is taken as soon as it
+and those before it have finished (engine.sim.batch.simulate_each) and its telemetry dropped, its
+metrics kept: what a worker does once it has stored a member.
 
     python benchmarks/scale_engine.py --members 1000 --threads 1,2
     python benchmarks/scale_engine.py --members 1000 --threads 2 --stream  # results handed on
