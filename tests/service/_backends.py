@@ -93,7 +93,6 @@ class PostgresServer:
         self.token = secrets.token_hex(4)
         self.prefix = f"spinaxis_test_{self.token}"
         self.created: list[str] = []
-        self.dropped_stale: list[str] = []
         self._n = itertools.count(1)
         self._template: str | None = None
         self._owner: Any = None  # the connection that holds this session's lock
@@ -149,7 +148,6 @@ class PostgresServer:
                     warnings.warn(f"could not drop stale test database: {exc}", stacklevel=1)
                 finally:
                     conn.execute("SELECT pg_advisory_unlock(%s, %s)", (_LOCK_SPACE, _lock_key(token)))
-        self.dropped_stale.extend(dropped)
         return dropped
 
     def _admin(self, sql: str) -> None:
