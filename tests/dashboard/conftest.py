@@ -275,28 +275,38 @@ class PageLog:
 # Module scope: Playwright's sync API keeps an event loop running in this thread while it is open,
 # which would break asyncio.run() in every later test of the session.
 @pytest.fixture(scope="module")
-def browser_context(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Any]:
+def playwright_api() -> Iterator[Any]:
     reason = browser_missing()
     if reason:
         pytest.skip(reason)
     from playwright.sync_api import sync_playwright
 
     with sync_playwright() as p:
-        try:
-            context = p.chromium.launch_persistent_context(
-                str(tmp_path_factory.mktemp("chromium-profile")),
-                executable_path=CHROMIUM,
-                args=CHROMIUM_ARGS,
-                headless=True,
-                viewport={"width": 1280, "height": 900},
-                device_scale_factor=1,
-            )
-        except Exception as exc:  # a chromium that cannot start here is an environment problem, not ours
-            pytest.skip(f"chromium at {CHROMIUM} did not start: {exc}")
-        try:
-            yield context
-        finally:
-            context.close()
+        yield p
+
+
+def launch_context(playwright_api: Any, profile: Path) -> Any:
+    """Debian's Chromium with a profile of its own in ``profile``."""
+    try:
+        return playwright_api.chromium.launch_persistent_context(
+            str(profile),
+            executable_path=CHROMIUM,
+            args=CHROMIUM_ARGS,
+            headless=True,
+            viewport={"width": 1280, "height": 900},
+            device_scale_factor=1,
+        )
+    except Exception as exc:  # a chromium that cannot start here is an environment problem, not ours
+        pytest.skip(f"chromium at {CHROMIUM} did not start: {exc}")
+
+
+@pytest.fixture(scope="module")
+def browser_context(playwright_api: Any, tmp_path_factory: pytest.TempPathFactory) -> Iterator[Any]:
+    context = launch_context(playwright_api, tmp_path_factory.mktemp("chromium-profile"))
+    try:
+        yield context
+    finally:
+        context.close()
 
 
 def open_page(context: Any) -> tuple[Any, PageLog]:
@@ -318,6 +328,21 @@ def page(browser_context: Any) -> Iterator[tuple[Any, PageLog]]:
         yield pg, log
     finally:
         pg.close()
+
+
+@pytest.fixture
+def clock_page(playwright_api: Any, tmp_path_factory: pytest.TempPathFactory) -> Iterator[tuple[Any, PageLog]]:
+    """A page in a browser of its own, whose clock is installed and stands still (at the real time
+    plus 1 s) but for the test's ``run_for``: a clock belongs to its whole browser context, and a
+    paused one would stop the timers of every later test's page."""
+    context = launch_context(playwright_api, tmp_path_factory.mktemp("chromium-clock"))
+    try:
+        pg, log = open_page(context)
+        pg.clock.install()
+        pg.clock.pause_at(int(time.time() * 1000) + 1000)
+        yield pg, log
+    finally:
+        context.close()
 
 
 @pytest.fixture(scope="session")

@@ -439,21 +439,19 @@ def test_a_finished_sweeps_failures_are_read_again_after_a_failed_page(
 
 
 def test_a_finished_sweeps_failures_are_retried_five_times_then_left_to_a_reload(
-    page: tuple[Any, PageLog], live_server: LiveServer, sweep: str
+    clock_page: tuple[Any, PageLog], live_server: LiveServer, sweep: str
 ) -> None:
     """A list of failed runs that never answers is asked again after 5, 10, 20, 40 and 60 s on the
     page's clock (run ahead by the test), not before, and then no more: the note says to reload."""
     from playwright.sync_api import expect
 
-    pg, log = page
+    pg, log = clock_page
     asked: list[str] = []
 
     def down(route: Any) -> None:
         asked.append(route.request.url)
         route.fulfill(status=503, content_type="application/problem+json", body='{"title": "Service Unavailable"}')
 
-    pg.clock.install(time=1_000_000)
-    pg.clock.pause_at(1_001_000)  # the page's time stands still but for run_for: exact margins
     pg.route(re.compile(r".*/v1/runs\?.*"), down)
     _open(pg, live_server, f"/sweeps/{sweep}")
     note = pg.locator("#failures-note")
@@ -507,14 +505,14 @@ def test_a_lost_poll_of_a_running_sweep_is_tried_again(
 
 
 def test_a_hung_poll_of_a_running_sweep_is_given_up_and_tried_again(
-    page: tuple[Any, PageLog], live_server: LiveServer, sweep: str
+    clock_page: tuple[Any, PageLog], live_server: LiveServer, sweep: str
 ) -> None:
     """A running sweep's poll that never answers holds the page 30 s on its clock (run ahead by the
     test), not a second less: the page then says it lost the sweep, polls again 4 s later and shows
     the sweep once it answers."""
     from playwright.sync_api import expect
 
-    pg, log = page
+    pg, log = clock_page
     calls = {"sweep": 0}
 
     def sweep_doc(route: Any) -> None:  # running, then no answer at all, then the sweep as it is
@@ -534,10 +532,7 @@ def test_a_hung_poll_of_a_running_sweep_is_given_up_and_tried_again(
             pg.wait_for_timeout(25)
         raise AssertionError(f"poll {n} never came: {calls}")
 
-    # The page's time stands still but for the test's run_for: the margins below are exact.
-    pg.clock.install(time=1_000_000)
-    pg.clock.pause_at(1_001_000)
-    pg.route(re.compile(rf".*/v1/sweeps/{sweep}$"), sweep_doc)
+    pg.route(re.compile(rf".*/v1/sweeps/{sweep}$"), sweep_doc)  # the clock stands still: exact margins
     _open(pg, live_server, f"/sweeps/{sweep}")
     error = pg.locator("#sweep-error")
     pg.clock.run_for(2_000)  # the page's poll interval: the poll that hangs
