@@ -9,7 +9,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from service.cli.errors import CLIError
+from service.cli.errors import CLIError, validation_line
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -56,10 +56,7 @@ def load_scenario(args: argparse.Namespace) -> Any:
     except OverrideError as exc:
         raise CLIError(f"--set {exc}") from None
     except ValidationError as exc:
-        err = exc.errors()[0]
-        loc = ".".join(str(p) for p in err["loc"]) or "scenario"
-        more = f" (and {len(exc.errors()) - 1} more)" if len(exc.errors()) > 1 else ""
-        raise CLIError(f"{loc}: {err['msg']}{more}") from None
+        raise CLIError(validation_line(exc, "scenario")) from None
 
 
 def run_command(args: argparse.Namespace) -> int:

@@ -9,7 +9,7 @@ import socket
 import sys
 from typing import Any
 
-from service.cli.errors import CLIError
+from service.cli.errors import CLIError, validation_line
 
 log = logging.getLogger("spinaxis.serve")
 
@@ -72,9 +72,8 @@ def _settings(args: argparse.Namespace) -> Any:
     try:
         return Settings(**overrides)
     except ValidationError as exc:
-        first = exc.errors()[0]
-        where = ".".join(str(p) for p in first["loc"]) or "settings"
-        raise CLIError(f"invalid setting {where}: {first['msg']} (check the SPINAXIS_* environment)") from None
+        where = validation_line(exc, "settings")
+        raise CLIError(f"invalid setting {where} (check the SPINAXIS_* environment)") from None
 
 
 def _upgrade(url: str, revision: str = "head") -> None:

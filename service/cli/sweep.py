@@ -14,7 +14,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from service.cli.errors import CLIError
+from service.cli.errors import CLIError, validation_line
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -60,14 +60,15 @@ def _json(response: Any, status: int, what: str, *, parse: bool = True) -> Any:
 
 def run_sweep(args: argparse.Namespace) -> int:
     import httpx
+    from pydantic import ValidationError
 
     from schemas.sweeps import SweepCreate
 
     body = _load(args.file)
     try:
         SweepCreate.model_validate(body)
-    except Exception as exc:
-        raise CLIError(f"{args.file}: not a valid sweep: {str(exc).splitlines()[0]}") from None
+    except ValidationError as exc:
+        raise CLIError(f"{args.file}: not a valid sweep: {validation_line(exc, 'sweep')}") from None
     key = args.api_key or os.environ.get("SPINAXIS_API_KEY")
     headers = {"Authorization": f"Bearer {key}"} if key else {}
     try:

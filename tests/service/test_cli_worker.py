@@ -60,13 +60,24 @@ def test_worker_execs_dramatiq_with_one_thread_prefetch_1_and_single_threaded_nu
             worker.run_worker(bad)
 
 
-def test_sweep_refuses_an_invalid_file_in_one_line(tmp_path: Path) -> None:
+@pytest.mark.parametrize(
+    ("body", "says"),
+    [
+        ({"preset": "gg-free-spin"}, "sweep: Value error, give exactly one of grid or monte_carlo"),
+        (
+            {"preset": "gg-free-spin", "grid": [{"path": "initial.spin_rate_rpm", "values": []}]},
+            "grid.0.values: List should have at least 1 item after validation, not 0",
+        ),
+    ],
+)
+def test_sweep_refuses_an_invalid_file_in_one_line(tmp_path: Path, body: dict[str, object], says: str) -> None:
+    """One line on stderr naming the file, the field and the reason; nothing is sent."""
     path = tmp_path / "bad.json"
-    path.write_text(json.dumps({"preset": "gg-free-spin"}))
-    done = subprocess.run([sys.executable, "-m", "service.cli.main", "sweep", str(path)],
-                          capture_output=True, text=True, timeout=60)  # fmt: skip
-    assert done.returncode == 2
-    assert done.stderr.startswith("spinaxis: error:") and len(done.stderr.strip().splitlines()) == 1
+    path.write_text(json.dumps(body))
+    done = subprocess.run([sys.executable, "-m", "service.cli.main", "sweep", str(path),
+                           "--server", "http://127.0.0.1:1"], capture_output=True, text=True, timeout=60)  # fmt: skip
+    assert done.returncode == 2 and done.stdout == ""
+    assert done.stderr == f"spinaxis: error: {path}: not a valid sweep: {says}\n", done.stderr
 
 
 def test_sweep_submits_to_a_server_and_waits(tmp_path: Path, databases: object) -> None:
