@@ -1,7 +1,8 @@
 """``spinaxis sweep FILE --server URL``: submit a JSON sweep (schemas.sweeps.SweepCreate) to a server.
 
 It prints the sweep document; with ``--wait`` it polls until every member finished and prints the
-final document (aggregates included); ``--csv PATH`` then saves the members' CSV.
+final document (aggregates included); ``--csv PATH`` then saves the members' CSV. With ``--wait``
+the exit status is 1 unless the sweep succeeded, as ``spinaxis run``'s for a failed run.
 """
 
 from __future__ import annotations
@@ -29,7 +30,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     sweep.add_argument(
         "--api-key", default=None, help="API key sent as a bearer token (default: the SPINAXIS_API_KEY variable)"
     )
-    sweep.add_argument("--wait", action="store_true", help="poll until every member finished")
+    sweep.add_argument(
+        "--wait", action="store_true", help="poll until every member finished; exit status 1 unless the sweep succeeded"
+    )
     sweep.add_argument("--poll-s", type=float, default=2.0, help="poll interval with --wait [s]")
     sweep.add_argument("--csv", default=None, help="with --wait: save the members' CSV here")
     sweep.set_defaults(func=run_sweep)
@@ -87,4 +90,11 @@ def run_sweep(args: argparse.Namespace) -> int:
     except httpx.HTTPError as exc:
         raise CLIError(f"cannot reach {args.server}: {exc}") from None
     print(json.dumps(doc, indent=2))
+    if args.wait and doc["state"] != "succeeded":
+        print(
+            f"spinaxis: sweep {doc['id']} {doc['state']}: {doc['failed']} failed and {doc['cancelled']} cancelled "
+            f"of {doc['count']} members",
+            file=sys.stderr,
+        )
+        return 1
     return 0

@@ -99,6 +99,30 @@ def test_sweep_submits_to_a_server_and_waits(tmp_path: Path, databases: object) 
     assert len((tmp_path / "runs.csv").read_text().splitlines()) == 3
 
 
+def test_sweep_that_does_not_succeed_exits_1_after_its_document_and_csv(tmp_path: Path, databases: object) -> None:
+    """A member out of range fails (the schema caps the spin rate at 60 rpm when the member runs):
+    the final document and the CSV are written, then one line says so and the exit status is 1."""
+    from tests.service.test_serve import serve
+
+    url = databases.new()  # type: ignore[attr-defined]
+    path = tmp_path / "sweep.json"
+    path.write_text(json.dumps({"preset": "gg-free-spin", "overrides": {"duration_s": 200.0},
+                                "grid": [{"path": "initial.spin_rate_rpm", "values": [0.1, 100]}]}))  # fmt: skip
+    with serve(url, 1, tmp_path) as (client, _process):
+        done = subprocess.run(
+            [sys.executable, "-m", "service.cli.main", "sweep", str(path), "--server", str(client.base_url),
+             "--wait", "--poll-s", "0.2", "--csv", str(tmp_path / "runs.csv")],
+            capture_output=True, text=True, timeout=120,
+        )  # fmt: skip
+    assert done.returncode == 1, done.stderr
+    doc = json.loads(done.stdout)
+    assert doc["state"] == "failed" and doc["completed"] == 1 and doc["failed"] == 1
+    rows = (tmp_path / "runs.csv").read_text().splitlines()
+    assert len(rows) == 3 and rows[2].split(",")[2] == "failed"
+    last = done.stderr.strip().splitlines()[-1]
+    assert last == f"spinaxis: sweep {doc['id']} failed: 1 failed and 0 cancelled of 2 members", done.stderr
+
+
 def test_sweep_sends_its_api_key_and_says_in_one_line_when_refused(tmp_path: Path, databases: object) -> None:
     import os
 
