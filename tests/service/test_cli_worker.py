@@ -80,19 +80,23 @@ def test_sweep_refuses_an_invalid_file_in_one_line(tmp_path: Path, body: dict[st
     assert done.stderr == f"spinaxis: error: {path}: not a valid sweep: {says}\n", done.stderr
 
 
-def test_sweep_submits_to_a_server_and_waits(tmp_path: Path, databases: object) -> None:
+def _sweep_and_wait(tmp_path: Path, databases: object, grid: dict[str, object]) -> subprocess.CompletedProcess[str]:
+    """``spinaxis sweep FILE --wait --csv runs.csv`` of a 200 s free-spin grid against a fresh server."""
     from tests.service.test_serve import serve
 
     url = databases.new()  # type: ignore[attr-defined]
     path = tmp_path / "sweep.json"
-    path.write_text(json.dumps({"preset": "gg-free-spin", "overrides": {"duration_s": 200.0},
-                                "grid": [{"path": "orbit.altitude_m", "values": [3.6e5, 3.8e5]}]}))  # fmt: skip
+    path.write_text(json.dumps({"preset": "gg-free-spin", "overrides": {"duration_s": 200.0}, "grid": [grid]}))
     with serve(url, 1, tmp_path) as (client, _process):
-        done = subprocess.run(
+        return subprocess.run(
             [sys.executable, "-m", "service.cli.main", "sweep", str(path), "--server", str(client.base_url),
              "--wait", "--poll-s", "0.2", "--csv", str(tmp_path / "runs.csv")],
             capture_output=True, text=True, timeout=120,
         )  # fmt: skip
+
+
+def test_sweep_submits_to_a_server_and_waits(tmp_path: Path, databases: object) -> None:
+    done = _sweep_and_wait(tmp_path, databases, {"path": "orbit.altitude_m", "values": [3.6e5, 3.8e5]})
     assert done.returncode == 0, done.stderr
     doc = json.loads(done.stdout)
     assert doc["state"] == "succeeded" and doc["completed"] == 2 and doc["aggregates"]
@@ -102,18 +106,7 @@ def test_sweep_submits_to_a_server_and_waits(tmp_path: Path, databases: object) 
 def test_sweep_that_does_not_succeed_exits_1_after_its_document_and_csv(tmp_path: Path, databases: object) -> None:
     """A member out of range fails (the schema caps the spin rate at 60 rpm when the member runs):
     the final document and the CSV are written, then one line says so and the exit status is 1."""
-    from tests.service.test_serve import serve
-
-    url = databases.new()  # type: ignore[attr-defined]
-    path = tmp_path / "sweep.json"
-    path.write_text(json.dumps({"preset": "gg-free-spin", "overrides": {"duration_s": 200.0},
-                                "grid": [{"path": "initial.spin_rate_rpm", "values": [0.1, 100]}]}))  # fmt: skip
-    with serve(url, 1, tmp_path) as (client, _process):
-        done = subprocess.run(
-            [sys.executable, "-m", "service.cli.main", "sweep", str(path), "--server", str(client.base_url),
-             "--wait", "--poll-s", "0.2", "--csv", str(tmp_path / "runs.csv")],
-            capture_output=True, text=True, timeout=120,
-        )  # fmt: skip
+    done = _sweep_and_wait(tmp_path, databases, {"path": "initial.spin_rate_rpm", "values": [0.1, 100]})
     assert done.returncode == 1, done.stderr
     doc = json.loads(done.stdout)
     assert doc["state"] == "failed" and doc["completed"] == 1 and doc["failed"] == 1
