@@ -72,7 +72,7 @@ def test_every_third_party_import_of_the_package_is_a_declared_dependency() -> N
     own = set(PACKAGES)
     missing: dict[str, set[str]] = {}
     for module, files in imported_modules(REPO).items():
-        if module in own or module in sys.stdlib_module_names or module == "__future__":
+        if module in own or module in sys.stdlib_module_names:
             continue
         dists = {_norm(d) for d in by_module.get(module, [])}
         if not dists & closure:
