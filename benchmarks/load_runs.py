@@ -218,8 +218,8 @@ def _check_database(url: str, run_ids: set[str]) -> tuple[int, int, int, int]:
     """(run rows, succeeded, failed, runs not finished by exactly one attempt with one result)."""
     import sqlalchemy as sa
 
-    from service.db import Database
-    from service.models import run_attempts, run_metrics, runs
+    from service.storage.db import Database
+    from service.storage.models import run_attempts, run_metrics, runs
 
     db = Database(url)
     try:

@@ -39,7 +39,7 @@ def _one(members: int, channels: str, noise: bool, stream: bool) -> dict[str, fl
     request = SweepCreate.model_validate(sweep_body(members, None, channels or None, noise))
     scenarios = [m.scenario for m in expand(request, base_scenario(request)) if m.scenario is not None]
     simulate_many(scenarios[:2])  # compile / load the cached kernels outside the timing
-    gc.freeze()  # as a worker does after its warm-up (service.pool.warm_up)
+    gc.freeze()  # as a worker does after its warm-up (service.jobs.pool.warm_up)
     t0 = time.perf_counter()
     if stream:
         results = []

@@ -21,8 +21,8 @@ REPO = Path(__file__).resolve().parent.parent
 
 def bench_app() -> FastAPI:
     """The service app plus a bare endpoint (``/bench/bare``) in the same process (uvicorn --factory)."""
-    from service.app import create_app
-    from service.settings import Settings
+    from service.api.app import create_app
+    from service.kit.settings import Settings
 
     app = create_app(Settings(), require_workers=False)
 
@@ -40,11 +40,11 @@ def store_run(db_url: str, body: Mapping[str, object], chunk_samples: int = 4096
     warnings.filterwarnings("ignore", message=".*httpx2.*")
     from fastapi.testclient import TestClient
 
-    from service.app import create_app
-    from service.db import Database, upgrade
-    from service.queue import LocalQueue
-    from service.settings import Settings
-    from service.worker import WorkerContext, process_run
+    from service.api.app import create_app
+    from service.jobs.process import WorkerContext, process_run
+    from service.jobs.queue import LocalQueue
+    from service.kit.settings import Settings
+    from service.storage.db import Database, upgrade
 
     upgrade(db_url)
     settings = Settings(database_url=db_url, workers=0, telemetry_chunk_samples=chunk_samples)

@@ -22,7 +22,7 @@ from pathlib import Path
 import httpx
 
 from benchmarks.service_common import server
-from service.db import upgrade
+from service.storage.db import upgrade
 
 BODY = {"preset": "gg-free-spin", "overrides": {"duration_s": 60.0}}
 

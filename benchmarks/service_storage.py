@@ -22,7 +22,7 @@ from pathlib import Path
 
 from benchmarks.service_common import store_run
 from schemas.telemetry import CHANNEL_NAMES
-from service.db import Database
+from service.storage.db import Database
 from service.storage.telemetry import TelemetryReader
 
 SCAN = {"preset": "celestial-scan"}
@@ -43,7 +43,7 @@ def db_bytes(path: Path) -> int:
 def measure(chunk: int, runs: int, tmp: Path) -> dict[str, float]:
     path = tmp / f"c{chunk}.db"
     url = f"sqlite:///{path}"
-    from service.db import upgrade
+    from service.storage.db import upgrade
 
     upgrade(url)
     empty = db_bytes(path)

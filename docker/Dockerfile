@@ -25,7 +25,7 @@ USER spinaxis
 # /app: there `python -c` would import the source copy, and numba keys its cache by the source
 # file's path, so the installed copy that `spinaxis` runs would miss it and compile at every start.
 WORKDIR /home/spinaxis
-RUN python -c "from service.pool import warm_up; warm_up()"
+RUN python -c "from service.jobs.pool import warm_up; warm_up()"
 
 EXPOSE 8000
 CMD ["spinaxis", "serve", "--host", "0.0.0.0", "--port", "8000", "--workers", "0"]

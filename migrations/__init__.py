@@ -1,1 +1,1 @@
-"""Alembic migrations of the service database (``spinaxis db upgrade``; see service.db.upgrade)."""
+"""Alembic migrations of the service database (``spinaxis db upgrade``; see service.storage.db.upgrade)."""

@@ -1,4 +1,4 @@
-"""Alembic environment: the URL comes from the config (set in code by service.db.alembic_config)."""
+"""Alembic environment: the URL comes from the config (set in code by service.storage.db.alembic_config)."""
 
 from __future__ import annotations
 
@@ -6,8 +6,8 @@ from logging.config import fileConfig
 
 from alembic import context
 
-from service.db import create_db_engine, is_sqlite
-from service.models import Base
+from service.storage.db import create_db_engine, is_sqlite
+from service.storage.models import Base
 
 config = context.config
 if config.config_file_name is not None and config.attributes.get("configure_logger", True):
@@ -34,7 +34,7 @@ def run_migrations_online() -> None:
     assert url, "sqlalchemy.url is not set"
     given = config.attributes.get("connection")
     if given is not None:
-        # service.db.upgrade's connection, inside its transaction (which holds the migration lock):
+        # service.storage.db.upgrade's connection, inside its transaction (which holds the migration lock):
         # Alembic then opens no transaction of its own, and every migration commits with that one.
         context.configure(connection=given, target_metadata=target_metadata, render_as_batch=True)
         with context.begin_transaction():

@@ -47,7 +47,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def _database(args: argparse.Namespace) -> Any:
     from service.cli.serve import _settings, _upgrade
-    from service.db import Database
+    from service.storage.db import Database
 
     settings = _settings(args)
     _upgrade(settings.database_url)  # a first key may come before the first `serve`
@@ -55,7 +55,7 @@ def _database(args: argparse.Namespace) -> Any:
 
 
 def run_create(args: argparse.Namespace) -> int:
-    from service.auth import count_keys, create_key
+    from service.kit.auth import count_keys, create_key
 
     name = args.name.strip()
     if not name or len(name) > 200:
@@ -78,7 +78,7 @@ def run_create(args: argparse.Namespace) -> int:
 
 
 def run_list(args: argparse.Namespace) -> int:
-    from service.auth import list_keys
+    from service.kit.auth import list_keys
 
     db = _database(args)
     try:
@@ -100,8 +100,8 @@ def run_list(args: argparse.Namespace) -> int:
 
 
 def run_revoke(args: argparse.Namespace) -> int:
-    from service.auth import revoke_key
-    from service.ids import is_key_id
+    from service.kit.auth import revoke_key
+    from service.kit.ids import is_key_id
 
     if not is_key_id(args.id):
         raise CLIError(f"not a key id: {args.id!r} (key ids look like key_01..., see `spinaxis keys list`)")

@@ -56,7 +56,7 @@ def _int(text: str | None, option: str, low: int, high: int) -> int | None:
 def _settings(args: argparse.Namespace) -> Any:
     from pydantic import ValidationError
 
-    from service.settings import Settings
+    from service.kit.settings import Settings
 
     overrides: dict[str, Any] = {}
     if getattr(args, "database_url", None) is not None:
@@ -79,7 +79,7 @@ def _settings(args: argparse.Namespace) -> Any:
 def _upgrade(url: str, revision: str = "head") -> None:
     import sqlalchemy.exc
 
-    from service.db import upgrade
+    from service.storage.db import upgrade
 
     try:
         upgrade(url, revision)
@@ -96,7 +96,7 @@ def _upgrade(url: str, revision: str = "head") -> None:
 def run_db_upgrade(args: argparse.Namespace) -> int:
     settings = _settings(args)
     _upgrade(settings.database_url, args.revision)
-    from service.db import Database, current_revision
+    from service.storage.db import Database, current_revision
 
     db = Database(settings.database_url)
     with db.read() as conn:
@@ -108,7 +108,7 @@ def run_db_upgrade(args: argparse.Namespace) -> int:
 def run_db_current(args: argparse.Namespace) -> int:
     import sqlalchemy.exc
 
-    from service.db import Database, current_revision, head_revision
+    from service.storage.db import Database, current_revision, head_revision
 
     settings = _settings(args)
     try:
@@ -156,8 +156,8 @@ def _is_loopback(host: str) -> bool:
 
 def _check_access(url: str, host: str) -> bool:
     """Whether API keys exist; refuse to serve an open API beyond this machine."""
-    from service.auth import count_keys
-    from service.db import Database
+    from service.kit.auth import count_keys
+    from service.storage.db import Database
 
     db = Database(url)
     try:
@@ -176,9 +176,9 @@ def run_serve(args: argparse.Namespace) -> int:
     """Migrate, start the workers, serve the API until SIGINT/SIGTERM, then stop the workers."""
     import uvicorn
 
-    from service.app import create_app
-    from service.pool import WorkerPool
-    from service.queue import redeliver_queued
+    from service.api.app import create_app
+    from service.jobs.pool import WorkerPool
+    from service.jobs.queue import redeliver_queued
 
     logging.basicConfig(level=args.log_level.upper(), format="%(asctime)s %(levelname)s %(name)s: %(message)s")
     logging.getLogger("alembic").setLevel(logging.WARNING)
@@ -196,7 +196,7 @@ def run_serve(args: argparse.Namespace) -> int:
         )
     pool: Any
     if settings.queue == "dramatiq":  # the workers are `spinaxis worker` processes, anywhere
-        from service.queue_dramatiq import RemoteWorkers
+        from service.jobs.dramatiq_backend import RemoteWorkers
 
         pool = RemoteWorkers(settings)
     else:

@@ -8,7 +8,7 @@ import sys
 
 from service.cli.errors import CLIError
 
-BROKER_MODULE = "service.dramatiq_worker"
+BROKER_MODULE = "service.jobs.dramatiq_worker"
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -40,9 +40,9 @@ def _count(text: str | None, option: str, default: int) -> int:
 
 
 def run_worker(args: argparse.Namespace) -> int:
-    """Replace this process with ``python -m dramatiq service.dramatiq_worker --processes N --threads 1``."""
+    """Replace this process with ``python -m dramatiq service.jobs.dramatiq_worker --processes N --threads 1``."""
     from service.cli.serve import _settings, _upgrade
-    from service.pool import SINGLE_THREAD_ENV
+    from service.jobs.pool import SINGLE_THREAD_ENV
 
     processes = _count(args.processes, "--processes", max(1, os.cpu_count() or 1))
     threads = _count(args.threads, "--threads", 1)

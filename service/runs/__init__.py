@@ -1,1 +1,1 @@
-"""Runs: the state machine, the API endpoints and the queries behind them."""
+"""Runs: the state machine, the queries and the read paths behind the runs API."""

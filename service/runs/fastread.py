@@ -16,9 +16,9 @@ from typing import Any
 import sqlalchemy as sa
 from sqlalchemy.engine import Engine
 
-from service.auth import OPEN, Principal
-from service.models import runs
+from service.kit.auth import OPEN, Principal
 from service.runs.views import run_links
+from service.storage.models import runs
 
 _COLUMNS = (
     "id", "state", "created_at", "updated_at", "started_at", "finished_at", "progress", "duration_s",

@@ -14,8 +14,8 @@ from typing import Any
 import sqlalchemy as sa
 from sqlalchemy.engine import Connection, RowMapping
 
-from service.models import TERMINAL_STATES, run_attempts, runs
-from service.problems import run_error
+from service.kit.problems import run_error
+from service.storage.models import TERMINAL_STATES, run_attempts, runs
 from service.storage.results import delete_results, json_safe
 
 _c = runs.c

@@ -10,18 +10,18 @@ import sqlalchemy as sa
 from sqlalchemy.engine import Connection, RowMapping
 
 from schemas.api import PAGE_SIZE_DEFAULT, PAGE_SIZE_MAX, RunCreate
-from service.auth import Principal
-from service.db import utcnow
-from service.deps import AppState
-from service.idempotency import StoredResponse
-from service.ids import is_run_id, new_run_id
-from service.models import runs
-from service.problems import ProblemError
-from service.queue import Job
+from service.jobs.queue import Job
+from service.kit.auth import Principal
+from service.kit.deps import AppState
+from service.kit.idempotency import StoredResponse
+from service.kit.ids import is_run_id, new_run_id
+from service.kit.problems import ProblemError
+from service.kit.version import service_version
 from service.runs import repository
 from service.runs.views import run_document
 from service.scenarios.resolve import check_limits, resolve_run
-from service.version import service_version
+from service.storage.db import utcnow
+from service.storage.models import runs
 
 
 def not_found(run_id: str) -> ProblemError:

@@ -18,13 +18,13 @@ from sqlalchemy.engine import Connection
 from starlette.background import BackgroundTask
 
 from schemas.telemetry import CHANNELS_BY_NAME
-from service.auth import Principal
-from service.deps import AppState
-from service.models import telemetry_chunks
-from service.problems import ProblemError, validation_problem
+from service.kit.auth import Principal
+from service.kit.deps import AppState
+from service.kit.problems import ProblemError, validation_problem
 from service.runs.service import results_row
 from service.storage.decimate import minmax_decimate
 from service.storage.formats import csv_header, csv_rows, json_array_items, json_list
+from service.storage.models import telemetry_chunks
 from service.storage.telemetry import TelemetryReader, Window
 
 

@@ -1,1 +1,1 @@
-"""Scenarios and presets: resolving run requests, validation without running."""
+"""Scenarios and presets: resolving a run request into a scenario, and the limits it must meet."""

@@ -16,9 +16,9 @@ from engine.presets import get_preset, preset_names
 from schemas.api import RunCreate
 from schemas.overrides import OverrideError, apply_overrides
 from schemas.scenario import Scenario
-from service.problems import ProblemError, validation_problem
-from service.settings import Settings
-from service.validation import Loc, issues_from_pydantic
+from service.kit.problems import ProblemError, validation_problem
+from service.kit.settings import Settings
+from service.kit.validation import Loc, issues_from_pydantic
 
 _NS = 1_000_000_000
 

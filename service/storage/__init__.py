@@ -1,1 +1,1 @@
-"""Result storage: telemetry chunks, metrics, events."""
+"""Storage: the database, its tables, and the stored results (telemetry chunks, metrics, events)."""

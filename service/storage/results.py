@@ -11,7 +11,7 @@ import numpy as np
 import sqlalchemy as sa
 from sqlalchemy.engine import Connection
 
-from service.models import run_events, run_metrics
+from service.storage.models import run_events, run_metrics
 from service.storage.telemetry import chunk_rows, delete_telemetry, write_telemetry
 
 

@@ -15,7 +15,7 @@ import numpy as np
 import sqlalchemy as sa
 from sqlalchemy.engine import Connection
 
-from service.models import telemetry_chunks
+from service.storage.models import telemetry_chunks
 
 DTYPE = np.dtype("<f8")
 

@@ -17,7 +17,7 @@ from typing import Any
 import sqlalchemy as sa
 
 from engine.sweeps import scalar_metrics
-from service.models import run_metrics, runs
+from service.storage.models import run_metrics, runs
 
 # Members kept over all sweeps, least recently read sweeps dropped first. A member is its metric
 # names (one tuple shared by the members that have the same) and its values as doubles: 553 bytes

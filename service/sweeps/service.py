@@ -24,20 +24,20 @@ from engine.sweeps import aggregate_members, base_scenario, check_paths, expand,
 from schemas.overrides import OverrideError
 from schemas.scenario import Scenario
 from schemas.sweeps import SweepCreate
-from service.auth import Principal
-from service.db import utcnow
-from service.deps import AppState
-from service.idempotency import KeyScope, StoredResponse
-from service.ids import is_sweep_id, new_run_id, new_sweep_id
-from service.models import runs, sweeps
-from service.problems import ProblemError, run_error, validation_problem
-from service.queue import Job, enqueue_groups
+from service.jobs.batch import message_groups
+from service.jobs.queue import Job, enqueue_groups
+from service.kit.auth import Principal
+from service.kit.deps import AppState
+from service.kit.idempotency import KeyScope, StoredResponse
+from service.kit.ids import is_sweep_id, new_run_id, new_sweep_id
+from service.kit.problems import ProblemError, run_error, validation_problem
+from service.kit.validation import issues_from_pydantic
+from service.kit.version import service_version
 from service.runs.service import Created, check_queue_room, page_size
 from service.runs.views import iso
 from service.scenarios.resolve import control_steps, preset_scenario, telemetry_samples
-from service.sweeps.batch import message_groups
-from service.validation import issues_from_pydantic
-from service.version import service_version
+from service.storage.db import utcnow
+from service.storage.models import runs, sweeps
 
 _INSERT_BATCH = 500
 
@@ -113,7 +113,7 @@ def create_sweep(
     """Store the sweep and all its members (one transaction), then enqueue the queued members.
 
     With ``idempotency_key`` the 202 response is stored in that transaction and replayed for a
-    retry (service/idempotency.py): a client that retries a timed-out POST never makes two sweeps.
+    retry (service/kit/idempotency.py): a client that retries a timed-out POST never makes two sweeps.
     """
     base = resolve_base(request)
     count = _limits(state, request)

@@ -110,8 +110,8 @@ class InProcess:
 def inproc(databases: Databases) -> Iterator[InProcess]:
     from fastapi.testclient import TestClient
 
-    from service.app import create_app
-    from service.settings import Settings
+    from service.api.app import create_app
+    from service.kit.settings import Settings
 
     settings = Settings(database_url=databases.new(), workers=0)
     app = create_app(settings, require_workers=False)

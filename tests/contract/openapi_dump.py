@@ -24,11 +24,11 @@ REGENERATE = "python -m tests.contract.openapi_dump"
 
 
 def current_openapi() -> dict[str, Any]:
-    """The OpenAPI document of ``service.app.create_app`` (no database is opened)."""
+    """The OpenAPI document of ``service.api.app.create_app`` (no database is opened)."""
     if str(ROOT) not in sys.path:
         sys.path.insert(0, str(ROOT))
-    from service.app import create_app
-    from service.settings import Settings
+    from service.api.app import create_app
+    from service.kit.settings import Settings
 
     with tempfile.TemporaryDirectory() as tmp:
         settings = Settings(database_url=f"sqlite:///{Path(tmp) / 'unused.db'}", workers=0)

@@ -45,7 +45,7 @@ class Keyed:
     def stored_runs(self) -> int:
         import sqlalchemy as sa
 
-        from service.models import runs
+        from service.storage.models import runs
 
         with self.app.state.spinaxis.db.read() as conn:
             return int(conn.execute(sa.select(sa.func.count()).select_from(runs)).scalar_one())
@@ -55,10 +55,10 @@ class Keyed:
 def keyed(databases: Databases) -> Iterator[Keyed]:
     from fastapi.testclient import TestClient
 
-    from service.app import create_app
-    from service.auth import create_key
-    from service.db import Database
-    from service.settings import Settings
+    from service.api.app import create_app
+    from service.kit.auth import create_key
+    from service.kit.settings import Settings
+    from service.storage.db import Database
 
     url = databases.new()
     db = Database(url)

@@ -166,7 +166,7 @@ def test_a_503_honours_retry_after_and_one_run_exists(inproc: InProcess) -> None
 
 def test_a_request_still_in_flight_is_a_409_that_is_retried_after_retry_after(inproc: InProcess) -> None:
     """Another request holds the key (in flight): 409 + Retry-After: 1; once it is gone the retry wins."""
-    from service.idempotency import KeyScope, request_hash
+    from service.kit.idempotency import KeyScope, request_hash
 
     key = "in-flight-key-1"
     body = {"preset": SHORT_RUN["preset"], "overrides": SHORT_RUN["overrides"]}
@@ -189,7 +189,7 @@ def test_a_request_still_in_flight_is_a_409_that_is_retried_after_retry_after(in
 
 
 def test_a_conflict_that_outlasts_the_retries_raises_idempotency_conflict(inproc: InProcess) -> None:
-    from service.idempotency import KeyScope, request_hash
+    from service.kit.idempotency import KeyScope, request_hash
 
     body = {"preset": SHORT_RUN["preset"], "overrides": SHORT_RUN["overrides"]}
     inproc.app.state.spinaxis.idempotency.begin(KeyScope("busy-key", "POST", "/v1/runs"), request_hash(body))

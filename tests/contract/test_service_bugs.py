@@ -21,7 +21,7 @@ from tests.contract.openapi_dump import OPENAPI_PATH
 @pytest.fixture(autouse=True)
 def _quiet_unhandled_error_log() -> Iterator[None]:
     """The service logs each 500 with its traceback; the test output only needs the status."""
-    logger = logging.getLogger("service.problems")
+    logger = logging.getLogger("service.kit.problems")
     previous = logger.disabled
     logger.disabled = True
     yield

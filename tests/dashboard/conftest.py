@@ -23,7 +23,7 @@ from typing import Any
 import httpx
 import pytest
 
-from service.settings import Settings
+from service.kit.settings import Settings
 from tests.service._backends import Databases, session_databases
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -146,9 +146,9 @@ def serve(app: Any) -> tuple[str, Callable[[], None]]:
 
 def start_live_server(database_url: str, workers: int = 1) -> LiveServer:
     """Start the workers on a migrated database and serve the app on a free port."""
-    from service.app import create_app
+    from service.api.app import create_app
     from service.dashboard import mount_dashboard
-    from service.pool import WorkerPool
+    from service.jobs.pool import WorkerPool
 
     settings = Settings(
         database_url=database_url,

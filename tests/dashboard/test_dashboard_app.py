@@ -18,7 +18,7 @@ from fastapi.testclient import TestClient
 from engine.secular import normalized_secular_torque
 from service.dashboard import STATIC_DIR, mount_dashboard
 from service.dashboard.pages import PAGES_DIR
-from service.settings import Settings
+from service.kit.settings import Settings
 from tests.dashboard.conftest import LiveServer, Runs
 from tests.service._backends import Databases, expected_dialect, stored_run_state
 
@@ -26,7 +26,7 @@ PAGES = ("/runs/run_00000000000000000000000000", "/sweeps/sweep_1", "/analysis/s
 
 
 def _app(databases: Databases) -> FastAPI:
-    from service.app import create_app
+    from service.api.app import create_app
 
     return create_app(Settings(database_url=databases.new(), workers=0), require_workers=False)
 
@@ -190,7 +190,7 @@ def test_secular_bad_query_is_a_422_problem(client: TestClient, query: dict[str,
 
 
 def test_capabilities_follow_the_routes_the_app_has(client: TestClient) -> None:
-    # The service has the sweeps API (service.sweeps.endpoints): the dashboard reports it.
+    # The service has the sweeps API (service.api.sweeps): the dashboard reports it.
     assert client.get("/v1/sweeps").status_code == 200
     assert client.get("/dashboard/api/capabilities").json() == {"sweeps": True}
 
@@ -216,7 +216,7 @@ def test_dashboard_routes_stay_out_of_the_api_document(client: TestClient) -> No
 
 def test_with_keys_the_pages_load_and_their_data_calls_need_the_key(app: FastAPI, client: TestClient) -> None:
     """The pages hold no data (they load and ask for the key); what they fetch is the API's, keyed."""
-    from service.auth import create_key
+    from service.kit.auth import create_key
 
     _, key = create_key(app.state.spinaxis.db, "dashboard")
     for path in ("/", *PAGES):

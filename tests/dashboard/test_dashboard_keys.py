@@ -9,7 +9,7 @@ from typing import Any
 import httpx
 import pytest
 
-from service.settings import Settings
+from service.kit.settings import Settings
 from tests.dashboard.conftest import PageLog, serve, wait_for
 from tests.service._backends import Databases
 
@@ -17,10 +17,10 @@ from tests.service._backends import Databases
 @pytest.fixture(scope="module")
 def keyed(databases: Databases) -> Iterator[tuple[str, str, str]]:
     """A keyed service (no workers) holding one queued run of the key's owner: (url, key, run id)."""
-    from service.app import create_app
-    from service.auth import create_key
+    from service.api.app import create_app
     from service.dashboard import mount_dashboard
-    from service.db import Database
+    from service.kit.auth import create_key
+    from service.storage.db import Database
 
     url = databases.new()
     db = Database(url)

@@ -164,7 +164,7 @@ class PostgresServer:
 
     def create(self, *, migrated: bool = True) -> str:
         """A new database of this session: a clone of the migrated template, or empty."""
-        from service.db import upgrade
+        from service.storage.db import upgrade
 
         self._claim()
         if migrated and self._template is None:
@@ -210,7 +210,7 @@ class Databases:
     def new(self, *, migrated: bool = True) -> str:
         if self.server is not None:
             return self.server.create(migrated=migrated)
-        from service.db import upgrade
+        from service.storage.db import upgrade
 
         url = f"sqlite:///{self.tmp / f'db{next(self._n)}.db'}"
         if migrated:
@@ -247,7 +247,7 @@ def stored_run_state(database_url: str, run_id: str) -> tuple[str, str]:
     """(dialect name, state) of run ``run_id`` read straight from the database at ``database_url``."""
     import sqlalchemy as sa
 
-    from service.models import runs
+    from service.storage.models import runs
 
     engine = sa.create_engine(database_url)
     try:

@@ -9,8 +9,8 @@ from typing import Any
 
 import pytest
 
-from service.db import Database
-from service.settings import Settings
+from service.kit.settings import Settings
+from service.storage.db import Database
 from tests.service._backends import Databases, PostgresServer, backend, postgres_missing
 
 SHORT = {"preset": "gg-free-spin", "overrides": {"duration_s": 600.0}}
@@ -25,7 +25,7 @@ def pytest_configure(config: pytest.Config) -> None:
 @pytest.fixture(scope="session", autouse=True)
 def warm_engine() -> None:
     """Compile the engine once (numba caches on disk, so worker processes only load it)."""
-    from service.pool import warm_up
+    from service.jobs.pool import warm_up
 
     warm_up()
 
@@ -109,7 +109,7 @@ def db(settings: Settings) -> Iterator[Database]:
 def client(settings: Settings) -> Iterator[Any]:
     from fastapi.testclient import TestClient
 
-    from service.app import create_app
+    from service.api.app import create_app
 
     with TestClient(create_app(settings, require_workers=False)) as c:
         yield c
@@ -118,8 +118,8 @@ def client(settings: Settings) -> Iterator[Any]:
 @pytest.fixture
 def run_inline(settings: Settings, db: Database) -> Callable[..., str | None]:
     """Process the next queued run in this process with the real worker function."""
-    from service.queue import LocalQueue
-    from service.worker import WorkerContext, process_run
+    from service.jobs.process import WorkerContext, process_run
+    from service.jobs.queue import LocalQueue
 
     def go(**ctx_overrides: Any) -> str | None:
         queue = LocalQueue(db)

@@ -14,10 +14,10 @@ from engine.sim.run import simulate
 from schemas.api import Run, RunList, ScenarioValidation
 from schemas.scenario import Scenario
 from schemas.telemetry import CHANNELS
-from service.db import Database, utcnow
-from service.models import run_attempts, run_events, run_metrics, runs, telemetry_chunks
+from service.kit.settings import Settings
 from service.runs import repository
-from service.settings import Settings
+from service.storage.db import Database, utcnow
+from service.storage.models import run_attempts, run_events, run_metrics, runs, telemetry_chunks
 from tests.service.conftest import SHORT, assert_problem
 
 
@@ -251,7 +251,7 @@ def test_health_and_readiness_without_workers(client: Any, settings: Any) -> Non
 
     from fastapi.testclient import TestClient
 
-    from service.app import create_app
+    from service.api.app import create_app
 
     strict = TestClient(create_app(settings, require_workers=True))
     body = assert_problem(strict.get("/readyz"), 503, "not-ready")
@@ -261,7 +261,7 @@ def test_health_and_readiness_without_workers(client: Any, settings: Any) -> Non
 def test_readiness_fails_on_an_unmigrated_database(databases: Any, settings: Any) -> None:
     from fastapi.testclient import TestClient
 
-    from service.app import create_app
+    from service.api.app import create_app
 
     empty = settings.model_copy(update={"database_url": databases.new(migrated=False)})
     body = assert_problem(TestClient(create_app(empty, require_workers=False)).get("/readyz"), 503, "not-ready")
@@ -271,8 +271,8 @@ def test_readiness_fails_on_an_unmigrated_database(databases: Any, settings: Any
 def test_an_unmigrated_database_answers_503_naming_the_migration_not_500(databases: Any, settings: Any) -> None:
     from fastapi.testclient import TestClient
 
-    from service.app import create_app
-    from service.db import head_revision, upgrade
+    from service.api.app import create_app
+    from service.storage.db import head_revision, upgrade
 
     url = databases.new(migrated=False)
     http = TestClient(create_app(settings.model_copy(update={"database_url": url}), require_workers=False))
@@ -350,7 +350,7 @@ def test_the_app_closes_the_database_it_opened_and_only_that(settings: Settings,
     connections under the parallel suite), and leaves a database passed in to its owner."""
     from fastapi.testclient import TestClient
 
-    from service.app import create_app
+    from service.api.app import create_app
 
     own = create_app(settings, require_workers=False)
     with TestClient(own) as c:

@@ -17,10 +17,10 @@ from typing import Any
 import pytest
 import sqlalchemy as sa
 
-from service.auth import create_key, hash_key, is_open_path, revoke_key
-from service.db import Database
-from service.models import api_keys, idempotency_keys, runs, sweeps
-from service.settings import Settings
+from service.kit.auth import create_key, hash_key, is_open_path, revoke_key
+from service.kit.settings import Settings
+from service.storage.db import Database
+from service.storage.models import api_keys, idempotency_keys, runs, sweeps
 from tests.service._backends import Databases
 from tests.service.conftest import SHORT, assert_problem, make_settings
 
@@ -30,7 +30,7 @@ SWEEP = {"name": "auth", "preset": "gg-free-spin", "overrides": {"duration_s": 3
 
 def _app_routes() -> list[tuple[str, str]]:
     """(method, path) of every route of the app, included routers flattened (HEAD aside: it is GET's)."""
-    from service.app import create_app
+    from service.api.app import create_app
 
     with tempfile.TemporaryDirectory() as tmp:
         app = create_app(Settings(database_url=f"sqlite:///{Path(tmp) / 'unused.db'}", workers=0))
@@ -81,8 +81,8 @@ class Env:
 
 def _run_queued(db: Database, settings: Settings) -> None:
     """Run every queued run with the real worker function, in this process."""
-    from service.queue import LocalQueue
-    from service.worker import WorkerContext, process_run
+    from service.jobs.process import WorkerContext, process_run
+    from service.jobs.queue import LocalQueue
 
     queue = LocalQueue(db)
     while (job := queue.reserve(0.01)) is not None:
@@ -93,7 +93,7 @@ def _run_queued(db: Database, settings: Settings) -> None:
 def env(databases: Databases) -> Iterator[Env]:
     from fastapi.testclient import TestClient
 
-    from service.app import create_app
+    from service.api.app import create_app
 
     settings = make_settings(databases.new())
     db = Database(settings.database_url)

@@ -11,8 +11,8 @@ from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
 from engine.presets import get_preset
-from service.db import Database
-from service.settings import Settings
+from service.kit.settings import Settings
+from service.storage.db import Database
 from tests.service.conftest import SHORT, assert_problem, make_settings
 
 JSON = {"content-type": "application/json"}
@@ -28,7 +28,7 @@ def module_settings(databases: Any) -> Settings:
 def client(module_settings: Settings) -> Iterator[Any]:
     from fastapi.testclient import TestClient
 
-    from service.app import create_app
+    from service.api.app import create_app
 
     with TestClient(create_app(module_settings, require_workers=False)) as c:
         yield c
@@ -37,8 +37,8 @@ def client(module_settings: Settings) -> Iterator[Any]:
 @pytest.fixture(scope="module")
 def ids(client: Any, module_settings: Settings) -> dict[str, str]:
     """A finished run and a queued one."""
-    from service.queue import LocalQueue
-    from service.worker import WorkerContext, process_run
+    from service.jobs.process import WorkerContext, process_run
+    from service.jobs.queue import LocalQueue
 
     done = client.post("/v1/runs", json=SHORT).json()["id"]
     two_channels = {**SHORT["overrides"], "telemetry.channels": ["error"]}  # type: ignore[dict-item]
@@ -553,7 +553,7 @@ def test_fuzzed_query_parameters_never_cause_a_server_error(client: Any, ids: di
 def _run_rows(settings: Settings) -> int:
     import sqlalchemy as sa
 
-    from service.models import runs
+    from service.storage.models import runs
 
     db = Database(settings.database_url)
     try:
@@ -672,6 +672,6 @@ def test_a_too_deeply_nested_value_is_named_so_with_a_short_path(client: Any) ->
     r = client.request("POST", "/v1/runs", **_override("name", _nested(900)))
     (error,) = assert_problem(r, 422, "validation-error")["errors"]
     assert error["type"] == "recursion_loop" and error["msg"].startswith("nested too deeply")
-    from service.validation import MAX_REPORTED_DEPTH
+    from service.kit.validation import MAX_REPORTED_DEPTH
 
     assert error["loc"][:3] == ["body", "overrides", "name"] and len(error["loc"]) == 1 + MAX_REPORTED_DEPTH

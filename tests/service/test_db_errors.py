@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 import sqlalchemy as sa
 
-from service.db import Database, unavailable_reason
+from service.storage.db import Database, unavailable_reason
 
 
 def _error(db: Database, sql: str) -> BaseException:

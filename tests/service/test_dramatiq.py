@@ -20,9 +20,9 @@ from typing import Any
 import pytest
 import sqlalchemy as sa
 
-from service.db import Database
-from service.models import run_attempts, run_events, run_metrics, runs, telemetry_chunks, workers
-from service.settings import Settings
+from service.kit.settings import Settings
+from service.storage.db import Database
+from service.storage.models import run_attempts, run_events, run_metrics, runs, telemetry_chunks, workers
 from tests.service._backends import REDIS_URL, PostgresServer, redis_missing
 from tests.service.conftest import SHORT, long_run, make_settings, wait_for
 from tests.service.test_serve import serve
@@ -45,7 +45,7 @@ def redis_namespace() -> Iterator[str]:
 
 
 def test_time_limit_follows_the_duration_with_a_cap() -> None:
-    from service.worker import time_limit_s
+    from service.jobs.process import time_limit_s
 
     settings = Settings(run_time_limit_base_s=60, run_time_limit_per_sim_s=0.001, run_time_limit_cap_s=600)
     assert time_limit_s(settings, 12000.0) == pytest.approx(72.0)
@@ -55,7 +55,7 @@ def test_time_limit_follows_the_duration_with_a_cap() -> None:
 def test_broker_retries_only_infrastructure_errors() -> None:
     import sqlalchemy.exc
 
-    from service.queue_dramatiq import infra_only
+    from service.jobs.dramatiq_backend import infra_only
 
     retry = infra_only(2)
     assert retry(0, OSError("connection reset"))
@@ -70,14 +70,14 @@ def test_messages_carry_only_ids_and_the_attempt(redis_namespace: str, databases
 
     import redis
 
-    from service.queue import Job
-    from service.queue_dramatiq import DramatiqQueue
+    from service.jobs.dramatiq_backend import DramatiqQueue
+    from service.jobs.queue import Job
 
     url = databases.new()
     settings = make_settings(url, redis_url=REDIS_URL, redis_namespace=f"{redis_namespace}-unit")
     from fastapi.testclient import TestClient
 
-    from service.app import create_app
+    from service.api.app import create_app
 
     db = Database(url)
     queue = DramatiqQueue(settings, db)
@@ -107,15 +107,15 @@ def test_queued_runs_that_no_message_names_are_sent_again(redis_namespace: str, 
 
     import redis
 
-    from service.db import utcnow
-    from service.queue import Job
-    from service.queue_dramatiq import DramatiqQueue
+    from service.jobs.dramatiq_backend import DramatiqQueue
+    from service.jobs.queue import Job
+    from service.storage.db import utcnow
 
     url = databases.new()
     settings = make_settings(url, redis_url=REDIS_URL, redis_namespace=f"{redis_namespace}-redeliver")
     from fastapi.testclient import TestClient
 
-    from service.app import create_app
+    from service.api.app import create_app
 
     db = Database(url)
     queue = DramatiqQueue(settings, db)

@@ -29,9 +29,9 @@ import httpx
 import pytest
 import sqlalchemy as sa
 
-from service.db import Database, upgrade
-from service.models import run_attempts, run_metrics, runs, telemetry_chunks, workers
-from service.settings import Settings
+from service.kit.settings import Settings
+from service.storage.db import Database, upgrade
+from service.storage.models import run_attempts, run_metrics, runs, telemetry_chunks, workers
 from tests.service._backends import PostgresServer
 from tests.service.conftest import SHORT, assert_problem, long_run, make_settings, wait_for
 from tests.service.test_serve import serve_command, serve_environment
@@ -386,7 +386,7 @@ def _file_limited_worker(settings: Settings, worker_id: str, stop: Any, max_file
     The engine is loaded first: were it compiled under the limit, its cache writes would fail, and
     the heartbeats of a worker compiling for a minute would fill the database's room on their own.
     """
-    from service.pool import warm_up, worker_process_main
+    from service.jobs.pool import warm_up, worker_process_main
 
     warm_up()
     _limit_files(max_file_bytes)
@@ -404,9 +404,9 @@ def test_a_worker_that_cannot_write_telemetry_never_succeeds_a_run(tmp_path: Pat
     """Every write beyond the file-size limit fails: the big run is retried, then failed; nothing else changes."""
     from fastapi.testclient import TestClient
 
-    from service.app import create_app
-    from service.queue import LocalQueue
-    from service.worker import WorkerContext, process_run
+    from service.api.app import create_app
+    from service.jobs.process import WorkerContext, process_run
+    from service.jobs.queue import LocalQueue
 
     path = tmp_path / "full.db"
     url = f"sqlite:///{path}"

@@ -10,10 +10,10 @@ from typing import Any
 import pytest
 import sqlalchemy as sa
 
-from service.db import Database, utcnow
-from service.idempotency import IdempotencyStore, KeyScope, StoredResponse, request_hash
-from service.models import idempotency_keys, runs
-from service.problems import ProblemError
+from service.kit.idempotency import IdempotencyStore, KeyScope, StoredResponse, request_hash
+from service.kit.problems import ProblemError
+from service.storage.db import Database, utcnow
+from service.storage.models import idempotency_keys, runs
 from tests.service.conftest import SHORT, assert_problem
 
 
@@ -221,8 +221,8 @@ def test_the_openapi_bounds_of_the_key_are_the_ones_the_service_enforces(client)
     """A generated client validating against the document accepts exactly the keys the API accepts."""
     import re
 
-    from service.idempotency import check_key
-    from service.problems import ProblemError
+    from service.kit.idempotency import check_key
+    from service.kit.problems import ProblemError
 
     params = client.get("/v1/openapi.json").json()["paths"]["/v1/runs"]["post"]["parameters"]
     schema = next(p for p in params if p["name"] == "Idempotency-Key")["schema"]

@@ -10,8 +10,8 @@ from typing import Any
 
 import pytest
 
-from service.auth import create_key
-from service.db import Database
+from service.kit.auth import create_key
+from service.storage.db import Database
 from tests.service.conftest import SHORT, assert_problem, make_settings
 
 GRID: dict[str, Any] = {
@@ -26,7 +26,7 @@ def limited(db_url: str) -> Iterator[Any]:
     """The app with small limits (and no workers: runs stay queued)."""
     from fastapi.testclient import TestClient
 
-    from service.app import create_app
+    from service.api.app import create_app
 
     settings = make_settings(
         db_url,

@@ -15,8 +15,8 @@ from alembic import command
 from alembic.autogenerate import compare_metadata
 from alembic.migration import MigrationContext
 
-from service.db import MIGRATION_LOCK_KEY, Database, alembic_config, current_revision, head_revision, upgrade
-from service.models import Base
+from service.storage.db import MIGRATION_LOCK_KEY, Database, alembic_config, current_revision, head_revision, upgrade
+from service.storage.models import Base
 from tests.service._backends import Databases, PostgresServer
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -167,7 +167,7 @@ def test_a_sweeps_polls_and_claims_read_the_sweep_state_index(db_url: str) -> No
     """The statements of a sweep's poll (service/sweeps/service.py, metrics_cache.py) and of a
     worker's sibling claim (service/sweeps/batch.py) seek ix_runs_sweep_state (migration 0004),
     the poll's without reading the members' rows."""
-    from service.models import runs
+    from service.storage.models import runs
 
     c = runs.c
     statements = {
@@ -195,7 +195,7 @@ def test_workers_starting_together_on_postgres_migrate_once(postgres_server: Pos
     """Every `spinaxis worker` upgrades at start: four at once on a new database all succeed (without
     the advisory lock, at least one of four failed on the tables the others were creating)."""
     url = postgres_server.create(migrated=False)
-    code = f"from service.db import upgrade; upgrade({url!r})"
+    code = f"from service.storage.db import upgrade; upgrade({url!r})"
     procs = [
         subprocess.Popen([sys.executable, "-c", code], cwd=ROOT, stderr=subprocess.PIPE, text=True) for _ in range(4)
     ]
@@ -225,7 +225,7 @@ def test_a_migration_waits_for_the_lock_and_the_lock_goes_with_its_transaction(
     url = postgres_server.create(migrated=False)
     code = (
         "import logging, sys; logging.basicConfig(level=logging.INFO, stream=sys.stderr); "
-        f"from service.db import upgrade; upgrade({url!r})"
+        f"from service.storage.db import upgrade; upgrade({url!r})"
     )
     engine = sa.create_engine(url)
     try:

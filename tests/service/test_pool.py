@@ -13,17 +13,17 @@ from typing import Any
 import pytest
 import sqlalchemy as sa
 
-from service.db import Database
-from service.models import run_attempts, run_metrics, telemetry_chunks, workers
-from service.pool import StopFlag, WorkerPool, worker_process_main
-from service.settings import Settings
+from service.jobs.pool import StopFlag, WorkerPool, worker_process_main
+from service.kit.settings import Settings
+from service.storage.db import Database
+from service.storage.models import run_attempts, run_metrics, telemetry_chunks, workers
 from tests.service.conftest import SHORT, long_run, make_settings, wait_for
 
 
 def _client(settings: Settings, pool: WorkerPool | None) -> Any:
     from fastapi.testclient import TestClient
 
-    from service.app import create_app
+    from service.api.app import create_app
 
     return TestClient(create_app(settings, queue=pool.queue if pool else None, require_workers=True))
 
@@ -131,7 +131,7 @@ def test_sigkill_a_worker_mid_run_and_the_run_finishes_once(pool_env: Any) -> No
 
 
 def holder_worker(settings: Settings, run_id: str) -> str:
-    from service.models import runs
+    from service.storage.models import runs
 
     db = Database(settings.database_url)
     with db.read() as conn:

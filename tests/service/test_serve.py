@@ -16,8 +16,8 @@ from typing import Any
 import httpx
 import sqlalchemy as sa
 
-from service.db import Database
-from service.models import run_attempts
+from service.storage.db import Database
+from service.storage.models import run_attempts
 from tests.service.conftest import SHORT, long_run, wait_for
 
 
@@ -193,7 +193,7 @@ def _cli(*args: str, cwd: Path) -> subprocess.CompletedProcess[str]:
 def test_the_workers_log_at_the_level_serve_was_given(tmp_path: Path, databases: Any) -> None:
     """A worker process logs at ``--log-level``: at "warning" its per-run lines stay out of stderr
     (they once came at INFO whatever the level, and filled a pipe nobody read at 10,000 runs)."""
-    claimed = re.compile(r" INFO service\.worker: run \S+ attempt 1 claimed by ")
+    claimed = re.compile(r" INFO service\.jobs\.process: run \S+ attempt 1 claimed by ")
     for level, expected in (("info", True), ("warning", False)):
         with serve(databases.new(migrated=False), 1, tmp_path, log_level=level) as (client, process):
             run_id = client.post("/v1/runs", json=SHORT).json()["id"]

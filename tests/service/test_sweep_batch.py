@@ -10,12 +10,12 @@ import sqlalchemy as sa
 
 from engine.sim.run import simulate
 from schemas.scenario import Scenario
-from service.db import Database
-from service.models import run_attempts, runs, telemetry_chunks
-from service.queue import Job, LocalQueue
+from service.jobs.process import WorkerContext, process_run
+from service.jobs.queue import Job, LocalQueue
+from service.storage.db import Database
+from service.storage.models import run_attempts, runs, telemetry_chunks
 from service.storage.results import json_safe
 from service.storage.telemetry import chunk_rows
-from service.worker import WorkerContext, process_run
 from tests.service.conftest import SHORT, make_settings
 
 SWEEP = {
@@ -36,7 +36,7 @@ SWEEP = {
 def _app(db_url: str, **overrides: Any) -> tuple[Any, Database, Any]:
     from fastapi.testclient import TestClient
 
-    from service.app import create_app
+    from service.api.app import create_app
 
     settings = make_settings(db_url, **overrides)
     return TestClient(create_app(settings, require_workers=False)), Database(db_url), settings
@@ -197,7 +197,7 @@ def test_a_batch_that_raises_is_rerun_member_by_member_and_only_the_bad_one_fail
 
 
 def test_a_member_that_cannot_be_stored_is_requeued_and_the_others_are_stored(db_url: str, monkeypatch: Any) -> None:
-    from service import worker
+    from service.jobs import process as worker
 
     real = worker._store
 
@@ -234,7 +234,7 @@ class _Messages:
 def _app_with(db_url: str, queue: Any, **overrides: Any) -> tuple[Any, Database, Any]:
     from fastapi.testclient import TestClient
 
-    from service.app import create_app
+    from service.api.app import create_app
 
     settings = make_settings(db_url, **overrides)
     return TestClient(create_app(settings, queue=queue, require_workers=False)), Database(db_url), settings

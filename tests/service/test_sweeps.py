@@ -122,7 +122,7 @@ def test_a_member_whose_draw_is_no_valid_scenario_fails_at_once(client: Any, run
 
 def test_members_name_their_sweep_and_sweeps_have_their_own_prefix(client: Any, db: Any) -> None:
 
-    from service.models import runs, sweeps
+    from service.storage.models import runs, sweeps
 
     sweep = client.post("/v1/sweeps", json=GRID).json()
     assert sweep["id"].startswith("swp_") and len(sweep["id"]) == 30
@@ -215,7 +215,7 @@ def _count(db: Any, table: Any) -> int:
 
 
 def test_an_idempotency_key_makes_a_retried_sweep_one_sweep(client: Any, db: Any) -> None:
-    from service.models import runs, sweeps
+    from service.storage.models import runs, sweeps
 
     first = client.post("/v1/sweeps", json=GRID, headers={"Idempotency-Key": "sweep-1"})
     assert first.status_code == 202 and "idempotent-replayed" not in first.headers

@@ -17,10 +17,10 @@ from engine.sim.run import simulate
 from schemas.api import TelemetrySeries
 from schemas.scenario import Scenario
 from schemas.telemetry import CHANNELS_BY_NAME
-from service.db import Database
-from service.models import telemetry_chunks
+from service.storage.db import Database
 from service.storage.decimate import minmax_indices
 from service.storage.formats import csv_rows, json_array_items
+from service.storage.models import telemetry_chunks
 from tests.service.conftest import assert_problem
 
 SCAN = {"preset": "celestial-scan", "overrides": {"duration_s": 3000.0}}

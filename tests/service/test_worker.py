@@ -8,11 +8,11 @@ from typing import Any
 
 import sqlalchemy as sa
 
-from service.db import Database, utcnow
-from service.models import run_attempts, run_events, run_metrics, runs, telemetry_chunks
-from service.queue import Job, LocalQueue, reconcile
+from service.jobs.process import WorkerContext, process_run
+from service.jobs.queue import Job, LocalQueue, reconcile
 from service.runs import repository
-from service.worker import WorkerContext, process_run
+from service.storage.db import Database, utcnow
+from service.storage.models import run_attempts, run_events, run_metrics, runs, telemetry_chunks
 from tests.service.conftest import SHORT
 
 
@@ -186,7 +186,7 @@ def test_a_half_written_run_is_never_succeeded(client: Any, db: Database, settin
         raise sa.exc.OperationalError("INSERT", {}, Exception("disk I/O error"))
 
     monkeypatch.setattr(results, "write_telemetry", fail_midway)
-    monkeypatch.setattr("service.worker.time.sleep", lambda _s: None)
+    monkeypatch.setattr("service.jobs.process.time.sleep", lambda _s: None)
     run_id = client.post("/v1/runs", json=SHORT).json()["id"]
     queue = RecordingQueue()
     assert process_run(_ctx(db, settings, queue), Job(run_id, 1)) == "lost"
@@ -203,7 +203,7 @@ def test_a_half_written_run_is_never_succeeded(client: Any, db: Database, settin
 
 
 def test_queued_runs_are_redelivered_at_start(client: Any, db: Database, settings: Any) -> None:
-    from service.queue import redeliver_queued
+    from service.jobs.queue import redeliver_queued
 
     ids = [client.post("/v1/runs", json=SHORT).json()["id"] for _ in range(3)]
     client.post(f"/v1/runs/{ids[1]}/cancel")
@@ -273,8 +273,8 @@ def test_progress_heartbeat_and_cancel_while_running(client: Any, db: Database, 
 def test_the_worker_loop_registers_survives_a_failing_job_and_stops(
     client: Any, db: Database, settings: Any, monkeypatch: Any
 ) -> None:
-    import service.workers as workers_module
-    from service.models import workers
+    import service.jobs.workers as workers_module
+    from service.storage.models import workers
 
     ids = [client.post("/v1/runs", json=SHORT).json()["id"] for _ in range(2)]
     real = workers_module.process_run

@@ -12,9 +12,9 @@ from engine.presets import get_preset, preset_names
 from schemas.api import ChannelCatalog, Preset, PresetList, RunCreate, ScenarioValidation
 from schemas.scenario import Scenario
 from schemas.telemetry import CHANNELS
-from service.bodies import read_json, validate_body
-from service.deps import AppState, get_state
-from service.problems import ProblemError, problem_openapi
+from service.kit.bodies import read_json, validate_body
+from service.kit.deps import AppState, get_state
+from service.kit.problems import ProblemError, problem_openapi
 from service.scenarios.resolve import check_limits, resolve_run, telemetry_samples
 
 router = APIRouter(tags=["scenarios"])

@@ -14,8 +14,8 @@ from typing import Any, TypeVar
 from fastapi import Request
 from pydantic import BaseModel, ValidationError
 
-from service.problems import ProblemError, validation_problem
-from service.validation import issues_from_pydantic
+from service.kit.problems import ProblemError, validation_problem
+from service.kit.validation import issues_from_pydantic
 
 M = TypeVar("M", bound=BaseModel)
 

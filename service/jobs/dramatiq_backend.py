@@ -1,4 +1,4 @@
-"""Dramatiq over Redis: a :class:`~service.queue.JobQueue` that delivers ``(run_id, attempt)`` to actors.
+"""Dramatiq over Redis: a :class:`~service.jobs.queue.JobQueue` that delivers ``(run_id, attempt)`` to actors.
 
 The database stays the record: a message carries only the run id and the attempt number, is sent
 after the run row is committed, and is acknowledged after the worker stored the outcome (Dramatiq
@@ -25,10 +25,10 @@ from typing import Any
 import sqlalchemy as sa
 import sqlalchemy.exc
 
-from service.db import Database, utcnow
-from service.models import runs
-from service.queue import Job
-from service.settings import Settings
+from service.jobs.queue import Job
+from service.kit.settings import Settings
+from service.storage.db import Database, utcnow
+from service.storage.models import runs
 
 log = logging.getLogger(__name__)
 
@@ -61,7 +61,7 @@ def make_broker(settings: Settings) -> Any:
 
 def infra_only(max_retries: int) -> Any:
     """``retry_when``: retry only what the infrastructure caused (never a time limit or a bug)."""
-    from service.worker import INFRA_ERRORS
+    from service.jobs.process import INFRA_ERRORS
 
     def retry_when(retries: int, exc: BaseException) -> bool:
         return retries < max_retries and isinstance(exc, INFRA_ERRORS)
@@ -73,7 +73,7 @@ class DramatiqQueue:
     """Sends one message per job, or per group of sweep members, to the workers' Redis queue.
 
     A message carries ids and attempts only: ``(run_id, attempt)``, and for a group the others as
-    ``group=[[run_id, attempt], ...]`` (service.worker.process_run claims each, fenced by attempt).
+    ``group=[[run_id, attempt], ...]`` (service.jobs.process.process_run claims each, fenced by attempt).
     """
 
     def __init__(self, settings: Settings, db: Database, broker: Any | None = None) -> None:
@@ -95,7 +95,7 @@ class DramatiqQueue:
     def _send(self, lead: Job, kwargs: dict[str, Any]) -> None:
         from dramatiq import Message
 
-        # The worker fails a run cleanly at its own limit (service.worker.time_limit_s, which also
+        # The worker fails a run cleanly at its own limit (service.jobs.process.time_limit_s, which also
         # covers sweep members run together); the broker's limit is only a backstop past the cap.
         limit_ms = int((self.settings.run_time_limit_cap_s + BACKSTOP_S) * 1000)
         message: Any = Message(
@@ -186,7 +186,7 @@ class WorkerRuntime:
     """Per-process state of a Dramatiq worker process: database, context, registration, reconciler."""
 
     def __init__(self, settings: Settings, broker: Any) -> None:
-        from service.worker import WorkerContext
+        from service.jobs.process import WorkerContext
 
         self.settings = settings
         self.db = Database(settings.database_url, busy_timeout_ms=settings.sqlite_busy_timeout_ms)
@@ -200,10 +200,10 @@ class WorkerRuntime:
         self._reconciler = threading.Thread(target=self._reconcile_loop, name="reconciler", daemon=True)
 
     def start(self) -> None:
-        from service.workers import WorkerRegistration
+        from service.jobs.workers import WorkerRegistration
 
         if self.settings.worker_warmup:
-            from service.pool import warm_up
+            from service.jobs.pool import warm_up
 
             warm_up()
         self.registration = WorkerRegistration(self.db, self.worker_id)
@@ -218,7 +218,7 @@ class WorkerRuntime:
         self._reconciler.join(timeout=5.0)
 
     def _reconcile_loop(self) -> None:
-        from service.queue import reconcile
+        from service.jobs.queue import reconcile
 
         after = self.settings.dramatiq_redeliver_after_s
         next_redeliver = time.monotonic() + after / 2
@@ -241,7 +241,7 @@ class WorkerRuntime:
             self.queue.redeliver_stranded(after_s)
 
     def process(self, run_id: str, attempt: int, group: list[list[Any]] | None = None) -> str | None:
-        from service.worker import process_run
+        from service.jobs.process import process_run
 
         reg = self.registration
         if reg is not None:

@@ -20,11 +20,11 @@ from schemas.api import (
     TelemetryFormat,
     TelemetrySeries,
 )
-from service.auth import PrincipalDep
-from service.bodies import read_json, validate_body
-from service.deps import AppState, IdempotencyKeyHeader, StateDep, get_state
-from service.ids import is_run_id
-from service.problems import ProblemError, problem_openapi, validation_problem
+from service.kit.auth import PrincipalDep
+from service.kit.bodies import read_json, validate_body
+from service.kit.deps import AppState, IdempotencyKeyHeader, StateDep, get_state
+from service.kit.ids import is_run_id
+from service.kit.problems import ProblemError, problem_openapi, validation_problem
 from service.runs import service
 from service.runs.telemetry import TelemetryQuery, parse_channels, telemetry_response
 from service.storage.results import read_events, read_metrics

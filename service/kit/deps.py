@@ -9,14 +9,14 @@ from typing import Annotated
 import sqlalchemy as sa
 from fastapi import Depends, Header, Request
 
-from service.auth import Authenticator
-from service.db import Database
-from service.idempotency import IDEMPOTENCY_KEY_PATTERN, IdempotencyStore
-from service.models import service_meta
-from service.pagination import PageTokens
-from service.queue import JobQueue
+from service.jobs.queue import JobQueue
+from service.kit.auth import Authenticator
+from service.kit.idempotency import IDEMPOTENCY_KEY_PATTERN, IdempotencyStore
+from service.kit.pagination import PageTokens
+from service.kit.settings import Settings
 from service.runs.fastread import RunReader
-from service.settings import Settings
+from service.storage.db import Database
+from service.storage.models import service_meta
 from service.sweeps.metrics_cache import SweepMetricsCache
 
 
@@ -84,7 +84,7 @@ async def get_state(request: Request) -> AppState:
 
 StateDep = Annotated[AppState, Depends(get_state)]
 
-# The Idempotency-Key of a creating POST. Documented here, checked by service.idempotency.check_key
+# The Idempotency-Key of a creating POST. Documented here, checked by service.kit.idempotency.check_key
 # (so that a bad key is a 400 of its own type, not a validation error).
 IdempotencyKeyHeader = Annotated[
     str | None,

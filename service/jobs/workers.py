@@ -13,10 +13,10 @@ from collections.abc import Callable
 import sqlalchemy as sa
 import sqlalchemy.exc
 
-from service.db import Database, utcnow
-from service.models import workers
-from service.queue import JobSource, reconcile
-from service.worker import WorkerContext, process_run
+from service.jobs.process import WorkerContext, process_run
+from service.jobs.queue import JobSource, reconcile
+from service.storage.db import Database, utcnow
+from service.storage.models import workers
 
 log = logging.getLogger(__name__)
 

@@ -31,9 +31,9 @@ from typing import Any
 import sqlalchemy as sa
 from sqlalchemy.engine import Connection
 
-from service.db import Database, utcnow
-from service.models import idempotency_keys
-from service.problems import ProblemError
+from service.kit.problems import ProblemError
+from service.storage.db import Database, utcnow
+from service.storage.models import idempotency_keys
 
 log = logging.getLogger(__name__)
 

@@ -14,7 +14,7 @@ import hmac
 import json
 from typing import Any
 
-from service.problems import ProblemError
+from service.kit.problems import ProblemError
 
 _TAG = 16
 

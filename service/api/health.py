@@ -9,10 +9,10 @@ from fastapi import APIRouter
 from fastapi.responses import Response
 
 from schemas.api import Health
-from service.db import current_revision, head_revision
-from service.deps import StateDep
-from service.problems import PROBLEM_MEDIA_TYPE, problem_openapi
-from service.workers import live_workers
+from service.jobs.workers import live_workers
+from service.kit.deps import StateDep
+from service.kit.problems import PROBLEM_MEDIA_TYPE, problem_openapi
+from service.storage.db import current_revision, head_revision
 
 log = logging.getLogger(__name__)
 router = APIRouter(tags=["health"])

@@ -25,11 +25,11 @@ from typing import Any
 
 import sqlalchemy as sa
 
-from service.db import Database, utcnow
-from service.models import workers
-from service.queue import LocalQueue, reconcile
+from service.jobs.queue import LocalQueue, reconcile
+from service.kit.settings import Settings
 from service.runs import repository
-from service.settings import Settings
+from service.storage.db import Database, utcnow
+from service.storage.models import workers
 
 log = logging.getLogger(__name__)
 
@@ -75,8 +75,8 @@ def worker_process_main(
 
     signal.signal(signal.SIGTERM, _on_term)
 
-    from service.worker import WorkerContext
-    from service.workers import worker_loop
+    from service.jobs.process import WorkerContext
+    from service.jobs.workers import worker_loop
 
     db = Database(settings.database_url, busy_timeout_ms=settings.sqlite_busy_timeout_ms)
     queue = LocalQueue(db, doorbell)

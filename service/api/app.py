@@ -13,18 +13,18 @@ from fastapi.routing import APIRoute
 
 from schemas.api import Problem, RunCreate
 from schemas.sweeps import SweepCreate
-from service import health
-from service.allow import AllowHeaderMiddleware
-from service.auth import AuthMiddleware, is_open_path
-from service.db import Database
-from service.deps import AppState
-from service.problems import PROBLEM_TYPES, ProblemError, install_problem_handlers, problem_openapi
-from service.queue import JobQueue, NullQueue
-from service.runs import endpoints as runs_endpoints
-from service.scenarios import endpoints as scenario_endpoints
-from service.settings import Settings
-from service.sweeps import endpoints as sweep_endpoints
-from service.version import service_version
+from service.api import health
+from service.api import runs as runs_endpoints
+from service.api import scenarios as scenario_endpoints
+from service.api import sweeps as sweep_endpoints
+from service.jobs.queue import JobQueue, NullQueue
+from service.kit.allow import AllowHeaderMiddleware
+from service.kit.auth import AuthMiddleware, is_open_path
+from service.kit.deps import AppState
+from service.kit.problems import PROBLEM_TYPES, ProblemError, install_problem_handlers, problem_openapi
+from service.kit.settings import Settings
+from service.kit.version import service_version
+from service.storage.db import Database
 
 DOCS_URL = "/v1/docs"
 # Swagger UI, vendored with the dashboard (its vendor.json records it): the docs work offline.

@@ -3,7 +3,7 @@
 The database is the record of every run; a queue only delivers. :class:`JobQueue` is the small
 interface the API and the reconciler use (``enqueue`` after the run row is committed). A broker
 implementation (Dramatiq over Redis, a later issue) sends the job to an actor that calls
-``service.worker.process_run(ctx, job)``; the local implementation below is pulled by the worker
+``service.jobs.process.process_run(ctx, job)``; the local implementation below is pulled by the worker
 processes of ``spinaxis serve``, which read the queued rows themselves and are woken by a doorbell.
 """
 
@@ -16,8 +16,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any, Protocol
 
-from service.db import Database, utcnow
 from service.runs import repository
+from service.storage.db import Database, utcnow
 
 log = logging.getLogger(__name__)
 

@@ -25,11 +25,11 @@ from pydantic import ValidationError
 
 from schemas.scenario import Scenario
 from schemas.telemetry import CHANNEL_NAMES
-from service.db import Database, utcnow
-from service.problems import run_error
-from service.queue import Job, JobQueue
+from service.jobs.queue import Job, JobQueue
+from service.kit.problems import run_error
+from service.kit.settings import Settings
 from service.runs import repository
-from service.settings import Settings
+from service.storage.db import Database, utcnow
 from service.storage.results import prepare_results, write_results
 
 log = logging.getLogger(__name__)
@@ -246,7 +246,7 @@ def time_limit_s(settings: Settings, duration_s: float) -> float:
 
 def _claim_siblings(ctx: WorkerContext, claim: repository.Claim, scenario: Scenario) -> list[repository.Claim]:
     from engine.sim.setup import buffer_bytes
-    from service.sweeps.batch import claim_siblings
+    from service.jobs.batch import claim_siblings
 
     # Each member counts twice: the loop's buffers and the telemetry copied out of them.
     budget = ctx.settings.sweep_batch_bytes - 2 * buffer_bytes(scenario)

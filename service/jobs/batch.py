@@ -19,9 +19,9 @@ from typing import Any
 import sqlalchemy as sa
 from sqlalchemy.engine import Connection
 
-from service.models import runs
-from service.queue import Job
+from service.jobs.queue import Job
 from service.runs import repository
+from service.storage.models import runs
 
 
 def _member_bytes(scenario: dict[str, Any]) -> int:

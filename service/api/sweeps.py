@@ -9,10 +9,10 @@ from fastapi import APIRouter, Query, Request
 from fastapi.responses import Response, StreamingResponse
 
 from schemas.sweeps import SweepCreate
-from service.auth import PrincipalDep
-from service.bodies import read_json, validate_body
-from service.deps import IdempotencyKeyHeader, StateDep
-from service.problems import problem_openapi
+from service.kit.auth import PrincipalDep
+from service.kit.bodies import read_json, validate_body
+from service.kit.deps import IdempotencyKeyHeader, StateDep
+from service.kit.problems import problem_openapi
 from service.sweeps import service
 
 router = APIRouter(prefix="/v1/sweeps", tags=["sweeps"])

@@ -16,7 +16,7 @@ from fastapi.exceptions import RequestValidationError
 from fastapi.responses import Response
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
-from service.db import UNAVAILABLE_ERRORS, unavailable_reason
+from service.storage.db import UNAVAILABLE_ERRORS, unavailable_reason
 
 log = logging.getLogger(__name__)
 
@@ -191,7 +191,7 @@ def schema_problem(exc: BaseException, engine: Any) -> ProblemError | None:
     Only for a missing table, and only when the database's revision is not this code's head (at
     the head, a missing table is a bug: None, and the caller answers 500).
     """
-    from service.db import current_revision, head_revision
+    from service.storage.db import current_revision, head_revision
 
     orig = getattr(exc, "orig", None) or exc
     text = f"{type(orig).__name__} {orig}".lower()

@@ -24,10 +24,10 @@ from fastapi import Depends, Request
 from sqlalchemy.engine import Engine
 from starlette.types import ASGIApp, Receive, Scope, Send
 
-from service.db import Database, utcnow
-from service.ids import new_key_id
-from service.models import api_keys
-from service.problems import ProblemError, database_problem, problem_response, schema_problem
+from service.kit.ids import new_key_id
+from service.kit.problems import ProblemError, database_problem, problem_response, schema_problem
+from service.storage.db import Database, utcnow
+from service.storage.models import api_keys
 
 log = logging.getLogger(__name__)
 KEY_PREFIX = "sk_"

@@ -1,0 +1,1 @@
+"""Shared plumbing of the service: settings, problems, pagination, ids, auth, idempotency, request bodies."""
