@@ -41,8 +41,8 @@ def store_run(db_url: str, body: Mapping[str, object], chunk_samples: int = 4096
     from fastapi.testclient import TestClient
 
     from service.api.app import create_app
+    from service.jobs.local import LocalQueue
     from service.jobs.process import WorkerContext, process_run
-    from service.jobs.queue import LocalQueue
     from service.kit.settings import Settings
     from service.storage.db import Database, upgrade
 

@@ -177,8 +177,8 @@ def run_serve(args: argparse.Namespace) -> int:
     import uvicorn
 
     from service.api.app import create_app
+    from service.jobs.lease import redeliver_queued
     from service.jobs.pool import WorkerPool
-    from service.jobs.queue import redeliver_queued
 
     logging.basicConfig(level=args.log_level.upper(), format="%(asctime)s %(levelname)s %(name)s: %(message)s")
     logging.getLogger("alembic").setLevel(logging.WARNING)

@@ -218,7 +218,7 @@ class WorkerRuntime:
         self._reconciler.join(timeout=5.0)
 
     def _reconcile_loop(self) -> None:
-        from service.jobs.queue import reconcile
+        from service.jobs.lease import reconcile
 
         after = self.settings.dramatiq_redeliver_after_s
         next_redeliver = time.monotonic() + after / 2

@@ -25,7 +25,8 @@ from typing import Any
 
 import sqlalchemy as sa
 
-from service.jobs.queue import LocalQueue, reconcile
+from service.jobs.lease import reconcile
+from service.jobs.local import LocalQueue
 from service.kit.settings import Settings
 from service.runs import repository
 from service.storage.db import Database, utcnow

@@ -13,7 +13,6 @@ is re-queued, at most ``max_attempts`` times; a scenario error or a numerical fa
 from __future__ import annotations
 
 import logging
-import threading
 import time
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -25,6 +24,8 @@ from pydantic import ValidationError
 
 from schemas.scenario import Scenario
 from schemas.telemetry import CHANNEL_NAMES
+from service.jobs import lease
+from service.jobs.lease import LeaseKeeper
 from service.jobs.queue import Job, JobQueue
 from service.kit.problems import run_error
 from service.kit.settings import Settings
@@ -46,97 +47,6 @@ class WorkerContext:
     worker_id: str
     queue: JobQueue
     stopping: Callable[[], bool] = field(default=lambda: False)
-
-
-class LeaseKeeper:
-    """Renews the leases of the attempts a worker holds, in a thread; answers the engine's ``should_cancel``.
-
-    One run, or the members of a sweep run together: all are renewed in one transaction. The
-    engine stops when every run has a cancel request, the leases are lost, the process is shutting
-    down, or the wall-time ``deadline`` (``time.monotonic()`` seconds) has passed.
-    """
-
-    def __init__(
-        self, ctx: WorkerContext, held: list[tuple[str, int]] | str, attempt: int = 0, *, deadline: float | None = None
-    ) -> None:
-        self.ctx = ctx
-        self.held = [(held, attempt)] if isinstance(held, str) else list(held)
-        self.run_id = self.held[0][0]
-        self.attempt = self.held[0][1]
-        self.deadline = deadline
-        self.progress = 0.0
-        self.cancelled: set[str] = set()
-        self.lost = False
-        self.timed_out = False
-        self._last_renewal = time.monotonic()
-        self._lock = threading.Lock()  # a renewal and a release never interleave
-        self._done = threading.Event()
-        self._thread = threading.Thread(target=self._loop, name=f"lease-{self.run_id}", daemon=True)
-
-    @property
-    def cancel_requested(self) -> bool:
-        """Every held run has a cancel request."""
-        return len(self.cancelled) == len(self.held)
-
-    def __enter__(self) -> LeaseKeeper:
-        self._thread.start()
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self._done.set()
-        self._thread.join(timeout=10.0)
-
-    def set_progress(self, fraction: float) -> None:
-        """The engine's ``progress`` callback (simulated-time fraction)."""
-        if np.isfinite(fraction):
-            self.progress = min(max(float(fraction), 0.0), 1.0)
-
-    def should_cancel(self) -> bool:
-        """The engine's ``should_cancel`` callback: user cancel, lost lease, shutdown or time limit."""
-        if self.deadline is not None and time.monotonic() > self.deadline:
-            self.timed_out = True
-        return self.cancel_requested or self.lost or self.timed_out or self.ctx.stopping()
-
-    def release(self, run_id: str) -> None:
-        """Stop renewing ``run_id`` (its outcome is being stored)."""
-        with self._lock:
-            self.held = [h for h in self.held if h[0] != run_id]
-
-    def renew(self) -> None:
-        with self._lock:
-            self._renew()
-
-    def _renew(self) -> None:
-        if not self.held:
-            return
-        now = utcnow()
-        try:
-            with self.ctx.db.write() as conn:
-                renewals = [
-                    (run_id, repository.renew(conn, run_id, attempt, self.progress, now, self.ctx.settings.lease_s))
-                    for run_id, attempt in self.held
-                ]
-        except sqlalchemy.exc.OperationalError as exc:
-            log.warning("lease renewal of %s failed: %s", self.run_id, exc)
-            if time.monotonic() - self._last_renewal > self.ctx.settings.lease_s:
-                self.lost = True
-            return
-        self._last_renewal = time.monotonic()
-        if not all(r.held for _, r in renewals):
-            # One worker holds all of them: one lost lease means this worker was given up on.
-            log.warning("run %s attempt %d: lease lost, abandoning", self.run_id, self.attempt)
-            self.lost = True
-        # Released runs keep what was last seen of them; the renewed ones are read afresh.
-        renewed = {run_id for run_id, _ in renewals}
-        self.cancelled = {r for r in self.cancelled if r not in renewed} | {
-            run_id for run_id, r in renewals if r.cancel_requested
-        }
-
-    def _loop(self) -> None:
-        while not self._done.wait(self.ctx.settings.heartbeat_s):
-            self.renew()
-            if self.lost:
-                return
 
 
 class EngineContractError(RuntimeError):
@@ -246,7 +156,6 @@ def time_limit_s(settings: Settings, duration_s: float) -> float:
 
 def _claim_siblings(ctx: WorkerContext, claim: repository.Claim, scenario: Scenario) -> list[repository.Claim]:
     from engine.sim.setup import buffer_bytes
-    from service.jobs.batch import claim_siblings
 
     # Each member counts twice: the loop's buffers and the telemetry copied out of them.
     budget = ctx.settings.sweep_batch_bytes - 2 * buffer_bytes(scenario)
@@ -254,7 +163,7 @@ def _claim_siblings(ctx: WorkerContext, claim: repository.Claim, scenario: Scena
     if limit <= 0 or budget <= 0:
         return []
     with ctx.db.write() as conn:
-        return claim_siblings(
+        return lease.claim_siblings(
             conn, claim.run_id, ctx.worker_id, utcnow(), ctx.settings.lease_s, limit=limit, budget_bytes=budget
         )
 

@@ -13,8 +13,9 @@ from collections.abc import Callable
 import sqlalchemy as sa
 import sqlalchemy.exc
 
+from service.jobs.lease import reconcile
 from service.jobs.process import WorkerContext, process_run
-from service.jobs.queue import JobSource, reconcile
+from service.jobs.queue import JobSource
 from service.storage.db import Database, utcnow
 from service.storage.models import workers
 

@@ -118,8 +118,8 @@ def client(settings: Settings) -> Iterator[Any]:
 @pytest.fixture
 def run_inline(settings: Settings, db: Database) -> Callable[..., str | None]:
     """Process the next queued run in this process with the real worker function."""
+    from service.jobs.local import LocalQueue
     from service.jobs.process import WorkerContext, process_run
-    from service.jobs.queue import LocalQueue
 
     def go(**ctx_overrides: Any) -> str | None:
         queue = LocalQueue(db)

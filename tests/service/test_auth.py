@@ -81,8 +81,8 @@ class Env:
 
 def _run_queued(db: Database, settings: Settings) -> None:
     """Run every queued run with the real worker function, in this process."""
+    from service.jobs.local import LocalQueue
     from service.jobs.process import WorkerContext, process_run
-    from service.jobs.queue import LocalQueue
 
     queue = LocalQueue(db)
     while (job := queue.reserve(0.01)) is not None:

@@ -37,8 +37,8 @@ def client(module_settings: Settings) -> Iterator[Any]:
 @pytest.fixture(scope="module")
 def ids(client: Any, module_settings: Settings) -> dict[str, str]:
     """A finished run and a queued one."""
+    from service.jobs.local import LocalQueue
     from service.jobs.process import WorkerContext, process_run
-    from service.jobs.queue import LocalQueue
 
     done = client.post("/v1/runs", json=SHORT).json()["id"]
     two_channels = {**SHORT["overrides"], "telemetry.channels": ["error"]}  # type: ignore[dict-item]

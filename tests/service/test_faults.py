@@ -405,8 +405,8 @@ def test_a_worker_that_cannot_write_telemetry_never_succeeds_a_run(tmp_path: Pat
     from fastapi.testclient import TestClient
 
     from service.api.app import create_app
+    from service.jobs.local import LocalQueue
     from service.jobs.process import WorkerContext, process_run
-    from service.jobs.queue import LocalQueue
 
     path = tmp_path / "full.db"
     url = f"sqlite:///{path}"

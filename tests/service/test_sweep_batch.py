@@ -10,8 +10,9 @@ import sqlalchemy as sa
 
 from engine.sim.run import simulate
 from schemas.scenario import Scenario
+from service.jobs.local import LocalQueue
 from service.jobs.process import WorkerContext, process_run
-from service.jobs.queue import Job, LocalQueue
+from service.jobs.queue import Job
 from service.storage.db import Database
 from service.storage.models import run_attempts, runs, telemetry_chunks
 from service.storage.results import json_safe

@@ -8,8 +8,10 @@ from typing import Any
 
 import sqlalchemy as sa
 
+from service.jobs.lease import reconcile
+from service.jobs.local import LocalQueue
 from service.jobs.process import WorkerContext, process_run
-from service.jobs.queue import Job, LocalQueue, reconcile
+from service.jobs.queue import Job
 from service.runs import repository
 from service.storage.db import Database, utcnow
 from service.storage.models import run_attempts, run_events, run_metrics, runs, telemetry_chunks
@@ -203,7 +205,7 @@ def test_a_half_written_run_is_never_succeeded(client: Any, db: Database, settin
 
 
 def test_queued_runs_are_redelivered_at_start(client: Any, db: Database, settings: Any) -> None:
-    from service.jobs.queue import redeliver_queued
+    from service.jobs.lease import redeliver_queued
 
     ids = [client.post("/v1/runs", json=SHORT).json()["id"] for _ in range(3)]
     client.post(f"/v1/runs/{ids[1]}/cancel")
