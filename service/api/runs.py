@@ -20,6 +20,7 @@ from schemas.api import (
     TelemetryFormat,
     TelemetrySeries,
 )
+from service.kit import pagination
 from service.kit.auth import PrincipalDep
 from service.kit.bodies import read_json, validate_body
 from service.kit.deps import AppState, IdempotencyKeyHeader, StateDep, get_state
@@ -203,7 +204,7 @@ def get_events(
         after = state.tokens.decode(page_token, "events", query).get("seq", -1)
         if not isinstance(after, int):
             raise ProblemError("invalid-page-token", "the page_token is not one this service issued")
-    limit = service.page_size(page_size, EVENTS_PAGE_SIZE_DEFAULT, EVENTS_PAGE_SIZE_MAX)
+    limit = pagination.page_size(page_size, EVENTS_PAGE_SIZE_DEFAULT, EVENTS_PAGE_SIZE_MAX)
     with state.db.read() as conn:
         rows = read_events(conn, run_id, after_seq=after, limit=limit + 1, types=types, start_s=start_s, end_s=end_s)
     more = len(rows) > limit

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import threading
 from dataclasses import dataclass, field
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import sqlalchemy as sa
 from fastapi import Depends, Header, Request
@@ -14,10 +14,12 @@ from service.kit.auth import Authenticator
 from service.kit.idempotency import IDEMPOTENCY_KEY_PATTERN, IdempotencyStore
 from service.kit.pagination import PageTokens
 from service.kit.settings import Settings
-from service.runs.fastread import RunReader
 from service.storage.db import Database
 from service.storage.models import service_meta
-from service.sweeps.metrics_cache import SweepMetricsCache
+
+if TYPE_CHECKING:  # built by the app factory: kit imports no domain package
+    from service.runs.fastread import RunReader
+    from service.sweeps.metrics_cache import SweepMetricsCache
 
 
 @dataclass
@@ -25,11 +27,11 @@ class AppState:
     settings: Settings
     db: Database
     queue: JobQueue
+    run_reader: RunReader = field(repr=False)
+    sweep_metrics: SweepMetricsCache = field(repr=False)
     require_workers: bool = True
     _tokens: PageTokens | None = field(default=None, repr=False)
-    _reader: RunReader | None = field(default=None, repr=False)
     _auth: Authenticator | None = field(default=None, repr=False)
-    _sweep_metrics: SweepMetricsCache | None = field(default=None, repr=False)
     _lock: threading.Lock = field(default_factory=threading.Lock, repr=False)
 
     @property
@@ -37,19 +39,6 @@ class AppState:
         return IdempotencyStore(
             self.db, ttl_s=self.settings.idempotency_ttl_s, in_flight_s=self.settings.idempotency_in_flight_s
         )
-
-    @property
-    def run_reader(self) -> RunReader:
-        if self._reader is None:
-            self._reader = RunReader(self.db.engine)
-        return self._reader
-
-    @property
-    def sweep_metrics(self) -> SweepMetricsCache:
-        with self._lock:
-            if self._sweep_metrics is None:
-                self._sweep_metrics = SweepMetricsCache()
-            return self._sweep_metrics
 
     @property
     def authenticator(self) -> Authenticator:

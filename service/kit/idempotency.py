@@ -68,6 +68,16 @@ class StoredResponse:
 
 
 @dataclass(frozen=True)
+class Created:
+    """The response of a creating POST; ``replayed``: the stored response of an earlier one."""
+
+    status_code: int
+    body: str
+    headers: dict[str, str]
+    replayed: bool
+
+
+@dataclass(frozen=True)
 class KeyScope:
     key: str
     method: str

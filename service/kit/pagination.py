@@ -1,4 +1,4 @@
-"""Opaque, tamper-proof page tokens (AIP-158) for keyset pagination.
+"""Pagination (AIP-158): page sizes, and opaque, tamper-proof page tokens for keyset pagination.
 
 A token holds the keyset position and a digest of the query it belongs to, encrypted and
 authenticated with a key private to the installation (deterministic SIV-style construction on
@@ -14,9 +14,15 @@ import hmac
 import json
 from typing import Any
 
+from schemas.api import PAGE_SIZE_DEFAULT, PAGE_SIZE_MAX
 from service.kit.problems import ProblemError
 
 _TAG = 16
+
+
+def page_size(requested: int, default: int = PAGE_SIZE_DEFAULT, maximum: int = PAGE_SIZE_MAX) -> int:
+    """AIP-158: 0 means the default; larger than the maximum is coerced down."""
+    return default if requested == 0 else min(requested, maximum)
 
 
 def _keystream(key: bytes, nonce: bytes, n: int) -> bytes:

@@ -107,12 +107,6 @@ def list_runs(
     return list(conn.execute(query.order_by(_c.seq.desc()).limit(limit)).mappings().all())
 
 
-def count_queued(conn: Connection, owner: str | None) -> int:
-    """Queued runs of ``owner`` (None: the runs made in open mode)."""
-    match = _c.owner.is_(None) if owner is None else _c.owner == owner
-    return int(conn.execute(sa.select(sa.func.count()).where(match, _c.state == "queued")).scalar_one())
-
-
 def request_cancel(conn: Connection, run_id: str, now: dt.datetime) -> str | None:
     """Cancel a queued run now, or ask the worker of a running one. Returns the run's state afterwards.
 

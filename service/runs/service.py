@@ -3,18 +3,18 @@
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass
 from typing import Any
 
-import sqlalchemy as sa
-from sqlalchemy.engine import Connection, RowMapping
+from sqlalchemy.engine import RowMapping
 
-from schemas.api import PAGE_SIZE_DEFAULT, PAGE_SIZE_MAX, RunCreate
+from schemas.api import RunCreate
+from service.jobs.admission import check_queue_room
 from service.jobs.queue import Job
 from service.kit.auth import Principal
 from service.kit.deps import AppState
-from service.kit.idempotency import StoredResponse
+from service.kit.idempotency import Created, StoredResponse
 from service.kit.ids import is_run_id, new_run_id
+from service.kit.pagination import page_size
 from service.kit.problems import ProblemError
 from service.kit.version import service_version
 from service.runs import repository
@@ -37,43 +37,6 @@ def load_run(state: AppState, run_id: str, principal: Principal, *, with_scenari
     if row is None or not principal.sees(row["owner"]):
         raise not_found(run_id)
     return row
-
-
-# Namespace of the PostgreSQL advisory locks that serialize one owner's submissions.
-_QUEUE_LOCK_NAMESPACE = 0x5A1A
-
-
-def check_queue_room(state: AppState, conn: Connection, principal: Principal, adding: int) -> None:
-    """429 too-many-queued-runs unless ``adding`` more queued runs keep the owner within its limit.
-
-    Call inside the write transaction that inserts them. SQLite serializes writers (BEGIN
-    IMMEDIATE); on PostgreSQL a transaction-scoped advisory lock per owner does, so two concurrent
-    submissions cannot both squeeze under the limit.
-    """
-    if conn.dialect.name == "postgresql":
-        conn.execute(
-            sa.select(sa.func.pg_advisory_xact_lock(_QUEUE_LOCK_NAMESPACE, sa.func.hashtext(principal.owner or "")))
-        )
-    limit = state.settings.max_queued_runs_per_owner
-    queued = repository.count_queued(conn, principal.owner)
-    if queued + adding > limit:
-        after = state.settings.queue_full_retry_after_s
-        raise ProblemError(
-            "too-many-queued-runs",
-            f"{queued} run(s) of this owner are queued and this request adds {adding}; the limit is {limit} "
-            f"(retry after {after} s, or cancel queued runs)",
-            headers={"Retry-After": str(after)},
-            queued=queued,
-            limit=limit,
-        )
-
-
-@dataclass(frozen=True)
-class Created:
-    status_code: int
-    body: str
-    headers: dict[str, str]
-    replayed: bool
 
 
 def create_run(
@@ -130,11 +93,6 @@ def _replays_a_deleted_run(state: AppState, stored: StoredResponse) -> bool:
         return False
     with state.db.read() as conn:
         return repository.get_run(conn, run_id, with_scenario=False) is None
-
-
-def page_size(requested: int, default: int = PAGE_SIZE_DEFAULT, maximum: int = PAGE_SIZE_MAX) -> int:
-    """AIP-158: 0 means the default; larger than the maximum is coerced down."""
-    return default if requested == 0 else min(requested, maximum)
 
 
 def list_runs(

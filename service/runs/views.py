@@ -2,13 +2,10 @@
 
 from __future__ import annotations
 
-import datetime as dt
 from collections.abc import Mapping
 from typing import Any
 
-
-def iso(value: dt.datetime | None) -> str | None:
-    return None if value is None else value.isoformat(timespec="microseconds").replace("+00:00", "Z")
+from service.kit.timestamps import iso
 
 
 def run_links(run_id: str) -> dict[str, str]:

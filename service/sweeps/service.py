@@ -24,17 +24,18 @@ from engine.sweeps import aggregate_members, base_scenario, check_paths, expand,
 from schemas.overrides import OverrideError
 from schemas.scenario import Scenario
 from schemas.sweeps import SweepCreate
+from service.jobs.admission import check_queue_room
 from service.jobs.batch import message_groups
 from service.jobs.queue import Job, enqueue_groups
 from service.kit.auth import Principal
 from service.kit.deps import AppState
-from service.kit.idempotency import KeyScope, StoredResponse
+from service.kit.idempotency import Created, KeyScope, StoredResponse
 from service.kit.ids import is_sweep_id, new_run_id, new_sweep_id
+from service.kit.pagination import page_size
 from service.kit.problems import ProblemError, run_error, validation_problem
+from service.kit.timestamps import iso
 from service.kit.validation import issues_from_pydantic
 from service.kit.version import service_version
-from service.runs.service import Created, check_queue_room, page_size
-from service.runs.views import iso
 from service.scenarios.resolve import control_steps, preset_scenario, telemetry_samples
 from service.storage.db import utcnow
 from service.storage.models import runs, sweeps
