@@ -11,6 +11,7 @@ import json
 import os
 import re
 import shutil
+import site
 import subprocess
 import sys
 from pathlib import Path
@@ -61,13 +62,36 @@ def test_the_image_commands_answer_help_from_a_plain_environment(spinaxis_exe: s
         assert "usage: spinaxis" in done.stdout
 
 
-def test_a_fresh_venv_runs_the_entry_commands(tmp_path: Path) -> None:
-    """A venv (system site-packages for the dependencies) starts the service's commands."""
-    where = tmp_path / "env"
+def _fresh_venv(where: Path) -> Path:
+    """A new venv that sees this interpreter's packages; returns its python.
+
+    ``--system-site-packages`` gives the base interpreter's site-packages only: run from inside a
+    venv, the venv's own packages (this checkout, installed editable) would be missing, or another
+    checkout installed in the base would be imported instead. So the new venv also adds every
+    site-packages directory of this interpreter, with their ``.pth`` files (``site.addsitedir``: an
+    editable install is a ``.pth`` file and a finder), ahead of the base's.
+    """
     subprocess.run([sys.executable, "-m", "venv", "--system-site-packages", "--without-pip", str(where)],
                    check=True, timeout=120)  # fmt: skip
+    python = where / "bin" / "python"
+    inner_site = subprocess.run([str(python), "-c", "import sysconfig; print(sysconfig.get_path('purelib'))"],
+                                check=True, capture_output=True, text=True, timeout=60).stdout.strip()  # fmt: skip
+    outer = [*site.getsitepackages(), *([site.getusersitepackages()] if site.ENABLE_USER_SITE else [])]
+    lines = "".join(f"import site; site.addsitedir({d!r})\n" for d in outer if Path(d).is_dir())
+    (Path(inner_site) / "_outer_environment.pth").write_text(lines)
+    return python
+
+
+def test_a_fresh_venv_runs_the_entry_commands(tmp_path: Path) -> None:
+    """A venv (system site-packages for the dependencies) starts the service's commands, from this checkout."""
+    python = _fresh_venv(tmp_path / "env")
+    where = [subprocess.run([exe, "-c", "import service; print(service.__file__)"],
+                            capture_output=True, text=True, timeout=60, cwd=tmp_path)  # fmt: skip
+             for exe in (sys.executable, str(python))]  # fmt: skip
+    assert [w.returncode for w in where] == [0, 0], [w.stderr for w in where]
+    assert where[1].stdout == where[0].stdout  # the package this interpreter has installed, not another
     for command in (["serve", "--help"], ["worker", "--help"]):
-        done = subprocess.run([str(where / "bin" / "python"), "-m", "service.cli.main", *command],
+        done = subprocess.run([str(python), "-m", "service.cli.main", *command],
                               capture_output=True, text=True, timeout=60, cwd=tmp_path)  # fmt: skip
         assert done.returncode == 0, done.stderr
 
