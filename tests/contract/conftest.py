@@ -7,14 +7,13 @@ checked separately, in a fresh virtual environment (test_sdk_install.py).
 
 ``SPINAXIS_CONTRACT_FULL=1`` makes the bounded parts (the schemathesis run) long and thorough.
 ``SPINAXIS_TEST_DATABASE=postgres`` puts every server and app of the suite on PostgreSQL databases
-of its own, created and dropped by the session (tests/service/_backends.py), as the service suite.
+of its own, created and dropped by the session (``databases``, tests/conftest.py), as the service suite.
 """
 
 from __future__ import annotations
 
 import os
 import sys
-import warnings
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -29,8 +28,8 @@ if str(CLIENT_DIR) not in sys.path:
 
 import spinaxis_client  # noqa: E402
 
-from tests.contract.live import LiveServer, start_server  # noqa: E402
-from tests.service._backends import Databases, session_databases  # noqa: E402
+from tests.live import LiveServer, start_server  # noqa: E402
+from tests.service._backends import Databases  # noqa: E402
 
 if not Path(spinaxis_client.__file__).resolve().is_relative_to(CLIENT_DIR):
     raise RuntimeError(
@@ -50,19 +49,6 @@ def long_run(duration_s: float = 5.0e6) -> dict[str, Any]:
     1.7 s after the dense steps (e7b8cac).
     """
     return {"preset": "celestial-scan", "overrides": {"duration_s": duration_s, "telemetry.sample_interval_s": 1000.0}}
-
-
-def pytest_configure(config: pytest.Config) -> None:
-    # starlette.testclient still works on httpx; its deprecation notice is not ours to fix.
-    warnings.filterwarnings("ignore", message=".*httpx2.*")
-    config.addinivalue_line("filterwarnings", "ignore:.*httpx2.*")
-
-
-@pytest.fixture(scope="session")
-def databases(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Databases]:
-    """New database URLs of the backend under test, for each server and app of the suite."""
-    with session_databases(tmp_path_factory.mktemp("databases")) as made:
-        yield made
 
 
 @pytest.fixture(scope="session")

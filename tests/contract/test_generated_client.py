@@ -25,8 +25,8 @@ from pathlib import Path
 import pytest
 from spinaxis_client import Client
 
-from tests.contract.live import LiveServer
 from tests.contract.openapi_dump import OPENAPI_PATH
+from tests.live import LiveServer
 
 pytestmark = pytest.mark.slow
 

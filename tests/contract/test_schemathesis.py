@@ -29,8 +29,8 @@ from pathlib import Path
 import pytest
 
 from tests.contract.conftest import FULL
-from tests.contract.live import ROOT, LiveServer, start_server
 from tests.contract.openapi_dump import OPENAPI_PATH
+from tests.live import ROOT, LiveServer, start_server
 from tests.service._backends import Databases
 
 pytestmark = pytest.mark.skipif(

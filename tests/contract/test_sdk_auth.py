@@ -162,7 +162,7 @@ def keyed_server(
     import subprocess
     import sys
 
-    from tests.contract.live import ROOT, start_server
+    from tests.live import ROOT, start_server
 
     directory = tmp_path_factory.mktemp("keyed-server")
     database_url = databases.new(migrated=False)

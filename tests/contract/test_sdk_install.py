@@ -16,7 +16,7 @@ from pathlib import Path
 import pytest
 
 from tests.contract.conftest import CLIENT_DIR
-from tests.contract.live import LiveServer
+from tests.live import LiveServer
 
 pytestmark = pytest.mark.slow
 

@@ -32,7 +32,7 @@ from spinaxis_client import (
 from sqlalchemy import make_url
 
 from tests.contract.conftest import CLIENT_DIR, SHORT_RUN, InProcess, long_run
-from tests.contract.live import LiveServer
+from tests.live import LiveServer
 from tests.service._backends import expected_dialect, stored_run_state
 
 WAIT: dict[str, Any] = {"timeout": 120.0, "poll_interval": 0.1}

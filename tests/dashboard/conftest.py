@@ -1,8 +1,8 @@
-"""Fixtures of the dashboard tests: a live server (uvicorn on a free 127.0.0.1 port, a migrated
-database, one real worker process) with the dashboard mounted, real runs, and headless Chromium.
+"""Fixtures of the dashboard tests: a live server (``spinaxis serve`` on a free 127.0.0.1 port, a
+migrated database, one real worker process), real runs, and headless Chromium.
 
 ``SPINAXIS_TEST_DATABASE=postgres`` puts the servers and apps on PostgreSQL databases of their own
-(tests/service/_backends.py), as the service suite.
+(the session's ``databases``, tests/conftest.py), as the service suite.
 
 Browser tests skip with the reason when Debian's chromium or Playwright's Python package is missing;
 Playwright's own browser downloads are never used (``executable_path`` is the system chromium).
@@ -12,8 +12,6 @@ from __future__ import annotations
 
 import importlib.util
 import os
-import socket
-import threading
 import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
@@ -24,7 +22,9 @@ import httpx
 import pytest
 
 from service.kit.settings import Settings
-from tests.service._backends import Databases, session_databases
+from tests.conftest import wait_for as shared_wait_for
+from tests.live import serve_app, start_server
+from tests.service._backends import Databases
 
 ROOT = Path(__file__).resolve().parents[2]
 ARTIFACTS = ROOT / "test-artifacts" / "dashboard"
@@ -69,22 +69,16 @@ SWEEP = {
 
 
 def wait_for(predicate: Callable[[], Any], timeout_s: float = 60.0, interval_s: float = 0.05) -> Any:
-    deadline = time.monotonic() + timeout_s
-    while True:
-        value = predicate()
-        if value:
-            return value
-        if time.monotonic() > deadline:
-            raise AssertionError(f"timed out after {timeout_s} s")
-        time.sleep(interval_s)
+    """tests.conftest.wait_for with the dashboard's longer defaults (a live server and one worker)."""
+    return shared_wait_for(predicate, timeout_s, interval_s)
 
 
 @dataclass
 class LiveServer:
-    """The real app (create_app + mount_dashboard) served by uvicorn in a thread, with a worker pool."""
+    """A real ``spinaxis serve`` (tests.live.start_server) with one worker, and a client on it."""
 
     base_url: str
-    settings: Settings
+    settings: Settings  # the server's settings (given to it as SPINAXIS_* variables)
     stop: Callable[[], None]
     client: httpx.Client = field(init=False)
 
@@ -122,34 +116,8 @@ class LiveServer:
         return doc
 
 
-def serve(app: Any) -> tuple[str, Callable[[], None]]:
-    """Serve ``app`` with uvicorn in a thread on a free 127.0.0.1 port: its base URL and a stop function."""
-    import uvicorn
-
-    sock = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
-    sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
-    sock.bind(("127.0.0.1", 0))
-    sock.listen(128)
-    port = sock.getsockname()[1]
-    server = uvicorn.Server(uvicorn.Config(app, log_level="warning", access_log=False, lifespan="off"))
-    thread = threading.Thread(target=server.run, kwargs={"sockets": [sock]}, name="dashboard-uvicorn", daemon=True)
-    thread.start()
-    wait_for(lambda: server.started, 30.0)
-
-    def stop() -> None:
-        server.should_exit = True
-        thread.join(timeout=15.0)
-        sock.close()
-
-    return f"http://127.0.0.1:{port}", stop
-
-
-def start_live_server(database_url: str, workers: int = 1) -> LiveServer:
-    """Start the workers on a migrated database and serve the app on a free port."""
-    from service.api.app import create_app
-    from service.dashboard import mount_dashboard
-    from service.jobs.pool import WorkerPool
-
+def start_live_server(database_url: str, directory: Path, workers: int = 1) -> LiveServer:
+    """``spinaxis serve`` on a migrated database with ``workers`` local workers, ready to take runs."""
     settings = Settings(
         database_url=database_url,
         workers=workers,
@@ -160,38 +128,17 @@ def start_live_server(database_url: str, workers: int = 1) -> LiveServer:
         shutdown_grace_s=10.0,
         max_duration_s=5e6,
     )
-    pool = WorkerPool(settings)
-    app = create_app(settings, queue=pool.queue)
-    mount_dashboard(app)
-    pool.start()
-    try:
-        base_url, stop_server = serve(app)
-    except BaseException:
-        pool.stop()
-        raise
-
-    def stop() -> None:
-        stop_server()
-        pool.stop()
-        app.state.spinaxis.db.dispose()  # served with lifespan="off": its shutdown never runs
-
-    live = LiveServer(base_url=base_url, settings=settings, stop=stop)
-    if not pool.wait_ready(timeout_s=240.0):  # the first worker compiles the engine (or loads its cache)
-        stop()
-        raise RuntimeError("the worker did not become ready")
-    return live
+    env = {
+        f"SPINAXIS_{name.upper()}": str(getattr(settings, name))
+        for name in ("lease_s", "heartbeat_s", "worker_poll_s", "reconcile_s", "shutdown_grace_s", "max_duration_s")
+    }
+    server = start_server(directory, workers=workers, database_url=database_url, env=env)
+    return LiveServer(base_url=server.url, settings=settings, stop=server.stop)
 
 
 @pytest.fixture(scope="session")
-def databases(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Databases]:
-    """New migrated databases of the backend under test."""
-    with session_databases(tmp_path_factory.mktemp("databases")) as made:
-        yield made
-
-
-@pytest.fixture(scope="session")
-def live_server(databases: Databases) -> Iterator[LiveServer]:
-    live = start_live_server(databases.new())
+def live_server(databases: Databases, tmp_path_factory: pytest.TempPathFactory) -> Iterator[LiveServer]:
+    live = start_live_server(databases.new(), tmp_path_factory.mktemp("dashboard-server"))
     try:
         yield live
     finally:
@@ -241,7 +188,7 @@ def bare_server() -> Iterator[str]:
 
     app = FastAPI()
     mount_dashboard(app)
-    base_url, stop = serve(app)
+    base_url, stop = serve_app(app)
     try:
         yield base_url
     finally:
@@ -352,8 +299,3 @@ def artifacts() -> Path:
     for old in ARTIFACTS.glob("*.png"):
         old.unlink()
     return ARTIFACTS
-
-
-def pytest_configure(config: pytest.Config) -> None:
-    # starlette.testclient still works on httpx; its deprecation notice is not ours to fix.
-    config.addinivalue_line("filterwarnings", "ignore:.*httpx2.*")

@@ -10,7 +10,8 @@ import httpx
 import pytest
 
 from service.kit.settings import Settings
-from tests.dashboard.conftest import PageLog, serve, wait_for
+from tests.dashboard.conftest import PageLog, wait_for
+from tests.live import serve_app as serve
 from tests.service._backends import Databases
 
 

@@ -22,8 +22,6 @@ import os
 import re
 import secrets
 import warnings
-from collections.abc import Iterator
-from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -218,24 +216,12 @@ class Databases:
         return url
 
 
-@contextmanager
-def session_databases(tmp: Path) -> Iterator[Databases]:
-    """One pytest session's databases of the backend under test (SPINAXIS_TEST_DATABASE=sqlite|postgres,
-    SQLite files under ``tmp``); skips without a PostgreSQL server, and drops what it created."""
+def selected_backend() -> str:
+    """SPINAXIS_TEST_DATABASE (sqlite by default), or a usage error for anything else."""
     kind = backend()
     if kind not in ("sqlite", "postgres"):
         raise pytest.UsageError(f"SPINAXIS_TEST_DATABASE must be sqlite or postgres, not {kind!r}")
-    if kind == "sqlite":
-        yield Databases(kind, tmp, None)
-        return
-    missing = postgres_missing()
-    if missing is not None:
-        pytest.skip(f"PostgreSQL needed: {missing}")
-    server = PostgresServer()
-    try:
-        yield Databases(kind, tmp, server)
-    finally:
-        server.drop_all()
+    return kind
 
 
 def expected_dialect() -> str:

@@ -1,9 +1,7 @@
-"""Fixtures of the service tests: a migrated SQLite file per test, the real app, real workers."""
+"""Fixtures of the service tests: a migrated database per test (tests/conftest.py), the real app, real workers."""
 
 from __future__ import annotations
 
-import time
-import warnings
 from collections.abc import Callable, Iterator
 from typing import Any
 
@@ -11,15 +9,9 @@ import pytest
 
 from service.kit.settings import Settings
 from service.storage.db import Database
-from tests.service._backends import Databases, PostgresServer, backend, postgres_missing
+from tests.service._backends import Databases
 
 SHORT = {"preset": "gg-free-spin", "overrides": {"duration_s": 600.0}}
-
-
-def pytest_configure(config: pytest.Config) -> None:
-    # starlette.testclient still works on httpx; its deprecation notice is not ours to fix.
-    warnings.filterwarnings("ignore", message=".*httpx2.*")
-    config.addinivalue_line("filterwarnings", "ignore:.*httpx2.*")
 
 
 @pytest.fixture(scope="session", autouse=True)
@@ -40,29 +32,6 @@ def long_run(duration_s: float = 1.0e6) -> dict[str, Any]:
         "preset": "celestial-scan",
         "overrides": {"duration_s": duration_s, "telemetry.sample_interval_s": 100.0},
     }
-
-
-@pytest.fixture(scope="session")
-def postgres_server() -> Iterator[PostgresServer]:
-    """This session's PostgreSQL databases (skips when there is no server)."""
-    missing = postgres_missing()
-    if missing is not None:
-        pytest.skip(f"PostgreSQL needed: {missing}")
-    server = PostgresServer()
-    try:
-        yield server
-    finally:
-        server.drop_all()
-
-
-@pytest.fixture(scope="session")
-def databases(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory) -> Databases:
-    """Fresh migrated databases of the backend under test (SPINAXIS_TEST_DATABASE=sqlite|postgres)."""
-    kind = backend()
-    if kind not in ("sqlite", "postgres"):
-        raise pytest.UsageError(f"SPINAXIS_TEST_DATABASE must be sqlite or postgres, not {kind!r}")
-    server = request.getfixturevalue("postgres_server") if kind == "postgres" else None
-    return Databases(kind, tmp_path_factory.mktemp("databases"), server)
 
 
 @pytest.fixture
@@ -129,18 +98,6 @@ def run_inline(settings: Settings, db: Database) -> Callable[..., str | None]:
         return process_run(ctx, job)
 
     return go
-
-
-def wait_for(predicate: Callable[[], Any], timeout_s: float = 30.0, interval_s: float = 0.02) -> Any:
-    """Poll until ``predicate()`` is truthy; returns its value."""
-    deadline = time.monotonic() + timeout_s
-    while True:
-        value = predicate()
-        if value:
-            return value
-        if time.monotonic() > deadline:
-            raise AssertionError(f"timed out after {timeout_s} s")
-        time.sleep(interval_s)
 
 
 def assert_problem(response: Any, status: int, slug: str) -> dict[str, Any]:

@@ -23,8 +23,9 @@ import sqlalchemy as sa
 from service.kit.settings import Settings
 from service.storage.db import Database
 from service.storage.models import run_attempts, run_events, run_metrics, runs, telemetry_chunks, workers
+from tests.conftest import wait_for
 from tests.service._backends import REDIS_URL, PostgresServer, redis_missing
-from tests.service.conftest import SHORT, long_run, make_settings, wait_for
+from tests.service.conftest import SHORT, long_run, make_settings
 from tests.service.test_serve import serve
 
 

@@ -32,8 +32,9 @@ import sqlalchemy as sa
 from service.kit.settings import Settings
 from service.storage.db import Database, upgrade
 from service.storage.models import run_attempts, run_metrics, runs, telemetry_chunks, workers
+from tests.conftest import wait_for
 from tests.service._backends import PostgresServer
-from tests.service.conftest import SHORT, assert_problem, long_run, make_settings, wait_for
+from tests.service.conftest import SHORT, assert_problem, long_run, make_settings
 from tests.service.test_serve import serve_command, serve_environment
 
 BUSY_MS = 300  # the busy timeout / lock_timeout of the service under test [ms]

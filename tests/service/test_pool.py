@@ -17,7 +17,8 @@ from service.jobs.pool import StopFlag, WorkerPool, worker_process_main
 from service.kit.settings import Settings
 from service.storage.db import Database
 from service.storage.models import run_attempts, run_metrics, telemetry_chunks, workers
-from tests.service.conftest import SHORT, long_run, make_settings, wait_for
+from tests.conftest import wait_for
+from tests.service.conftest import SHORT, long_run, make_settings
 
 
 def _client(settings: Settings, pool: WorkerPool | None) -> Any:

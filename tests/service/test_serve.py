@@ -18,7 +18,8 @@ import sqlalchemy as sa
 
 from service.storage.db import Database
 from service.storage.models import run_attempts
-from tests.service.conftest import SHORT, long_run, wait_for
+from tests.conftest import wait_for
+from tests.service.conftest import SHORT, long_run
 
 
 def serve_command(workers: int, host: str | None = None, log_level: str = "warning") -> list[str]:

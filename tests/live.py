@@ -1,8 +1,10 @@
-"""A real ``spinaxis serve`` in a subprocess: uvicorn on a free 127.0.0.1 port, local workers, on the
-database it is given (the session's SQLite or PostgreSQL, tests/contract/conftest.py ``databases``).
+"""Live servers for the test suites: a real ``spinaxis serve`` in a subprocess (:func:`start_server`), or
+an app object served by uvicorn in a thread (:func:`serve_app`), on a free 127.0.0.1 port.
 
-The server applies the migrations itself, prints ``listening on http://HOST:PORT`` (port 0 picks a
-free one) and answers ``/readyz`` with 200 once a worker has compiled the engine and registered.
+``start_server`` runs uvicorn and local workers on the database it is given (the session's SQLite
+or PostgreSQL, the ``databases`` fixture of tests/conftest.py). The server applies the migrations
+itself, prints ``listening on http://HOST:PORT`` (port 0 picks a free one) and answers ``/readyz``
+with 200 once a worker has compiled the engine and registered.
 """
 
 from __future__ import annotations
@@ -10,15 +12,19 @@ from __future__ import annotations
 import os
 import re
 import signal
+import socket
 import subprocess
 import sys
+import threading
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import httpx
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[1]
 _LISTENING = re.compile(r"listening on (http://[\d.]+:\d+)")
 # The caller's SPINAXIS_* settings do not reach the server (its database, limits and workers are
 # the test's), except the choice of engine build.
@@ -130,3 +136,29 @@ def _wait_ready(server: LiveServer, deadline: float) -> None:
                 last = repr(exc)
             time.sleep(0.2)
     raise RuntimeError(f"not ready in time; last /readyz: {last[:500]}")
+
+
+def serve_app(app: Any) -> tuple[str, Callable[[], None]]:
+    """Serve ``app`` with uvicorn in a thread on a free 127.0.0.1 port: its base URL and a stop function."""
+    import uvicorn
+
+    sock = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+    sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+    sock.bind(("127.0.0.1", 0))
+    sock.listen(128)
+    port = sock.getsockname()[1]
+    server = uvicorn.Server(uvicorn.Config(app, log_level="warning", access_log=False, lifespan="off"))
+    thread = threading.Thread(target=server.run, kwargs={"sockets": [sock]}, name="test-uvicorn", daemon=True)
+    thread.start()
+    deadline = time.monotonic() + 30.0
+    while not server.started:
+        if time.monotonic() > deadline or not thread.is_alive():
+            raise RuntimeError("uvicorn did not start")
+        time.sleep(0.05)
+
+    def stop() -> None:
+        server.should_exit = True
+        thread.join(timeout=15.0)
+        sock.close()
+
+    return f"http://127.0.0.1:{port}", stop
