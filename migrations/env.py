@@ -1,4 +1,7 @@
-"""Alembic environment: the URL comes from the config (set in code by service.storage.db.alembic_config)."""
+"""Alembic environment: the URL comes from the config (set in code by service.storage.db.alembic_config).
+
+It stands on service.storage alone (the tables and the engine factory), never on the app or its settings.
+"""
 
 from __future__ import annotations
 
