@@ -1,7 +1,7 @@
 """Engine speed: ns per RK4 step in the loop, and the 200-minute scan preset end to end.
 
 Measures, in one process so that the machine's drift hits every figure alike:
-  1. the dynamics loop alone (RK4 + gravity gradient, engine.integrators.propagate), gg-free-spin;
+  1. the dynamics loop alone (RK4 + gravity gradient, engine.core.integrators.propagate), gg-free-spin;
   2. the full simulation loop (sensors, flight software, valves, telemetry), gg-free-spin preset;
   3. the full loop on the celestial-scan preset (200 minutes, four control intervals);
   4. Basilisk on the same free-spin case, when `bsk` is installed, and the ratios.
@@ -19,10 +19,10 @@ import numpy as np
 
 
 def dynamics_only(repeat: int) -> float:
-    from engine.dynamics import inertia9
-    from engine.integrators import propagate
+    from engine.core.dynamics import inertia9
+    from engine.core.integrators import propagate
     from engine.presets import resolve
-    from engine.sim.setup import build
+    from engine.setup import build
 
     run = build(resolve("gg-free-spin"))
     x0 = run.S[:7].copy()
@@ -41,8 +41,8 @@ def dynamics_only(repeat: int) -> float:
 
 def full_loop(preset: str, repeat: int) -> tuple[float, int]:
     from engine.presets import resolve
-    from engine.sim.run import advance
-    from engine.sim.setup import build
+    from engine.run import advance
+    from engine.setup import build
 
     scenario = resolve(preset)
     advance(build(scenario), 1)  # warm-up / load the compiled loop

@@ -16,12 +16,13 @@ import time
 
 import numpy as np
 
-from engine import jit
-from engine.dynamics import principal_coefficients
-from engine.integrators import half_step_rotation, momentum_I, orbit_trig, rk4_step_principal
+from engine.core import jit
+from engine.core.dynamics import principal_coefficients
+from engine.core.environment import half_step_rotation, orbit_trig
+from engine.core.integrators import momentum_I, rk4_step_principal
+from engine.core.layout import S_X
 from engine.presets import resolve
-from engine.sim.setup import build
-from engine.sim.state import S_X
+from engine.setup import build
 
 # Rows of the flat block: x 0-6, orbit trig 7-10, H 11-13, principal inertia 14-16, coefficients 17-19.
 ROWS = 20

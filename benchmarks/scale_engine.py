@@ -1,13 +1,13 @@
 """The engine alone on a Monte Carlo of the 200-minute celestial-scan preset: members side by side.
 
 The same members as benchmarks/scale_montecarlo.py (inertia dispersed 1 % per axis, each its own
-noise seed), run by engine.sim.batch.simulate_many in one process with 1 and 2 engine threads
+noise seed), run by engine.batch.simulate_many in one process with 1 and 2 engine threads
 (NUMBA_NUM_THREADS); no service, no database. Reported: wall time, the compiled loop's share of the
 threads' time, ns per member-step (wall x threads / (members x steps)), peak RSS. The thread count
 must be set before numba starts, so each count runs in its own process.
 
 By default every result stays in memory to the end. With ``--stream`` each is taken as soon as it
-and those before it have finished (engine.sim.batch.simulate_each) and its telemetry dropped, its
+and those before it have finished (engine.batch.simulate_each) and its telemetry dropped, its
 metrics kept: what a worker does once it has stored a member.
 
     python benchmarks/scale_engine.py --members 1000 --threads 1,2
@@ -32,7 +32,7 @@ REPO = Path(__file__).resolve().parent.parent
 
 def _one(members: int, channels: str, noise: bool, stream: bool) -> dict[str, float]:
     from benchmarks.scale_montecarlo import sweep_body
-    from engine.sim.batch import simulate_each, simulate_many
+    from engine.batch import simulate_each, simulate_many
     from engine.sweeps import base_scenario, expand
     from schemas.sweeps import SweepCreate
 

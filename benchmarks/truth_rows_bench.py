@@ -16,12 +16,12 @@ import time
 
 import numpy as np
 
+from engine.core import layout
+from engine.core.layout import C_N_REC
+from engine.core.truth import NO_ROW, TRUTH_ROW_NAMES, truth_rows
 from engine.presets import PRESETS, resolve
-from engine.sim import layout
-from engine.sim.run import advance
-from engine.sim.setup import build
-from engine.sim.state import C_N_REC
-from engine.telemetry import NO_ROW, TRUTH_ROW_NAMES, truth_rows
+from engine.run import advance
+from engine.setup import build
 
 SETS = {
     "monte-carlo rows": (("delta_x", "delta_y", "spin_rate_error", "h_x", "h_y", "h_z"), True),

@@ -13,7 +13,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
-    from engine.sim.run import SimResult
+    from engine.run import SimResult
     from schemas.scenario import Scenario
 
 
@@ -22,10 +22,10 @@ def simulate(
 ) -> SimResult:
     """Run a preset name, a scenario dict or a Scenario (with dotted-path overrides) to the end.
 
-    Keyword arguments go to :func:`engine.sim.run.simulate` (``progress``, ``should_cancel``).
+    Keyword arguments go to :func:`engine.run.simulate` (``progress``, ``should_cancel``).
     """
     from engine.presets import resolve
-    from engine.sim.run import simulate as _simulate
+    from engine.run import simulate as _simulate
     from schemas.scenario import Scenario as _Scenario
 
     if isinstance(scenario, str):

@@ -1,9 +1,9 @@
 """Ahead-of-time build of the simulation loop (numba.pycc), for processes that run one scenario.
 
-``compile_aot()`` exports :func:`engine.sim.loop.run_chunk`, :func:`engine.telemetry.truth_rows` and
-:func:`engine.sim.metrics.open_loop_statistics`, each with its one signature, into a plain extension
+``compile_aot()`` exports :func:`engine.core.loop.run_chunk`, :func:`engine.telemetry.truth_rows` and
+:func:`engine.metrics.open_loop_statistics`, each with its one signature, into a plain extension
 module under the engine cache (named after the hash of the engine sources, so a changed engine is
-never served by an old build). engine/jit.py loads it when ``SPINAXIS_ENGINE=aot``.
+never served by an old build). engine/core/jit.py loads it when ``SPINAXIS_ENGINE=aot``.
 """
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ import os
 import subprocess
 import sys
 
-from engine.jit import AOT_DIR, AOT_MODULE
+from engine.core.jit import AOT_DIR, AOT_MODULE
 
 _NO_PYCC = 3  # the build's exit status when numba.pycc cannot be imported
 
@@ -25,9 +25,9 @@ try:
 except ImportError as exc:
     print(f"numba.pycc is not importable: {{exc}}", file=sys.stderr)
     sys.exit({no_pycc})
-from engine.sim.loop import run_chunk
-from engine.telemetry import truth_rows
-from engine.sim.metrics import open_loop_statistics
+from engine.core.loop import run_chunk
+from engine.core.truth import truth_rows
+from engine.metrics import open_loop_statistics
 f1, f2, f3, i1 = types.float64[:], types.float64[:, :], types.float64[:, :, :], types.int64[:]
 t9 = types.UniTuple(types.float64, 9)
 cc = CC({module!r})

@@ -46,7 +46,7 @@ def peak_secular_sun_angle_deg(node_deg: float = PEAK_NODE_DEG, inclination_deg:
 @cache
 def sunrise_arg_latitude_deg(node_deg: float, inclination_deg: float, sun_angle_deg: float) -> float:
     """Orbit position alpha [deg] of sunrise (shadow exit), cylindrical shadow, frozen geometry."""
-    from engine.orbit import CircularOrbit
+    from engine.analysis.orbit import CircularOrbit
 
     orbit = CircularOrbit.from_altitude(
         ALTITUDE_M, math.radians(inclination_deg), math.radians(node_deg), 0.0, math.radians(sun_angle_deg),
@@ -75,8 +75,8 @@ def _orbit(alpha_after_sunrise_deg: float) -> dict[str, Any]:
 
 
 def _revs_rpm(revs_per_orbit: int) -> float:
+    from engine.analysis.orbit import orbit_period
     from engine.constants import R_EARTH_M
-    from engine.orbit import orbit_period
 
     return revs_per_orbit / orbit_period(R_EARTH_M + ALTITUDE_M) * 60.0
 

@@ -1,14 +1,21 @@
-"""Truth channels derived, batch-first, from recorded states: one vectorised pass after the loop."""
+"""Recorded rows -> telemetry channels in the catalog units, and event rows -> event dicts.
+
+Also the truth channels as whole-array numpy formulas (:func:`truth_channels`), the reference that
+engine.core.truth.truth_rows is tested against.
+"""
 
 from __future__ import annotations
 
-import math
+from collections.abc import Collection
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from engine.dynamics import Matrix9, dcm_BI
-from engine.gravity_gradient import gg_torque
-from engine.integrators import (
+from engine.core import jit
+from engine.core import layout as L
+from engine.core.environment import shadow_distances
+from engine.core.frames import dcm_BI
+from engine.core.layout import (
     ORB_ALPHA0,
     ORB_BETA0,
     ORB_BETA_RATE,
@@ -22,35 +29,120 @@ from engine.integrators import (
     ORB_THETA0,
     ORB_THETA_RATE,
 )
-from engine.jit import inline_kernel, kernel
-from engine.series import (
-    ASIN_SERIES_MAX,
-    COS_SINC_SERIES_MAX_SQ,
-    asin_series,
-    asin_small,
-    cos_sinc_series,
-    cos_sinc_sq,
-)
+from engine.core.truth import NO_ROW, TRUTH_ROW_NAMES, truth_rows
+from engine.units import DEG
+from schemas.telemetry import CHANNELS
+
+if TYPE_CHECKING:
+    from engine.setup import RunArrays
+
+AXES = ("x", "y", "z")
+
+# SI value -> catalog unit
+_SCALE = {"deg": 1.0 / DEG, "deg_s": 1.0 / DEG, "pct": 100.0}
+
+
+# The REC row of each channel read straight from the record (the loop writes it, this module reads
+# it); every other channel is computed from the state rows (truth_rows) or is the time.
+_STATE_ROWS = tuple(range(L.REC_X, L.REC_X + 7))
+_REC_ROW: dict[str, int] = {}
+for _name, _row in L.REC_CHANNEL_ROWS.items():
+    if _row in L.REC_WIDTHS:
+        _REC_ROW.update({f"{_name}_{axis}": _row + j for j, axis in enumerate(AXES)})
+    else:
+        _REC_ROW[_name] = _row
+
+
+def record_mask(names: Collection[str] | None) -> int:
+    """Bit mask of the REC rows the loop must write for the channels ``names`` (None: every row)."""
+    if names is None:
+        return L.REC_ALL
+    mask = 1 << L.REC_T
+    for name in names:
+        if name != "t":
+            for row in (_REC_ROW[name],) if name in _REC_ROW else _STATE_ROWS:
+                mask |= 1 << row
+    if "ref_error" in names:  # completed from the attitude after the loop (truth_rows)
+        for row in _STATE_ROWS:
+            mask |= 1 << row
+    return mask
+
+
+def channels_from_record(
+    rec: np.ndarray, run: RunArrays, names: Collection[str] | None = None, views: Collection[str] = ()
+) -> dict[str, np.ndarray]:
+    """The catalog channels ``names`` (default: all) as float64 arrays in the catalog's unit, catalog order.
+
+    ``rec`` is the loop's ``REC[:, :samples]`` (one row per recorded column), written at least in the
+    rows of ``record_mask(names)``; the arrays returned are new, never views of it, except the
+    channels in ``views`` that need no unit conversion: those a caller reads before the record is
+    reused (the metrics' own channels) are not copied. The loop writes ``ref_error`` in Mode 3 only:
+    its row in ``rec`` is completed here, in place (:func:`engine.telemetry.truth_rows`).
+    """
+    t = rec[L.REC_T]
+    X = rec[L.REC_X : L.REC_X + 7]
+    si: dict[str, np.ndarray] = {"t": t}
+    # in_eclipse is the loop's own record (_REC_ROW), not recomputed here.
+    want = np.array(
+        [name != "in_eclipse" and (names is None or name in names) for name in TRUTH_ROW_NAMES], dtype=np.uint8
+    )
+    ref_err = rec[L.REC_REF_ERR] if names is None or "ref_error" in names else NO_ROW
+    truth = jit.compiled(truth_rows)(
+        t, X, run.orb, np.ascontiguousarray(run.I_B), float(run.spin_ref_rad_s), want, ref_err
+    )
+    si.update(zip((name for j, name in enumerate(TRUTH_ROW_NAMES) if want[j]), truth, strict=True))
+    for j, name in enumerate(("q0", "q1", "q2", "q3", "omega_x", "omega_y", "omega_z")):
+        si[name] = X[j]
+    si.update({name: rec[row] for name, row in _REC_ROW.items()})
+    out = {}
+    for ch in CHANNELS:
+        if names is not None and ch.name not in names:
+            continue
+        values = np.asarray(si[ch.name], dtype=np.float64)
+        scale = _SCALE.get(ch.unit)
+        if scale is not None:
+            out[ch.name] = values * scale
+        else:
+            out[ch.name] = values if ch.name in views else values.copy()
+    return out
+
+
+def events_from_record(ev: np.ndarray) -> list[dict[str, Any]]:
+    """JSON-safe event dicts, in time order; times and pulse widths rounded to the nanosecond."""
+    ev = ev[np.argsort(ev[:, L.EV_T], kind="stable")]
+    # Columns as Python lists up front, rounded by numpy in one pass: element by element, indexing
+    # and round() cost three times the dicts (the 118 events of a celestial-scan member: 204 -> 71 us).
+    kinds = ev[:, L.EV_TYPE].astype(np.int64).tolist()
+    times = np.round(ev[:, L.EV_T], 9).tolist()
+    axes = ev[:, L.EV_AXIS].astype(np.int64).tolist()
+    signs = ev[:, L.EV_SIGN].astype(np.int64).tolist()
+    values = ev[:, L.EV_VALUE].tolist()
+    widths = np.round(ev[:, L.EV_VALUE], 9).tolist()
+    names = L.EVENT_NAMES
+    out: list[dict[str, Any]] = []
+    for kind, t, axis, sign, value, width in zip(kinds, times, axes, signs, values, widths, strict=True):
+        item: dict[str, Any] = {"t_s": t, "type": names.get(kind, str(kind))}
+        if kind == L.EV_PULSE:
+            item["axis"] = AXES[axis]
+            item["sign"] = sign
+            item["width_s"] = width
+        elif kind == L.EV_MODE:
+            item["mode"] = L.MODE_NAMES[int(value)]
+        elif kind == L.EV_OFFSET:
+            item["offset_deg"] = value / DEG
+        out.append(item)
+    return out
 
 
 def dcm_from_quat_batch(q: np.ndarray) -> np.ndarray:
-    """``[n, 3, 3]`` DCMs from ``[n, 4]`` scalar-first quaternions (maps I to B components)."""
-    q0, q1, q2, q3 = q[:, 0], q[:, 1], q[:, 2], q[:, 3]
-    C = np.empty((q.shape[0], 3, 3))
-    C[:, 0, 0] = q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3
-    C[:, 0, 1] = 2.0 * (q1 * q2 + q0 * q3)
-    C[:, 0, 2] = 2.0 * (q1 * q3 - q0 * q2)
-    C[:, 1, 0] = 2.0 * (q1 * q2 - q0 * q3)
-    C[:, 1, 1] = q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3
-    C[:, 1, 2] = 2.0 * (q2 * q3 + q0 * q1)
-    C[:, 2, 0] = 2.0 * (q1 * q3 + q0 * q2)
-    C[:, 2, 1] = 2.0 * (q2 * q3 - q0 * q1)
-    C[:, 2, 2] = q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3
-    return C
+    """``[n, 3, 3]`` DCMs from ``[n, 4]`` scalar-first quaternions (maps I to B components): the core's
+    :func:`engine.core.frames.dcm_BI`, element by element on the columns."""
+    dcm = getattr(dcm_BI, "py_func", dcm_BI)  # the Python source: it takes arrays as well as floats
+    return np.stack(dcm(q[:, 0], q[:, 1], q[:, 2], q[:, 3]), axis=-1).reshape(q.shape[0], 3, 3)
 
 
 def dcm_iI_batch(theta_s: np.ndarray, gamma: float) -> np.ndarray:
-    """``[n, 3, 3]``: rows x_i, y_i, z_i in frame I (see engine.orbit.dcm_iI)."""
+    """``[n, 3, 3]``: rows x_i, y_i, z_i in frame I (see engine.analysis.orbit.dcm_iI)."""
     ct, st = np.cos(theta_s), np.sin(theta_s)
     cg, sg = np.cos(gamma), np.sin(gamma)
     C = np.zeros((theta_s.shape[0], 3, 3))
@@ -80,15 +172,14 @@ def sun_I_batch(t: np.ndarray, orb: np.ndarray) -> np.ndarray:
 
 
 def eclipse_batch(t: np.ndarray, orb: np.ndarray, r: np.ndarray | None = None) -> np.ndarray:
-    """``[n]`` bool, cylindrical shadow (as engine.orbit.CircularOrbit.shadow_batch < 0).
+    """``[n]`` bool, in the cylindrical shadow (:func:`engine.core.environment.shadow_distance` < 0).
 
     ``r``: the nadir_I_batch positions at ``t``, when the caller has them already.
     """
     r = nadir_I_batch(t, orb) if r is None else r
     s = sun_I_batch(t, orb)
     d = np.einsum("ni,ni->n", r, s)
-    R = orb[ORB_RADIUS]
-    return (d < 0.0) & (R * R * (1.0 - d * d) < orb[ORB_R_BODY] ** 2)
+    return shadow_distances(d, orb[ORB_RADIUS], orb[ORB_R_BODY]) < 0.0
 
 
 def truth_channels(t: np.ndarray, X: np.ndarray, orb: np.ndarray, I_B: np.ndarray, spin_ref_rad_s: float) -> dict:
@@ -135,236 +226,3 @@ def truth_channels(t: np.ndarray, X: np.ndarray, orb: np.ndarray, I_B: np.ndarra
         "in_eclipse": eclipse_batch(t, orb, nadir).astype(float),
     }
     return out
-
-
-# truth_rows' ref_err when there is no ref_error row to complete.
-NO_ROW = np.empty(0)
-
-
-# Columns of truth_rows, in order: the channels of truth_channels but q0..q3 and omega (copied).
-TRUTH_ROW_NAMES = (
-    "theta", "phi", "psi", "delta_x", "delta_y", "error", "spin_rate_error",
-    "torque_gg_x", "torque_gg_y", "torque_gg_z", "h_x", "h_y", "h_z", "in_eclipse",
-)  # fmt: skip
-
-
-@kernel
-def truth_rows(
-    t: np.ndarray,
-    X: np.ndarray,
-    orb: np.ndarray,
-    I_B: np.ndarray,
-    spin_ref_rad_s: float,
-    want: np.ndarray,
-    ref_err: np.ndarray,
-) -> np.ndarray:
-    """``[sum(want), n]``: the truth_channels asked for, sample by sample in compiled passes (SI, rad).
-
-    ``X`` is ``[7, n]``, the state one component per row (the loop's record layout); ``want[j]``
-    (0 or 1) asks for column j of TRUTH_ROW_NAMES, and the rows returned are those asked for, in that
-    order. The same formulas as :func:`truth_channels` (the reference, tests/engine/test_truth_rows.py),
-    without its n x 3 x 3 temporaries; a group of columns not asked for costs nothing.
-
-    ``ref_err``: the record's ``ref_error`` row (or an empty array), completed in place where the loop
-    left NaN, every sample outside Mode 3: there the reference axis is the Sun line, and the angle
-    [rad] is ``error``'s, asin(|(b20, b21)|) below 7 deg (relative error up to |q|² - 1, at most
-    QUAT_NORM_TOL, as the other DCM-derived rows). Inside the loop it cost ~25 ns a sample, here ~8.
-
-    Two passes: the rows that take only polynomials (delta_x, delta_y, the ref_error completion,
-    spin_rate_error, h) go first, with no branch and no call in a sample, which the compiler
-    vectorises (a celestial-scan member's six rows: 488 -> 150 us); a sample where one of their
-    series does not hold is marked and done in the second pass, the scalar one that also gives the
-    rows that need libm (the angles, the Sun error, the torque, the eclipse flag). Both passes take
-    the same formulas (the series where they hold), so a sample's values do not depend on its pass.
-    """
-    n = t.shape[0]
-    row = np.full(14, -1, dtype=np.int64)
-    m = 0
-    for j in range(14):
-        if want[j]:
-            row[j] = m
-            m += 1
-    out = np.empty((m, n))
-    angles = want[0] or want[1] or want[2]
-    sun = want[3] or want[4]
-    sun_err = want[5]
-    fill = ref_err.shape[0] > 0
-    frame_i = angles or sun or sun_err or fill
-    torque = want[7] or want[8] or want[9]
-    momentum = want[10] or want[11] or want[12]
-    nadir = torque or want[13]
-    cg, sg = math.cos(orb[ORB_GAMMA]), math.sin(orb[ORB_GAMMA])
-    c_th0, s_th0 = math.cos(orb[ORB_THETA0]), math.sin(orb[ORB_THETA0])
-    cx, sx = orb[ORB_COS_XI], orb[ORB_SIN_XI]
-    K, R, Rb = orb[ORB_K], orb[ORB_RADIUS], orb[ORB_R_BODY]
-    I9 = (I_B[0, 0], I_B[0, 1], I_B[0, 2], I_B[1, 0], I_B[1, 1], I_B[1, 2], I_B[2, 0], I_B[2, 1], I_B[2, 2])
-    fast = sun or want[6] or momentum or fill
-    redo = np.ones(n, dtype=np.uint8)
-    if fast:
-        # Without a row to complete, a row of zeros: a load that depends on a flag keeps the
-        # compiler from vectorising (328 against 127 us).
-        ref_row = ref_err if fill else np.zeros(n)
-        _polynomial_rows(t, X, orb, I9, spin_ref_rad_s, want, row, out, ref_row, redo)
-    general = angles or sun_err or nadir
-    for r in range(n):
-        again = redo[r] == 1  # the polynomial rows of this sample are still to do
-        if not general and not again:
-            continue
-        c00, c01, c02, c10, c11, c12, c20, c21, c22 = dcm_BI(X[0, r], X[1, r], X[2, r], X[3, r])
-        w0, w1, w2 = X[4, r], X[5, r], X[6, r]
-        if want[6] and again:
-            out[row[6], r] = (w2 - spin_ref_rad_s) / spin_ref_rad_s
-        if frame_i or want[13]:
-            # theta_s = theta0 + rate t by angle addition: the Sun moves ~1e-7 rad/s, so the
-            # increment takes the small-angle series (and its sum is never rounded).
-            d = orb[ORB_THETA_RATE] * t[r]
-            cd, sinc_d = cos_sinc_sq(d * d)
-            sd = d * sinc_d
-            ct, st = c_th0 * cd - s_th0 * sd, s_th0 * cd + c_th0 * sd
-            # rows x_i, y_i, z_i of frame i in I (dcm_iI_batch)
-            x0, x1, x2 = -sg, -cg, 0.0
-            y0, y1, y2 = ct * cg, -ct * sg, -st
-            z0, z1, z2 = st * cg, -st * sg, ct
-            if frame_i:
-                # [b_jk] = C_BI C_iI^T (Eq. 1): row j of C_BI against row k of C_iI
-                b01 = c00 * y0 + c01 * y1 + c02 * y2
-                b02 = c00 * z0 + c01 * z1 + c02 * z2
-                b11 = c10 * y0 + c11 * y1 + c12 * y2
-                b12 = c10 * z0 + c11 * z1 + c12 * z2
-                b20 = c20 * x0 + c21 * x1 + c22 * x2
-                b21 = c20 * y0 + c21 * y1 + c22 * y2
-                b22 = c20 * z0 + c21 * z1 + c22 * z2
-                if angles:
-                    th, ph, ps = math.atan2(b20, b22), math.asin(min(1.0, max(-1.0, -b21))), math.atan2(b01, b11)
-                    if want[0]:
-                        out[row[0], r] = th  # inverse of Eq. 2
-                    if want[1]:
-                        out[row[1], r] = ph
-                    if want[2]:
-                        out[row[2], r] = ps
-                if want[3] and again:
-                    out[row[3], r] = asin_small(min(1.0, max(-1.0, b12)))  # Eq. 15
-                if want[4] and again:
-                    out[row[4], r] = -asin_small(min(1.0, max(-1.0, b02)))
-                if sun_err:
-                    out[row[5], r] = math.atan2(math.hypot(b20, b21), b22)
-                if fill and again and math.isnan(ref_err[r]):
-                    s_err = math.sqrt(b20 * b20 + b21 * b21)
-                    ref_err[r] = asin_small(s_err) if b22 > 0.0 and s_err <= ASIN_SERIES_MAX else math.atan2(s_err, b22)
-        if nadir:
-            a = orb[ORB_ALPHA0] + orb[ORB_N] * t[r]
-            b = orb[ORB_BETA0] + orb[ORB_BETA_RATE] * t[r]
-            ca, sa, cb, sb = math.cos(a), math.sin(a), math.cos(b), math.sin(b)
-            r0, r1, r2 = ca * sb + sa * cx * cb, sa * sx, ca * cb - sa * cx * sb  # nadir_I_batch
-            if torque:
-                n0 = c00 * r0 + c01 * r1 + c02 * r2
-                n1 = c10 * r0 + c11 * r1 + c12 * r2
-                n2 = c20 * r0 + c21 * r1 + c22 * r2
-                g = gg_torque(K, I9, n0, n1, n2)  # Eq. A1
-                for j in range(3):
-                    if want[7 + j]:
-                        out[row[7 + j], r] = g[j]
-            if want[13]:
-                d = r0 * z0 + r1 * z1 + r2 * z2
-                out[row[13], r] = 1.0 if (d < 0.0 and R * R * (1.0 - d * d) < Rb * Rb) else 0.0
-        if momentum and again:
-            _momentum_I(I9, c00, c01, c02, c10, c11, c12, c20, c21, c22, w0, w1, w2, want, row, out, r)
-    return out
-
-
-@inline_kernel
-def _h_inertial(
-    I9: Matrix9, c00: float, c01: float, c02: float, c10: float, c11: float, c12: float, c20: float, c21: float,
-    c22: float, w0: float, w1: float, w2: float,
-) -> tuple[float, float, float]:  # fmt: skip
-    """Angular momentum in frame I, H_I = C_BI^T (I_B w) [N·m·s]."""
-    h0 = I9[0] * w0 + I9[1] * w1 + I9[2] * w2
-    h1 = I9[3] * w0 + I9[4] * w1 + I9[5] * w2
-    h2 = I9[6] * w0 + I9[7] * w1 + I9[8] * w2
-    return c00 * h0 + c10 * h1 + c20 * h2, c01 * h0 + c11 * h1 + c21 * h2, c02 * h0 + c12 * h1 + c22 * h2
-
-
-@inline_kernel
-def _momentum_I(
-    I9: Matrix9, c00: float, c01: float, c02: float, c10: float, c11: float, c12: float, c20: float, c21: float,
-    c22: float, w0: float, w1: float, w2: float, want: np.ndarray, row: np.ndarray, out: np.ndarray, r: int,
-) -> None:  # fmt: skip
-    """The rows h_x, h_y, h_z asked for at sample r (:func:`_h_inertial`)."""
-    H = _h_inertial(I9, c00, c01, c02, c10, c11, c12, c20, c21, c22, w0, w1, w2)
-    for j in range(3):
-        if want[10 + j]:
-            out[row[10 + j], r] = H[j]
-
-
-@inline_kernel
-def _row_view(out: np.ndarray, row: np.ndarray, j: int) -> np.ndarray:
-    """Row ``row[j]`` of ``out`` (column j of TRUTH_ROW_NAMES); an empty array when not asked for."""
-    return out[row[j]] if row[j] >= 0 else np.empty(0)
-
-
-@kernel
-def _polynomial_rows(
-    t: np.ndarray, X: np.ndarray, orb: np.ndarray, I9: Matrix9, spin_ref_rad_s: float, want: np.ndarray,
-    row: np.ndarray, out: np.ndarray, ref_err: np.ndarray, redo: np.ndarray,
-) -> None:  # fmt: skip
-    """truth_rows' first pass: its rows delta_x, delta_y, spin_rate_error and h, and the ref_error
-    completion, at every sample where their series hold (redo[r] = 0); at the others (redo[r] = 1)
-    ref_error is left as it was and the rows are to be written again. The Sun angle takes
-    cos_sinc_sq's series, the deltas and ref_error asin_small's. ``ref_err``: n values, NaN where
-    ref_error is to be completed.
-
-    The flags are read and the rows taken as 1-D views before the loop: indexed through ``want``
-    and ``row`` inside it, each store could alias them for the compiler, which then neither hoists
-    the loads nor vectorises (410 against 150 us).
-    """
-    cg, sg = math.cos(orb[ORB_GAMMA]), math.sin(orb[ORB_GAMMA])
-    c_th0, s_th0 = math.cos(orb[ORB_THETA0]), math.sin(orb[ORB_THETA0])
-    rate = orb[ORB_THETA_RATE]
-    w_dx, w_dy, w_spin = want[3] != 0, want[4] != 0, want[6] != 0
-    no_dx, no_dy = not w_dx, not w_dy
-    w_h = want[10] != 0 or want[11] != 0 or want[12] != 0
-    dx, dy, spin = _row_view(out, row, 3), _row_view(out, row, 4), _row_view(out, row, 6)
-    hx, hy, hz = _row_view(out, row, 10), _row_view(out, row, 11), _row_view(out, row, 12)
-    w_hx, w_hy, w_hz = want[10] != 0, want[11] != 0, want[12] != 0
-    for r in range(t.shape[0]):
-        c00, c01, c02, c10, c11, c12, c20, c21, c22 = dcm_BI(X[0, r], X[1, r], X[2, r], X[3, r])
-        d = rate * t[r]
-        cd, sinc_d = cos_sinc_series(d * d)
-        sd = d * sinc_d
-        ct, st = c_th0 * cd - s_th0 * sd, s_th0 * cd + c_th0 * sd
-        x0, x1 = -sg, -cg
-        y0, y1, y2 = ct * cg, -ct * sg, -st
-        z0, z1, z2 = st * cg, -st * sg, ct
-        b02 = c00 * z0 + c01 * z1 + c02 * z2
-        b12 = c10 * z0 + c11 * z1 + c12 * z2
-        b20 = c20 * x0 + c21 * x1
-        b21 = c20 * y0 + c21 * y1 + c22 * y2
-        b22 = c20 * z0 + c21 * z1 + c22 * z2
-        a12, a02 = min(1.0, max(-1.0, b12)), min(1.0, max(-1.0, b02))
-        s_err = math.sqrt(b20 * b20 + b21 * b21)
-        e = ref_err[r]
-        # & and |, not and and or: each short circuit is a branch in the sample.
-        ok = (
-            (d * d < COS_SINC_SERIES_MAX_SQ)
-            & (no_dx | (abs(a12) <= ASIN_SERIES_MAX))
-            & (no_dy | (abs(a02) <= ASIN_SERIES_MAX))
-            & ((e == e) | ((b22 > 0.0) & (s_err <= ASIN_SERIES_MAX)))
-        )
-        redo[r] = 0 if ok else 1
-        # Written whether or not the series hold (the second pass writes those samples again), so
-        # that a sample has no branch; ref_error only where it is to be completed, and can be here.
-        if w_dx:
-            dx[r] = asin_series(a12)  # Eq. 15
-        if w_dy:
-            dy[r] = -asin_series(a02)
-        if w_spin:
-            spin[r] = (X[6, r] - spin_ref_rad_s) / spin_ref_rad_s
-        ref_err[r] = asin_series(s_err) if ok & (e != e) else e
-        if w_h:
-            H0, H1, H2 = _h_inertial(I9, c00, c01, c02, c10, c11, c12, c20, c21, c22, X[4, r], X[5, r], X[6, r])
-            if w_hx:
-                hx[r] = H0
-            if w_hy:
-                hy[r] = H1
-            if w_hz:
-                hz[r] = H2

@@ -15,7 +15,7 @@ import math
 from collections.abc import Callable
 from typing import Any
 
-from engine.secular import SecularReport, secular_report
+from engine.analysis.secular import SecularReport, secular_report
 from engine.units import kg_m2_to_slug_ft2, nmi_to_m, rpm_to_rad_s, slug_ft2_to_kg_m2
 from service.cli.errors import CLIError
 

@@ -52,7 +52,7 @@ def _import_engine_aot() -> None:
     before = os.environ.get("SPINAXIS_ENGINE")
     os.environ.setdefault("SPINAXIS_ENGINE", "aot")
     try:
-        importlib.import_module("engine.jit")
+        importlib.import_module("engine.core.jit")
     finally:
         if before is None:
             os.environ.pop("SPINAXIS_ENGINE", None)
@@ -60,7 +60,7 @@ def _import_engine_aot() -> None:
 
 def main(argv: Sequence[str] | None = None) -> int:
     words = list(sys.argv[1:] if argv is None else argv)
-    if words and words[0] in _AOT_COMMANDS and "engine.jit" not in sys.modules:
+    if words and words[0] in _AOT_COMMANDS and "engine.core.jit" not in sys.modules:
         _import_engine_aot()
     parser = build_parser()
     args = parser.parse_args(words)

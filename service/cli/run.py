@@ -74,8 +74,8 @@ def run_command(args: argparse.Namespace) -> int:
     except OSError as exc:
         raise CLIError(f"--out {args.out}: {exc.strerror}") from None
 
-    from engine.sim.run import simulate
-    from service.reports.files import write_csv, write_json
+    from engine.reports.files import write_csv, write_json
+    from engine.run import simulate
 
     progress = None
     if not args.quiet:
@@ -97,7 +97,7 @@ def run_command(args: argparse.Namespace) -> int:
     write_json(args.out / "events.json", result.events)
     write_json(args.out / "metrics.json", {"status": result.status, "error": result.error, **result.metrics})
     if not args.no_plots and result.telemetry.get("t") is not None and len(result.telemetry["t"]) > 1:
-        from service.reports.plots import write_plots
+        from engine.reports.plots import write_plots
 
         write_plots(args.out, result.telemetry, result.metrics)
     if not args.quiet:

@@ -16,7 +16,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def validate_command(args: argparse.Namespace) -> int:
-    from service.reports.validation import build_report
+    from engine.reports.validation import build_report
 
     def progress(step: str) -> None:
         print(f"spinaxis validate: {step}", file=sys.stderr)

@@ -1,4 +1,4 @@
-"""JSON the dashboard needs beyond /v1: the Fig. 9 curves (engine.secular) and the server's capabilities.
+"""JSON the dashboard needs beyond /v1: the Fig. 9 curves (engine.analysis.secular) and the server's capabilities.
 
 Bad query values are refused by FastAPI's own validation (typed, bounded ``Query`` parameters), which
 the app's problem handlers turn into 422 ``application/problem+json`` documents.
@@ -15,8 +15,7 @@ from fastapi import APIRouter, Query, Request
 from fastapi.responses import Response
 from starlette.routing import Match
 
-from engine.constants import OBLIQUITY_PAPER_RAD
-from engine.secular import (
+from engine.analysis.secular import (
     MAX_CONDITION_SINE,
     PAPER_MAXIMA_COUNT,
     PEAK_NORMALIZED_TORQUE,
@@ -24,6 +23,7 @@ from engine.secular import (
     fig9_table,
     zero_condition_theta_s,
 )
+from engine.constants import OBLIQUITY_PAPER_RAD
 
 router = APIRouter(prefix="/dashboard/api", include_in_schema=False)
 

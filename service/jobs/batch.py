@@ -21,7 +21,7 @@ from service.jobs.queue import Job
 
 def member_bytes(scenario: dict[str, Any]) -> int:
     """Engine buffer memory of a stored member scenario [bytes] (huge when it does not say)."""
-    from engine.sim.setup import buffer_bytes_for
+    from engine.setup import buffer_bytes_for
 
     try:
         return buffer_bytes_for(

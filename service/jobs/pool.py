@@ -105,9 +105,9 @@ def worker_process_main(
 
 def warm_up() -> None:
     """Compile (or load from the numba cache) the engine with a short run."""
+    from engine.batch import simulate_many
     from engine.presets import get_preset
-    from engine.sim.batch import simulate_many
-    from engine.sim.run import simulate
+    from engine.run import simulate
     from schemas.scenario import Scenario
 
     t0 = time.perf_counter()

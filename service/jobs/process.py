@@ -155,7 +155,7 @@ def time_limit_s(settings: Settings, duration_s: float) -> float:
 
 
 def _claim_siblings(ctx: WorkerContext, claim: repository.Claim, scenario: Scenario) -> list[repository.Claim]:
-    from engine.sim.setup import buffer_bytes
+    from engine.setup import buffer_bytes
 
     # Each member counts twice: the loop's buffers and the telemetry copied out of them.
     budget = ctx.settings.sweep_batch_bytes - 2 * buffer_bytes(scenario)
@@ -184,7 +184,7 @@ def process_run(ctx: WorkerContext, job: Job, group: Sequence[Job] = ()) -> str 
     """Run attempt ``job.attempt`` of ``job.run_id``; returns how it ended, or None if not claimed.
 
     A sweep member is run together with up to ``sweep_batch_members - 1`` queued siblings it claims
-    (engine.sim.batch.simulate_many, identical results); each is stored on its own. A broker message
+    (engine.batch.simulate_many, identical results); each is stored on its own. A broker message
     for a group of members names them in ``group``: those are claimed instead of any siblings, and
     the first one claimed leads when ``job`` itself is no longer queued. Outcomes (of the lead):
     succeeded, failed, cancelled, interrupted (re-queued on shutdown), lost (re-queued after an
@@ -258,8 +258,8 @@ def _simulate(scenarios: list[Scenario], keeper: LeaseKeeper) -> Iterator[Any]:
     A batch that raises is run on member by member from the member that raised, so that only a
     member that raises fails (as it would have alone). Infrastructure errors propagate.
     """
-    from engine.sim.batch import simulate_each
-    from engine.sim.run import simulate
+    from engine.batch import simulate_each
+    from engine.run import simulate
 
     if len(scenarios) > 1:
         done = 0

@@ -15,7 +15,7 @@ import pytest
 from fastapi import APIRouter, FastAPI
 from fastapi.testclient import TestClient
 
-from engine.secular import normalized_secular_torque
+from engine.analysis.secular import normalized_secular_torque
 from service.dashboard import STATIC_DIR, mount_dashboard
 from service.dashboard.pages import PAGES_DIR
 from service.kit.settings import Settings

@@ -1,4 +1,4 @@
-"""Thruster valves and torque couples (engine.sim.actuators), alone and through the compiled loop.
+"""Thruster valves and torque couples (engine.core.actuators), alone and through the compiled loop.
 
 **Validation Test Description**
 
@@ -25,10 +25,9 @@ import math
 import numpy as np
 import pytest
 
-from engine.integrators import ORB_K
-from engine.presets import resolve
-from engine.sim import layout
-from engine.sim.actuators import (
+from engine.core import layout
+from engine.core.actuators import couple_torque_B, set_misalignment, valve_axis, valve_update
+from engine.core.layout import (
     A_CLOSE_T,
     A_IMP_AXIS,
     A_IMPULSE,
@@ -38,14 +37,13 @@ from engine.sim.actuators import (
     A_PULSES,
     A_SIGN,
     A_SIZE,
-    couple_torque_B,
-    set_misalignment,
-    valve_axis,
-    valve_update,
+    C_N_EV,
+    C_SIZE,
+    ORB_K,
 )
-from engine.sim.run import advance, collect
-from engine.sim.setup import build
-from engine.sim.state import C_N_EV, C_SIZE
+from engine.presets import resolve
+from engine.run import advance, collect
+from engine.setup import build
 from engine.units import DEG
 
 G0 = 9.80665  # [m/s^2] standard gravity, as in the definition of Isp
@@ -365,7 +363,7 @@ def test_misaligned_pulse_momentum_direction() -> None:
     tel = res.telemetry
     dH = np.array([tel["h_x"][-1] - tel["h_x"][0], tel["h_y"][-1] - tel["h_y"][0], tel["h_z"][-1] - tel["h_z"][0]])
     q = np.array([tel["q0"][0], tel["q1"][0], tel["q2"][0], tel["q3"][0]])
-    from engine.frames import dcm_from_quat
+    from engine.core.frames import dcm_from_quat
 
     C_BI = dcm_from_quat(q)
     dH_B = C_BI @ dH

@@ -13,14 +13,14 @@ import pytest
 import engine.aot
 from engine.aot import AOTCompilerMissingError, AOTUnavailableError, compile_aot
 from engine.presets import resolve
-from engine.sim.run import simulate
+from engine.run import simulate
 
 _RUN = """
 import json, sys
 import numpy as np
-from engine import jit
+from engine.core import jit
 from engine.presets import resolve
-from engine.sim.run import simulate
+from engine.run import simulate
 r = simulate(resolve("celestial-scan", {"duration_s": 3200.0}))
 np.savez(sys.argv[1], **r.telemetry)
 print(json.dumps({"aot": jit.AOT is not None, "numba": "numba" in sys.modules,

@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from engine.batch import simulate_many
 from engine.presets import resolve
-from engine.sim.batch import simulate_many
-from engine.sim.run import simulate
+from engine.run import simulate
 
 
 def _strip(metrics: dict) -> dict:

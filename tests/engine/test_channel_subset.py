@@ -5,13 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from engine.core import layout
+from engine.core.layout import C_N_REC
+from engine.metrics import METRIC_CHANNELS, computed_channels
 from engine.presets import resolve
-from engine.sim import layout
-from engine.sim.metrics import METRIC_CHANNELS, computed_channels
-from engine.sim.run import advance, simulate
-from engine.sim.setup import build
-from engine.sim.state import C_N_REC
-from engine.sim.telemetry_out import record_mask
+from engine.run import advance, simulate
+from engine.setup import build
+from engine.telemetry import record_mask
 
 
 @pytest.fixture(scope="module")

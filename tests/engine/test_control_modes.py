@@ -2,7 +2,7 @@
 
 **Validation Test Description**
 
-Whole runs of the compiled loop (engine.sim.run.simulate on engine.presets scenarios) are checked
+Whole runs of the compiled loop (engine.run.simulate on engine.presets scenarios) are checked
 against the paper's statements ("System Design", "System Performance", Tables 1-2) and against
 truth that does not come from the code under test:
 
@@ -32,12 +32,14 @@ from typing import Any
 import numpy as np
 import pytest
 
+from engine.analysis.orbit import dcm_iI, orbit_period
 from engine.constants import R_EARTH_M
-from engine.frames import dcm_from_euler_pry, dcm_from_quat, quat_from_dcm
-from engine.orbit import dcm_iI, orbit_period
-from engine.presets import resolve
-from engine.sim import layout
-from engine.sim.fsw import (
+from engine.core import layout
+from engine.core.frames import dcm_from_euler_pry, dcm_from_quat, quat_from_dcm
+from engine.core.fsw.estimator import QUAT_RENORM_SAMPLES, quat_propagate
+from engine.core.fsw.step import fsw_step
+from engine.core.layout import (
+    C_SIZE,
     F_ACTIVE,
     F_ARMED,
     F_BIAS_EST,
@@ -50,13 +52,11 @@ from engine.sim.fsw import (
     F_QEST_AGE,
     F_REF,
     F_T_PREV,
-    QUAT_RENORM_SAMPLES,
-    fsw_step,
-    quat_propagate,
+    S_X,
 )
-from engine.sim.run import SimResult, advance, simulate
-from engine.sim.setup import build, orbit_of
-from engine.sim.state import C_SIZE, S_X
+from engine.presets import resolve
+from engine.run import SimResult, advance, simulate
+from engine.setup import build, orbit_of
 from engine.units import DEG, RPM_RAD_S
 
 # ------------------------------------------------------------------------------------ helpers

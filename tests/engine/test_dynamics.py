@@ -1,4 +1,4 @@
-"""Rigid-body dynamics of engine/dynamics.py against an independent numpy model and the paper's Eqs. 12-13.
+"""Rigid-body dynamics of engine/core/dynamics.py against an independent numpy model and the paper's Eqs. 12-13.
 
 Truth:
 
@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from engine.dynamics import (
+from engine.core.dynamics import (
     angular_momentum_I,
     inertia9,
     principal_coefficients,
@@ -31,7 +31,7 @@ from engine.dynamics import (
     state_derivative_array,
     state_derivative_principal,
 )
-from engine.frames import dcm_from_euler_pry, dcm_from_quat, euler_pry_from_dcm, quat_from_dcm
+from engine.core.frames import dcm_from_euler_pry, dcm_from_quat, euler_pry_from_dcm, quat_from_dcm
 from engine.units import slug_ft2_to_kg_m2
 
 RNG_SEED = 19731103

@@ -20,9 +20,9 @@ from typing import Any
 import numpy as np
 import pytest
 
-import engine.jit
+import engine.core.jit
 from engine.presets import preset_names, resolve
-from engine.sim.run import simulate
+from engine.run import simulate
 
 DIGESTS = Path(__file__).with_name("fingerprints.json")
 WALL_CLOCK_METRICS = frozenset({"loop_wall_s"})  # measured time, not behaviour
@@ -30,7 +30,8 @@ WALL_CLOCK_METRICS = frozenset({"loop_wall_s"})  # measured time, not behaviour
 # The digests are of the compiled kernels (their FMA contractions); plain Python differs in the last bits
 # (tests/engine/test_jit_parity.py compares the two).
 pytestmark = pytest.mark.skipif(
-    not (engine.jit.JIT_ENABLED or engine.jit.AOT is not None), reason="the engine is not compiled in this process"
+    not (engine.core.jit.JIT_ENABLED or engine.core.jit.AOT is not None),
+    reason="the engine is not compiled in this process",
 )
 
 

@@ -1,4 +1,4 @@
-"""Attitude kinematics of engine/frames.py against independently built truth.
+"""Attitude kinematics of engine/core/frames.py against independently built truth.
 
 Truth used here, none of it taken from the code under test:
 
@@ -15,7 +15,7 @@ import math
 import numpy as np
 import pytest
 
-from engine.frames import (
+from engine.core.frames import (
     dcm_from_euler_pry,
     dcm_from_quat,
     dcm_small_angle,

@@ -10,7 +10,7 @@ with both impulses accumulated by the loop in frame I (REC_HGG_I, REC_HTHR_I). F
 vehicle both are RK4 quadratures, as the state: H comes from the recorded state (telemetry h_x/y/z,
 catalog unit N·m·s), so the identity checks the integrator, the thruster windows (split at valve
 closings) and the frame transformation together. For principal axes the loop takes the
-gravity-gradient impulse as the momentum change less the thrusters' (engine.integrators.
+gravity-gradient impulse as the momentum change less the thrusters' (engine.core.integrators.
 rk4_step_principal), so there it checks the bookkeeping: the record, the telemetry's H, the frames.
 It must hold to round-off, asserted as 1e-9 of |H|.
 
@@ -31,11 +31,11 @@ import time
 import numpy as np
 import pytest
 
+from engine.core import layout
+from engine.core.layout import C_N_REC
 from engine.presets import resolve
-from engine.sim import layout
-from engine.sim.run import SimResult, advance, collect
-from engine.sim.setup import RunArrays, build
-from engine.sim.state import C_N_REC
+from engine.run import SimResult, advance, collect
+from engine.setup import RunArrays, build
 
 G0 = 9.80665  # [m/s^2] standard gravity (definition of specific impulse)
 

@@ -1,4 +1,4 @@
-"""The fixed-step RK4 of engine/integrators.py: conservation, convergence order, an adaptive oracle, orbit trig.
+"""The fixed-step RK4 of engine/core/integrators.py: conservation, convergence order, an adaptive oracle, orbit trig.
 
 Truth:
 
@@ -22,31 +22,26 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from engine.dynamics import angular_momentum_I, inertia9, principal_coefficients, rotational_energy
-from engine.integrators import (
-    ORB_K,
+from engine.analysis.orbit import CircularOrbit, rhat_I
+from engine.core.dynamics import angular_momentum_I, inertia9, principal_coefficients, rotational_energy
+from engine.core.environment import half_step_rotation, orbit_trig
+from engine.core.integrators import (
     QUAT_NORM_TOL,
     REANCHOR_STEPS,
-    STATUS_DIVERGED,
-    STATUS_NONFINITE,
-    STATUS_OK,
     check_state,
     free_rate,
     free_step,
-    half_step_rotation,
     hermite_state,
     momentum_I,
-    orbit_trig,
     propagate,
     rk4_combine,
     rk4_step,
     rk4_step_principal,
 )
-from engine.orbit import CircularOrbit, rhat_I
+from engine.core.layout import ORB_K, PI_DENSE, STATUS_DIVERGED, STATUS_NONFINITE, STATUS_OK
 from engine.presets import resolve
-from engine.sim.layout import PI_DENSE
-from engine.sim.run import advance, collect, simulate
-from engine.sim.setup import build, initial_state, orbit_vector
+from engine.run import advance, collect, simulate
+from engine.setup import build, initial_state, orbit_vector
 
 # Non-symmetric, non-diagonal inertia [kg·m²] (eigenvalues ~ 5.6e3, 7.2e4, 7.7e4).
 I_FULL = np.array(

@@ -14,8 +14,8 @@ _PROBE = """
 import json, sys
 if sys.argv[1] == "numba-first":
     import numba  # noqa: F401  (a notebook that imported numba before the engine)
-from engine import jit
-from engine.sim.fsw import schmitt
+from engine.core import jit
+from engine.core.fsw.modulator import schmitt
 print(json.dumps({"hash": jit.SOURCE_HASH, "path": schmitt._cache._cache_path}))
 """
 
@@ -34,8 +34,8 @@ def test_the_cache_is_the_source_hash_folder_even_when_numba_came_first(tmp_path
 
 _CHAIN = """
 import json, os, subprocess, sys
-from engine import jit
-from engine.sim.fsw import schmitt
+from engine.core import jit
+from engine.core.fsw.modulator import schmitt
 paths = [schmitt._cache._cache_path]
 if int(sys.argv[1]) > 0:  # a child of this process, as a worker pool spawns them
     env = dict(os.environ)

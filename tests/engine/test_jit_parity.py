@@ -2,7 +2,7 @@
 
 The compiled kernels may contract a*b+c into FMA, so the two differ in the last bits; the telemetry is
 compared at 1e-9 of each channel's scale, events by type, count and time, metrics to their rounding.
-The plain-Python run happens in a subprocess (the switch is read once, at import of engine.jit).
+The plain-Python run happens in a subprocess (the switch is read once, at import of engine.core.jit).
 """
 
 from __future__ import annotations
@@ -17,15 +17,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import engine.jit
-from engine.dynamics import inertia9, principal_coefficients, state_derivative
-from engine.integrators import half_step_rotation, momentum_I, orbit_trig, rk4_step, rk4_step_principal
+import engine.core.jit
+from engine.core.dynamics import inertia9, principal_coefficients, state_derivative
+from engine.core.environment import half_step_rotation, orbit_trig
+from engine.core.integrators import momentum_I, rk4_step, rk4_step_principal
 from engine.presets import resolve
-from engine.sim.run import simulate
-from engine.sim.setup import build, initial_state
+from engine.run import simulate
+from engine.setup import build, initial_state
 
 # The in-process run is compiled: by the numba JIT, or by the ahead-of-time loop (SPINAXIS_ENGINE=aot).
-COMPILED = engine.jit.JIT_ENABLED or engine.jit.AOT is not None
+COMPILED = engine.core.jit.JIT_ENABLED or engine.core.jit.AOT is not None
 pytestmark = pytest.mark.skipif(not COMPILED, reason="the engine is not compiled in this process")
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
@@ -37,11 +38,11 @@ REL = 1e-9  # of each channel's scale; measured at most 3e-12 N·m·s on h (scal
 _SCRIPT = r"""
 import json, sys, time
 import numpy as np
-import engine.jit
-assert not engine.jit.JIT_ENABLED, "SPINAXIS_JIT=0 did not turn numba off"
-assert engine.jit.AOT is None, "the ahead-of-time loop was loaded"
+import engine.core.jit
+assert not engine.core.jit.JIT_ENABLED, "SPINAXIS_JIT=0 did not turn numba off"
+assert engine.core.jit.AOT is None, "the ahead-of-time loop was loaded"
 from engine.presets import resolve
-from engine.sim.run import simulate
+from engine.run import simulate
 out = sys.argv[1]
 cases = json.loads(sys.argv[2])
 for name, duration in cases.items():
@@ -149,7 +150,7 @@ def _assert_nested_close(a, b, path: str = "metrics") -> None:
 # --- kernel level: the compiled function and its Python source on the same inputs ----------------------
 
 
-@pytest.mark.skipif(not engine.jit.JIT_ENABLED, reason="the kernels are plain Python in this process")
+@pytest.mark.skipif(not engine.core.jit.JIT_ENABLED, reason="the kernels are plain Python in this process")
 def test_kernels_agree_with_their_python_source() -> None:
     """state_derivative, rk4_step and rk4_step_principal compiled vs .py_func: 1e-13 relative."""
     rng = np.random.default_rng(20240611)

@@ -10,8 +10,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from engine.sim import layout
-from engine.sim.metrics import MIN_STRETCH_S, open_loop_statistics, open_stretches, uncontrolled_mask
+from engine.core import layout
+from engine.metrics import MIN_STRETCH_S, open_loop_statistics, open_stretches, uncontrolled_mask
 
 
 def _scan(t: np.ndarray, open_mask: np.ndarray) -> list[tuple[int, int]]:
@@ -90,7 +90,7 @@ def test_precession_rate_is_the_duration_weighted_angle_the_momentum_turns(stret
     over the summed durations, whatever H's magnitude (a construction, not the metric's formula).
     From 0.5 deg: acos loses about 1e-16 / angle² [rad] relative (a precession of 9 deg/hr over a
     stretch of 10 minutes turns H by 1.5 deg)."""
-    from engine.sim.metrics import precession_rate
+    from engine.metrics import precession_rate
 
     t_list: list[float] = []
     H_list: list[np.ndarray] = []

@@ -1,4 +1,4 @@
-"""The pulse modulator (engine.sim.fsw.schmitt) against a hand-derived truth table (Tables 1-2).
+"""The pulse modulator (engine.core.fsw.modulator.schmitt) against a hand-derived truth table (Tables 1-2).
 
 **Validation Test Description**
 
@@ -28,10 +28,10 @@ import math
 import numpy as np
 import pytest
 
+from engine.core import layout
+from engine.core.fsw.modulator import schmitt
 from engine.presets import resolve
-from engine.sim import layout
-from engine.sim.fsw import schmitt
-from engine.sim.setup import build
+from engine.setup import build
 from engine.units import DEG
 
 D = 0.4  # [deg] Tables 1-2 control deadzone, every axis

@@ -1,4 +1,4 @@
-"""Sensor noise drawn in the loop (engine/sim/noise.py) against NumPy's Philox and Box-Muller.
+"""Sensor noise drawn in the loop (engine/core/noise.py) against NumPy's Philox and Box-Muller.
 
 The truth here is NumPy's own generator: ``Philox(key=seed)`` advanced by 3k, ``Generator.random``,
 then Box-Muller from the same uniforms.
@@ -16,11 +16,11 @@ import numpy as np
 import pytest
 from scipy import stats
 
+from engine.batch import BATCH_CHUNK_TICKS
+from engine.core.layout import NZ_WIDTH
+from engine.core.noise import BLOCKS_PER_TICK, philox_block, round_keys, tick_normals
 from engine.presets import resolve
-from engine.sim.batch import BATCH_CHUNK_TICKS
-from engine.sim.layout import NZ_WIDTH
-from engine.sim.noise import BLOCKS_PER_TICK, philox_block, round_keys, tick_normals
-from engine.sim.run import CHUNK_TICKS, simulate
+from engine.run import CHUNK_TICKS, simulate
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 SEEDS = (0, 1, 2026, 123456789, 2**63 - 1)
@@ -85,9 +85,9 @@ def test_normals_are_standard_and_independent() -> None:
 def test_plain_python_kernels_draw_the_same_bits() -> None:
     """SPINAXIS_JIT=0 runs the same source as Python on numpy.uint64 scalars: the same normals, exactly."""
     script = (
-        "import numpy as np, engine.jit\n"
-        "assert not engine.jit.JIT_ENABLED\n"
-        "from engine.sim.noise import round_keys, tick_normals\n"
+        "import numpy as np, engine.core.jit\n"
+        "assert not engine.core.jit.JIT_ENABLED\n"
+        "from engine.core.noise import round_keys, tick_normals\n"
         "Z = np.empty(11)\n"
         "for k in (0, 5, 239999):\n"
         "    tick_normals(k, round_keys(2026), Z)\n"

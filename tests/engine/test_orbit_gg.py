@@ -12,9 +12,7 @@ import math
 import numpy as np
 import pytest
 
-from engine.constants import MU_EARTH_M3_S2, OBLIQUITY_PAPER_RAD, R_EARTH_M
-from engine.frames import dcm_from_euler_pry
-from engine.gravity_gradient import (
+from engine.analysis.gravity_gradient import (
     gg_torque_B,
     gg_torque_principal_A8,
     gg_torque_quasi_inertial_A13,
@@ -22,8 +20,10 @@ from engine.gravity_gradient import (
     gg_torque_zero_errors_A10,
     spin_axis_inertia_excess,
 )
-from engine.orbit import dcm_iI, dcm_rI, gg_constant, orbit_normal_I, rhat_I, y3_row, y_matrix
-from engine.secular import gg_torque_i_A12
+from engine.analysis.orbit import dcm_iI, dcm_rI, gg_constant, orbit_normal_I, rhat_I, y3_row, y_matrix
+from engine.analysis.secular import gg_torque_i_A12
+from engine.constants import MU_EARTH_M3_S2, OBLIQUITY_PAPER_RAD, R_EARTH_M
+from engine.core.frames import dcm_from_euler_pry
 
 RNG_SEED = 19731101
 N_RANDOM = 200

@@ -10,9 +10,9 @@ import math
 
 import pytest
 
-from engine.integrators import ORB_K, ORB_N
+from engine.core.layout import ORB_K, ORB_N
 from engine.presets import resolve
-from engine.sim.setup import build
+from engine.setup import build
 
 NMI_M = 1852.0  # [m] international nautical mile
 MU_M3_S2 = 3.986004418e14  # [m³/s²]

@@ -1,11 +1,11 @@
-"""Sensor models (engine.sim.sensors): each pipeline stage alone, then each sensor against geometry.
+"""Sensor models (engine.core.sensors): each pipeline stage alone, then each sensor against geometry.
 
 **Validation Test Description**
 
 The measurement chain is true value -> scale -> bias + noise -> quantization -> limit / validity
 (Basilisk's coarseSunSensor / imuSensor habit). Each stage is checked alone against its definition
 with hand-picked numbers (binary fractions, so the expected values are exact). The fine sun sensors
-are checked against Eq. 15 for attitudes built from the paper's Euler angles (engine.frames, Eq. 2):
+are checked against Eq. 15 for attitudes built from the paper's Euler angles (engine.core.frames, Eq. 2):
 mu_x = y_b . z_i = sin(delta_x) and mu_y = x_b . z_i = -sin(delta_y), with closed forms for pure roll
 (delta_x = phi) and pure pitch (delta_y = theta). The coarse sensor must return a unit vector. The
 gyro bias random walk is checked statistically: Var[b(t)] = drift^2 t, independent of the step.
@@ -22,10 +22,11 @@ import math
 import numpy as np
 import pytest
 
-from engine.frames import dcm_from_euler_pry, quat_from_dcm
-from engine.orbit import dcm_iI
-from engine.sim import layout
-from engine.sim.sensors import (
+from engine.analysis.orbit import dcm_iI
+from engine.core import layout
+from engine.core.frames import dcm_from_euler_pry, quat_from_dcm
+from engine.core.layout import S_GBIAS, S_SIZE
+from engine.core.sensors import (
     coarse_sun_sensor,
     fine_sun_sensor,
     rate_gyros,
@@ -36,13 +37,19 @@ from engine.sim.sensors import (
     stage_scale,
     sun_in_body,
 )
-from engine.sim.state import S_GBIAS, S_SIZE
 from engine.units import DEG
 
 RNG_SEED = 19730246  # AIAA paper 73-246
 THETA_S = 1.2  # [rad] Sun ecliptic angle used to place frame i in frame I
 GAMMA = 23.45 * DEG  # [rad]
 ROUNDOFF = 1e-14  # [-] unit-vector arithmetic
+
+
+def _gyro_scale(x: float, y: float, z: float) -> np.ndarray:
+    """A parameter vector with the three gyro scale-factor errors set."""
+    P = _P()
+    P[layout.P_GYRO_SF_X : layout.P_GYRO_SF_X + 3] = (x, y, z)
+    return P
 
 
 def _P(**fields: float) -> np.ndarray:
@@ -258,7 +265,7 @@ def test_error_free_gyros_take_the_identity_path(errors) -> None:
     """build() flags the gyros ideal only when every error is zero; the flagged path returns what the
     stages would (the body rate, bit for bit) and leaves the bias alone."""
     from engine.presets import resolve
-    from engine.sim.setup import build
+    from engine.setup import build
 
     P = build(resolve("celestial-scan", errors)).P
     assert P[layout.P_GYRO_IDEAL] == (0.0 if errors else 1.0)
@@ -277,7 +284,7 @@ def test_gyro_ideal_and_scale_factor() -> None:
     w = (0.01, -0.02, 0.011)
     out, _ = _gyro(w, _P())
     assert out == w
-    out, _ = _gyro(w, _P(P_GYRO_SF_X=0.5, P_GYRO_SF_Y=-0.25, P_GYRO_SF_Z=0.001))
+    out, _ = _gyro(w, _gyro_scale(0.5, -0.25, 0.001))
     expected = (0.015, -0.015, 0.011 * 1.001)
     for a, b in zip(out, expected, strict=True):
         assert abs(a - b) <= 1e-18  # [rad/s]

@@ -1,4 +1,4 @@
-"""engine/series.py: the small-angle polynomials against libm, in units in the last place."""
+"""engine/core/series.py: the small-angle polynomials against libm, in units in the last place."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from engine.series import ASIN_SERIES_MAX, COS_SINC_SERIES_MAX_SQ, asin_small, atan2_nonneg, cos_sinc_sq, sin_small
+from engine.core.series import ASIN_SERIES_MAX, COS_SINC_SERIES_MAX_SQ, asin_small, atan2_nonneg, cos_sinc_sq, sin_small
 
 
 def _ulps(got: np.ndarray, want: np.ndarray) -> float:

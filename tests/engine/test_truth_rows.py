@@ -5,13 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from engine.integrators import ORB_THETA_RATE
+from engine.core import layout
+from engine.core.layout import C_N_REC, ORB_THETA_RATE
+from engine.core.truth import NO_ROW, TRUTH_ROW_NAMES, truth_rows
 from engine.presets import resolve
-from engine.sim import layout
-from engine.sim.run import advance
-from engine.sim.setup import build
-from engine.sim.state import C_N_REC
-from engine.telemetry import NO_ROW, TRUTH_ROW_NAMES, truth_channels, truth_rows
+from engine.run import advance
+from engine.setup import build
+from engine.telemetry import truth_channels
 
 
 @pytest.fixture(scope="module")

@@ -10,7 +10,7 @@ import numpy as np
 import sqlalchemy as sa
 
 from engine.presets import get_preset, preset_names
-from engine.sim.run import simulate
+from engine.run import simulate
 from schemas.api import Run, RunList, ScenarioValidation
 from schemas.scenario import Scenario
 from schemas.telemetry import CHANNELS

@@ -8,7 +8,7 @@ from typing import Any
 import pytest
 import sqlalchemy as sa
 
-from engine.sim.run import simulate
+from engine.run import simulate
 from schemas.scenario import Scenario
 from service.jobs.local import LocalQueue
 from service.jobs.process import WorkerContext, process_run
@@ -150,7 +150,7 @@ GRID = {
 
 
 def test_siblings_are_claimed_while_their_own_buffers_fit_the_budget(db_url: str) -> None:
-    from engine.sim.setup import buffer_bytes_for
+    from engine.setup import buffer_bytes_for
 
     small, large = buffer_bytes_for(400.0, 0.05, 1.0), buffer_bytes_for(4000.0, 0.05, 1.0)
     assert large > 4 * small
@@ -167,10 +167,10 @@ def test_a_batch_that_raises_is_rerun_member_by_member_and_only_the_bad_one_fail
     db_url: str, monkeypatch: Any
 ) -> None:
     """The batch yields its first member, then raises: that member is kept, the rest run alone."""
-    import engine.sim.batch
-    import engine.sim.run
+    import engine.batch
+    import engine.run
 
-    real = engine.sim.run.simulate
+    real = engine.run.simulate
     alone: list[float] = []
 
     def broken_batch(scenarios: Any, **_k: Any) -> Any:
@@ -183,8 +183,8 @@ def test_a_batch_that_raises_is_rerun_member_by_member_and_only_the_bad_one_fail
             raise ValueError("this member cannot run")
         return real(scenario, **kwargs)
 
-    monkeypatch.setattr(engine.sim.batch, "simulate_each", broken_batch)
-    monkeypatch.setattr(engine.sim.run, "simulate", one_bad)
+    monkeypatch.setattr(engine.batch, "simulate_each", broken_batch)
+    monkeypatch.setattr(engine.run, "simulate", one_bad)
     client, db, settings = _app(db_url)
     with client:
         sweep_id = client.post("/v1/sweeps", json=GRID).json()["id"]
@@ -268,7 +268,7 @@ def test_a_new_sweep_is_one_message_per_group_and_a_group_runs_exactly_its_membe
 
 
 def test_message_groups_follow_the_budget_a_worker_claims_by(db_url: str) -> None:
-    from engine.sim.setup import buffer_bytes_for
+    from engine.setup import buffer_bytes_for
 
     small = buffer_bytes_for(400.0, 0.05, 1.0)
     sent = _Messages()

@@ -13,7 +13,7 @@ import pytest
 import sqlalchemy as sa
 
 from engine.presets import get_preset
-from engine.sim.run import simulate
+from engine.run import simulate
 from schemas.api import TelemetrySeries
 from schemas.scenario import Scenario
 from schemas.telemetry import CHANNELS_BY_NAME

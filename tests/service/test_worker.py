@@ -87,12 +87,12 @@ def test_a_numerical_failure_is_final(client: Any, db: Database, settings: Any) 
 
 
 def test_an_engine_exception_is_final(client: Any, db: Database, settings: Any, monkeypatch: Any) -> None:
-    import engine.sim.run
+    import engine.run
 
     def broken(*_a: Any, **_k: Any) -> Any:
         raise ZeroDivisionError("boom")
 
-    monkeypatch.setattr(engine.sim.run, "simulate", broken)
+    monkeypatch.setattr(engine.run, "simulate", broken)
     run_id = client.post("/v1/runs", json=SHORT).json()["id"]
     assert process_run(_ctx(db, settings), Job(run_id, 1)) == "failed"
     row = _run(db, run_id)
@@ -103,12 +103,12 @@ def test_an_engine_exception_is_final(client: Any, db: Database, settings: Any, 
 def test_infrastructure_errors_are_retried_a_bounded_number_of_times(
     client: Any, db: Database, settings: Any, monkeypatch: Any
 ) -> None:
-    import engine.sim.run
+    import engine.run
 
     def disk_full(*_a: Any, **_k: Any) -> Any:
         raise OSError(28, "No space left on device")
 
-    monkeypatch.setattr(engine.sim.run, "simulate", disk_full)
+    monkeypatch.setattr(engine.run, "simulate", disk_full)
     run_id = client.post("/v1/runs", json=SHORT).json()["id"]
     queue = RecordingQueue()
     for attempt in (1, 2):

@@ -17,8 +17,8 @@ import math
 
 import numpy as np
 
-from engine.jit import inline_kernel, loop_kernel
-from engine.sim import layout as L
+from engine.core.jit import inline_kernel, loop_kernel
+from engine.core.layout import NZ_WIDTH
 
 ROUNDS = 10
 BLOCKS_PER_TICK = 3  # 12 uniforms: 6 Box-Muller pairs for NZ_WIDTH = 11 normals
@@ -32,7 +32,7 @@ _SH11 = np.uint64(11)
 _ZERO = np.uint64(0)
 _TWO_M53 = 1.0 / 9007199254740992.0
 
-assert 4 * BLOCKS_PER_TICK >= L.NZ_WIDTH  # four uniforms a block, one normal a uniform
+assert 4 * BLOCKS_PER_TICK >= NZ_WIDTH  # four uniforms a block, one normal a uniform
 
 
 def round_keys(seed: int) -> np.ndarray:
@@ -85,5 +85,5 @@ def tick_normals(k: int, keys: np.ndarray, Z: np.ndarray) -> None:
             p = 2 * blk + half
             c, s = box_muller(w0, w1) if half == 0 else box_muller(w2, w3)
             Z[p] = c
-            if 2 * BLOCKS_PER_TICK + p < L.NZ_WIDTH:
+            if 2 * BLOCKS_PER_TICK + p < NZ_WIDTH:
                 Z[2 * BLOCKS_PER_TICK + p] = s

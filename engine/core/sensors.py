@@ -17,10 +17,9 @@ import math
 
 import numpy as np
 
-from engine.dynamics import rotate_to_body
-from engine.jit import inline_kernel
-from engine.series import asin_small, sin_small
-from engine.sim.layout import (
+from engine.core.dynamics import rotate_to_body
+from engine.core.jit import inline_kernel, loop_kernel
+from engine.core.layout import (
     NZ_COARSE,
     NZ_DRIFT,
     NZ_FINE_X,
@@ -37,8 +36,9 @@ from engine.sim.layout import (
     P_GYRO_NOISE,
     P_GYRO_QUANT,
     P_GYRO_SF_X,
+    S_GBIAS,
 )
-from engine.sim.state import S_GBIAS
+from engine.core.series import asin_small, sin_small
 
 Measurement = tuple[float, float, float, float, float, float, float, float, float, float]
 
@@ -144,3 +144,18 @@ def sense(
     )
     g0, g1, g2 = rate_gyros(x[4], x[5], x[6], dt, P, S, row)
     return mx, my, fv, c0, c1, c2, cv, g0, g1, g2
+
+
+@loop_kernel
+def star_tracker_uplink(x: tuple, sigma: float, n0: float, n1: float, n2: float) -> tuple[float, float, float, float]:
+    """Star-tracker attitude uplinked by the ground: the true q_BI times a small random rotation of
+    sigma rad per axis."""
+    e0, e1, e2 = 0.5 * sigma * n0, 0.5 * sigma * n1, 0.5 * sigma * n2
+    d0 = math.sqrt(max(0.0, 1.0 - e0 * e0 - e1 * e1 - e2 * e2))
+    q0, q1, q2, q3 = x[0], x[1], x[2], x[3]
+    return (
+        q0 * d0 - q1 * e0 - q2 * e1 - q3 * e2,
+        q0 * e0 + q1 * d0 + q2 * e2 - q3 * e1,
+        q0 * e1 - q1 * e2 + q2 * d0 + q3 * e0,
+        q0 * e2 + q1 * e1 - q2 * e0 + q3 * d0,
+    )

@@ -1,4 +1,5 @@
-"""Gravity-gradient torque: the full form (Eqs. A1, A8) and the paper's closed forms (A10, A13-A16)."""
+"""Gravity-gradient torque: the full form (Eqs. A1, A8; the scalar kernel is engine.core.environment.gg_torque)
+and the paper's closed forms (A10, A13-A16)."""
 
 from __future__ import annotations
 
@@ -6,23 +7,8 @@ import math
 
 import numpy as np
 
-from engine.jit import inline_kernel, kernel
-
-
-@inline_kernel
-def gg_torque(
-    K: float, I_B: tuple[float, float, float, float, float, float, float, float, float], s0: float, s1: float, s2: float
-) -> tuple[float, float, float]:
-    """Eq. A1: K s x (I s) [N·m], the scalar form every caller inlines (the loop, the telemetry).
-
-    ``I_B`` is the row-major 9-tuple of the inertia tensor [kg·m²] and ``s`` the unit vector from the
-    Earth's centre in body axes (either sign: the torque is quadratic in s); K = 3 mu / r³ [rad/s²].
-    """
-    I00, I01, I02, I10, I11, I12, I20, I21, I22 = I_B
-    Is0 = I00 * s0 + I01 * s1 + I02 * s2
-    Is1 = I10 * s0 + I11 * s1 + I12 * s2
-    Is2 = I20 * s0 + I21 * s1 + I22 * s2
-    return K * (s1 * Is2 - s2 * Is1), K * (s2 * Is0 - s0 * Is2), K * (s0 * Is1 - s1 * Is0)
+from engine.core.environment import gg_torque
+from engine.core.jit import kernel
 
 
 @kernel

@@ -8,11 +8,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from engine.gravity_gradient import gg_torque
-from engine.jit import inline_kernel
-
-Inertia9 = tuple[float, float, float, float, float, float, float, float, float]
-Matrix9 = Inertia9  # any 3x3 matrix as a row-major 9-tuple
+from engine.core.environment import gg_torque
+from engine.core.frames import Inertia9, dcm_BI
+from engine.core.jit import inline_kernel
 
 
 def inertia9(M: np.ndarray) -> Inertia9:
@@ -20,22 +18,6 @@ def inertia9(M: np.ndarray) -> Inertia9:
     m = np.asarray(M, dtype=float).reshape(9)
     return (float(m[0]), float(m[1]), float(m[2]), float(m[3]), float(m[4]), float(m[5]),
             float(m[6]), float(m[7]), float(m[8]))  # fmt: skip
-
-
-@inline_kernel
-def dcm_BI(q0: float, q1: float, q2: float, q3: float) -> Matrix9:
-    """Row-major dcm_BI of the unit quaternion q_BI (rows: the body axes in frame I) [-]."""
-    return (
-        q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3,
-        2.0 * (q1 * q2 + q0 * q3),
-        2.0 * (q1 * q3 - q0 * q2),
-        2.0 * (q1 * q2 - q0 * q3),
-        q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3,
-        2.0 * (q2 * q3 + q0 * q1),
-        2.0 * (q1 * q3 + q0 * q2),
-        2.0 * (q2 * q3 - q0 * q1),
-        q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3,
-    )
 
 
 @inline_kernel
@@ -187,7 +169,7 @@ def state_derivative_array(
 
 def angular_momentum_I(x: np.ndarray, I_B: np.ndarray) -> np.ndarray:
     """Inertial angular momentum H = C_IB I w [N·m·s] (frame I components)."""
-    from engine.frames import dcm_from_quat
+    from engine.core.frames import dcm_from_quat
 
     return dcm_from_quat(x[:4]).T @ (I_B @ x[4:7])
 

@@ -1,6 +1,6 @@
 """Classical fixed-step RK4 over the attitude state, torques held over the step (zero-order hold).
 
-The orbit enters only through the nadir direction, evaluated analytically at the RK4 stage times.
+The orbit enters only through the nadir direction (engine/core/environment.py) at the RK4 stage times.
 """
 
 from __future__ import annotations
@@ -9,30 +9,16 @@ import math
 
 import numpy as np
 
-from engine.dynamics import (
+from engine.core.dynamics import (
     Inertia9,
     Principal3,
     rotate_to_inertial,
     state_derivative,
     state_derivative_principal,
 )
-from engine.jit import inline_kernel, loop_kernel
-
-# Layout of the orbit parameter vector handed to the compiled loop (SI, rad).
-ORB_RADIUS = 0  # [m]
-ORB_N = 1  # [rad/s] mean motion
-ORB_ALPHA0 = 2  # [rad] position from the node at t = 0
-ORB_BETA0 = 3  # [rad] node angle at t = 0
-ORB_BETA_RATE = 4  # [rad/s] nodal regression
-ORB_THETA0 = 5  # [rad] Sun ecliptic angle at t = 0
-ORB_THETA_RATE = 6  # [rad/s] Sun apparent motion
-ORB_XI = 7  # [rad] inclination
-ORB_GAMMA = 8  # [rad] obliquity
-ORB_K = 9  # [rad/s²] 3 mu / r³
-ORB_R_BODY = 10  # [m] Earth radius (shadow)
-ORB_COS_XI = 11  # [-] cos(inclination), cached
-ORB_SIN_XI = 12  # [-] sin(inclination), cached
-ORB_SIZE = 13
+from engine.core.environment import half_step_rotation, nadir_from_trig, orbit_trig, rotate
+from engine.core.jit import inline_kernel, loop_kernel
+from engine.core.layout import ORB_K, STATUS_DIVERGED, STATUS_NONFINITE, STATUS_OK
 
 # Orbit cos/sin advance by angle addition between exact evaluations from the integer tick; the
 # rounding drift over 64 steps is ~1e-15 (tests/engine/test_integrators.py).
@@ -43,48 +29,6 @@ REANCHOR_STEPS = 64
 # spin goes thousands of steps between renormalisations; a sqrt and a division at every step sat on
 # the state's step-to-step dependency chain.
 QUAT_NORM_TOL = 2.0**-40
-
-STATUS_OK = 0
-STATUS_NONFINITE = 1
-STATUS_DIVERGED = 2
-
-
-@inline_kernel
-def nadir_I(t: float, orb: np.ndarray) -> tuple[float, float, float]:
-    """Unit vector from the Earth's centre to the spacecraft in frame I at time t [s]."""
-    a = orb[ORB_ALPHA0] + orb[ORB_N] * t
-    b = orb[ORB_BETA0] + orb[ORB_BETA_RATE] * t
-    return nadir_from_trig(math.cos(a), math.sin(a), math.cos(b), math.sin(b), orb)
-
-
-@inline_kernel
-def nadir_from_trig(ca: float, sa: float, cb: float, sb: float, orb: np.ndarray) -> tuple[float, float, float]:
-    """Unit position vector in frame I from cos/sin of alpha and beta."""
-    cx, sx = orb[ORB_COS_XI], orb[ORB_SIN_XI]
-    return ca * sb + sa * cx * cb, sa * sx, ca * cb - sa * cx * sb
-
-
-@inline_kernel
-def orbit_trig(t: float, orb: np.ndarray) -> tuple[float, float, float, float]:
-    """``(cos a, sin a, cos b, sin b)`` of the orbit angles alpha, beta at time t [s], exactly."""
-    a = orb[ORB_ALPHA0] + orb[ORB_N] * t
-    b = orb[ORB_BETA0] + orb[ORB_BETA_RATE] * t
-    return math.cos(a), math.sin(a), math.cos(b), math.sin(b)
-
-
-@inline_kernel
-def half_step_rotation(h: float, orb: np.ndarray) -> tuple[float, float, float, float]:
-    """cos/sin of the alpha and beta increments over h/2 [s] (constant for a fixed step)."""
-    da = orb[ORB_N] * 0.5 * h
-    db = orb[ORB_BETA_RATE] * 0.5 * h
-    return math.cos(da), math.sin(da), math.cos(db), math.sin(db)
-
-
-@inline_kernel
-def rotate(c: float, s: float, cd: float, sd: float) -> tuple[float, float]:
-    """Angle addition: cos/sin of (x + d) from cos/sin of x and d."""
-    return c * cd - s * sd, s * cd + c * sd
-
 
 State7 = tuple[float, float, float, float, float, float, float]
 Trig4 = tuple[float, float, float, float]
@@ -225,7 +169,7 @@ def rk4_step_principal(
 ) -> tuple[State7, Trig4, Vec3, Vec3, Vec3]:
     """:func:`rk4_step` for principal body axes (Eq. 6 with Eq. A8), impulses always reported.
 
-    ``coef`` is engine.dynamics.principal_coefficients and ``H0`` the :func:`momentum_I` of ``x``.
+    ``coef`` is engine.core.dynamics.principal_coefficients and ``H0`` the :func:`momentum_I` of ``x``.
     The gravity-gradient impulse is not a quadrature: it is what Eq. 5 leaves of the momentum change,
     H(x_end) - H0 minus the other torque's impulse (the RK4 quadrature, as in :func:`rk4_step`).
     Returns the new state, the step-end orbit trig, the two impulses [N·m·s] and H(x_end).

@@ -12,19 +12,25 @@ import math
 
 import numpy as np
 
-from engine.jit import inline_kernel
-from engine.sim.layout import EV_PULSE, P_MDOT_X, P_MIN_PULSE, P_MIS_COS_X, P_MIS_SIN_X, P_MIS_X, P_TAU_X
-from engine.sim.state import emit
-
-A_SIGN = 0  # 3: -1, 0, +1 while open
-A_OPEN_T = 3  # 3: [s] opening time of the current pulse
-A_CLOSE_T = 6  # 3: [s] scheduled closing time (inf while commanded on)
-A_ON_ACC = 9  # 3: [s] signed on-time since the last telemetry sample
-A_IMPULSE = 12  # [N·m·s] cumulative |torque| x on-time, all axes
-A_PROP = 13  # [kg] cumulative propellant
-A_PULSES = 14  # 3: pulses per axis
-A_IMP_AXIS = 17  # 3: [N·m·s] cumulative |torque| x on-time per axis
-A_SIZE = 20
+from engine.core.events import emit
+from engine.core.jit import inline_kernel
+from engine.core.layout import (
+    A_CLOSE_T,
+    A_IMP_AXIS,
+    A_IMPULSE,
+    A_ON_ACC,
+    A_OPEN_T,
+    A_PROP,
+    A_PULSES,
+    A_SIGN,
+    EV_PULSE,
+    P_MDOT_X,
+    P_MIN_PULSE,
+    P_MIS_COS_X,
+    P_MIS_SIN_X,
+    P_MIS_X,
+    P_TAU_X,
+)
 
 INF = math.inf
 

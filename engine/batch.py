@@ -1,6 +1,6 @@
 """Many runs in one task: the members of a sweep side by side, one per engine thread.
 
-Each member runs exactly the path of a single run (engine.sim.run.simulate), so its results are
+Each member runs exactly the path of a single run (engine.run.simulate), so its results are
 identical to running it alone (tests/engine/test_batch.py). The compiled loop and the telemetry
 kernel release the GIL, so while one thread is in Python (set-up, metrics, events) another is
 simulating; each thread also keeps its member's touched output buffers for the next member.
@@ -14,13 +14,13 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
-from engine import jit
-from engine.sim.run import SimResult, simulate
-from engine.sim.setup import ticks
+from engine.core import jit
+from engine.run import SimResult, simulate
+from engine.setup import ticks
 from schemas.scenario import Scenario
 
 # Ticks between a member's progress and cancellation checks: a 200-minute member at 20 Hz in one
-# piece, at most about 0.2 s of loop (see engine.sim.run.CHUNK_TICKS).
+# piece, at most about 0.2 s of loop (see engine.run.CHUNK_TICKS).
 BATCH_CHUNK_TICKS = 1_000_000
 
 _local = threading.local()  # per engine thread: the output buffers of its last member

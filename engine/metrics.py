@@ -23,17 +23,18 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from engine import jit
-from engine.gravity_gradient import spin_axis_inertia_excess
-from engine.jit import kernel
-from engine.secular import normalized_secular_torque
-from engine.sim import layout as L
-from engine.sim.actuators import A_IMP_AXIS, A_IMPULSE, A_PROP, A_PULSES
-from engine.telemetry import NO_ROW, TRUTH_ROW_NAMES, sun_I_batch, truth_rows
+from engine.analysis.gravity_gradient import spin_axis_inertia_excess
+from engine.analysis.secular import normalized_secular_torque
+from engine.core import jit
+from engine.core import layout as L
+from engine.core.jit import kernel
+from engine.core.layout import A_IMP_AXIS, A_IMPULSE, A_PROP, A_PULSES
+from engine.core.truth import NO_ROW, TRUTH_ROW_NAMES, truth_rows
+from engine.telemetry import sun_I_batch
 from engine.units import DEG
 
 if TYPE_CHECKING:
-    from engine.sim.setup import RunArrays
+    from engine.setup import RunArrays
 
 AXES = ("x", "y", "z")
 ACQUIRED_DEG = 1.0  # [deg]

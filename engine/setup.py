@@ -8,13 +8,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from engine.dynamics import Inertia9, inertia9
-from engine.frames import dcm_from_euler_pry, quat_from_dcm
-from engine.integrators import ORB_SIZE
-from engine.orbit import CircularOrbit, dcm_iI
-from engine.sim import layout as L
-from engine.sim.actuators import A_SIZE, set_misalignment
-from engine.sim.fsw import (
+from engine.analysis.orbit import CircularOrbit, dcm_iI
+from engine.core import layout as L
+from engine.core.actuators import set_misalignment
+from engine.core.dynamics import inertia9
+from engine.core.frames import Inertia9, dcm_from_euler_pry, quat_from_dcm
+from engine.core.fsw.modes import enter_mode
+from engine.core.layout import (
+    A_SIZE,
+    C_SIZE,
     EPH_COS_GAMMA,
     EPH_GAMMA,
     EPH_SIN_GAMMA,
@@ -31,14 +33,17 @@ from engine.sim.fsw import (
     F_SUN_PREV,
     F_SUNRISE,
     F_T_PREV,
-    enter_mode,
+    S_GBIAS,
+    S_SIZE,
+    S_SUN_K,
+    S_TRIG_K,
+    S_X,
 )
-from engine.sim.metrics import computed_channels
-from engine.sim.noise import round_keys
-from engine.sim.state import C_SIZE, S_GBIAS, S_SIZE, S_SUN_K, S_TRIG_K, S_X
-from engine.sim.telemetry_out import record_mask
+from engine.core.noise import round_keys
+from engine.metrics import computed_channels
+from engine.telemetry import record_mask
 from engine.units import DEG, RPM_RAD_S
-from schemas.scenario import MODE_CODES, AxisLaw, GainCommand, GroundUpdateCommand, ModeCommand, OffsetCommand, Scenario
+from schemas.scenario import AxisLaw, GainCommand, GroundUpdateCommand, ModeCommand, OffsetCommand, Scenario
 
 G0_M_S2 = 9.80665  # [m/s²] standard gravity (specific impulse)
 
@@ -65,7 +70,7 @@ class RunArrays:
     REC: np.ndarray
     EV: np.ndarray
     IV: np.ndarray
-    NK: np.ndarray  # uint64 round keys of the sensor noise (engine.sim.noise)
+    NK: np.ndarray  # uint64 round keys of the sensor noise (engine.core.noise)
     Z: np.ndarray  # the unit normals of the tick being processed (zeros when noise-free)
     tick_s: float
     k_total: int
@@ -92,22 +97,20 @@ def orbit_of(scenario: Scenario) -> CircularOrbit:
 
 
 def orbit_vector(orbit: CircularOrbit) -> np.ndarray:
-    orb = np.zeros(ORB_SIZE)
-    from engine import integrators as I
-
-    orb[I.ORB_RADIUS] = orbit.radius_m
-    orb[I.ORB_N] = orbit.mean_motion_rad_s
-    orb[I.ORB_ALPHA0] = orbit.alpha0_rad
-    orb[I.ORB_BETA0] = orbit.beta0_rad
-    orb[I.ORB_BETA_RATE] = orbit.beta_rate_rad_s
-    orb[I.ORB_THETA0] = orbit.theta_s0_rad
-    orb[I.ORB_THETA_RATE] = orbit.theta_s_rate_rad_s
-    orb[I.ORB_XI] = orbit.inclination_rad
-    orb[I.ORB_GAMMA] = orbit.gamma_rad
-    orb[I.ORB_K] = orbit.K_rad_s2
-    orb[I.ORB_R_BODY] = orbit.r_body_m
-    orb[I.ORB_COS_XI] = math.cos(orbit.inclination_rad)
-    orb[I.ORB_SIN_XI] = math.sin(orbit.inclination_rad)
+    orb = np.zeros(L.ORB_SIZE)
+    orb[L.ORB_RADIUS] = orbit.radius_m
+    orb[L.ORB_N] = orbit.mean_motion_rad_s
+    orb[L.ORB_ALPHA0] = orbit.alpha0_rad
+    orb[L.ORB_BETA0] = orbit.beta0_rad
+    orb[L.ORB_BETA_RATE] = orbit.beta_rate_rad_s
+    orb[L.ORB_THETA0] = orbit.theta_s0_rad
+    orb[L.ORB_THETA_RATE] = orbit.theta_s_rate_rad_s
+    orb[L.ORB_XI] = orbit.inclination_rad
+    orb[L.ORB_GAMMA] = orbit.gamma_rad
+    orb[L.ORB_K] = orbit.K_rad_s2
+    orb[L.ORB_R_BODY] = orbit.r_body_m
+    orb[L.ORB_COS_XI] = math.cos(orbit.inclination_rad)
+    orb[L.ORB_SIN_XI] = math.sin(orbit.inclination_rad)
     return orb
 
 
@@ -162,7 +165,7 @@ def buffer_bytes_for(duration_s: float, control_period_s: float, sample_interval
 
 
 def build(scenario: Scenario, spare: dict[str, np.ndarray] | None = None) -> RunArrays:
-    """All arrays of a run, ready for engine.sim.loop.run_chunk.
+    """All arrays of a run, ready for engine.core.loop.run_chunk.
 
     ``spare``: output buffers of an earlier run (``REC``, ``EV``); one of the right shape is taken
     (removed from the dict) instead of a new one.
@@ -202,8 +205,8 @@ def build(scenario: Scenario, spare: dict[str, np.ndarray] | None = None) -> Run
         P[L.P_GYRO_SF_X + j] = sens.gyros.scale_factor_error[j]
     P[L.P_GYRO_DRIFT] = sens.gyros.drift_deg_s_per_sqrt_s * DEG
     P[L.P_GYRO_QUANT] = sens.gyros.quantization_deg_s * DEG
-    gyro_errors = (L.P_GYRO_NOISE, L.P_GYRO_BIAS_X, L.P_GYRO_BIAS_Y, L.P_GYRO_BIAS_Z, L.P_GYRO_DRIFT,
-                   L.P_GYRO_SF_X, L.P_GYRO_SF_Y, L.P_GYRO_SF_Z, L.P_GYRO_QUANT)  # fmt: skip
+    gyro_errors = (L.P_GYRO_NOISE, L.P_GYRO_BIAS_X, L.P_GYRO_BIAS_X + 1, L.P_GYRO_BIAS_X + 2, L.P_GYRO_DRIFT,
+                   L.P_GYRO_SF_X, L.P_GYRO_SF_X + 1, L.P_GYRO_SF_X + 2, L.P_GYRO_QUANT)  # fmt: skip
     P[L.P_GYRO_IDEAL] = 1.0 if all(P[i] == 0.0 for i in gyro_errors) else 0.0
     P[L.P_SPIN_REF] = spin_ref
     P[L.P_INTERVAL] = scan.control_interval_s
@@ -220,7 +223,7 @@ def build(scenario: Scenario, spare: dict[str, np.ndarray] | None = None) -> Run
     PI = np.zeros(L.PI_SIZE, dtype=np.int64)
     PI[L.PI_COARSE_TICKS] = coarse
     PI[L.PI_SAMPLE_TICKS] = sample
-    PI[L.PI_INITIAL_MODE] = MODE_CODES[scenario.schedule.initial_mode]
+    PI[L.PI_INITIAL_MODE] = L.MODE_CODES[scenario.schedule.initial_mode]
     PI[L.PI_AUTO_SCAN] = 1 if scenario.schedule.auto_scan_after_acquisition else 0
     PI[L.PI_K_TOTAL] = k_total
     PI[L.PI_REC_MASK] = record_mask(computed_channels(scenario.telemetry.channels))
@@ -300,7 +303,7 @@ def command_table(scenario: Scenario, tick_s: float) -> np.ndarray:
         row[L.CMD_TICK] = math.ceil(cmd.t_s / tick_s - 1e-9)
         if isinstance(cmd, ModeCommand):
             row[L.CMD_TYPE] = L.CMD_MODE
-            row[L.CMD_A] = MODE_CODES[cmd.mode]
+            row[L.CMD_A] = L.MODE_CODES[cmd.mode]
         elif isinstance(cmd, OffsetCommand):
             row[L.CMD_TYPE] = L.CMD_OFFSET
             row[L.CMD_A] = cmd.offset_deg * DEG

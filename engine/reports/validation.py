@@ -32,7 +32,7 @@ class Check:
 
 def _run(preset: str, overrides: dict[str, Any] | None = None) -> Any:
     from engine.presets import resolve
-    from engine.sim.run import simulate
+    from engine.run import simulate
 
     return simulate(resolve(preset, overrides or {}))
 
@@ -73,10 +73,10 @@ def spin_error_at_interval_ends(result: Any) -> list[float]:
 
 def build_report(progress: Callable[[str], None] | None = None) -> str:
     """Markdown text of the report (about a second of simulation once the engine is compiled)."""
+    from engine.analysis.orbit import gg_constant, orbit_period
+    from engine.analysis.secular import computer_search, peak_secular_torque
     from engine.constants import R_EARTH_M
-    from engine.orbit import gg_constant, orbit_period
     from engine.presets import SCAN_INERTIA_SLUG_FT2
-    from engine.secular import computer_search, peak_secular_torque
     from engine.units import FT_LB_NM, slug_ft2_to_kg_m2
 
     say = progress or (lambda _msg: None)

@@ -21,9 +21,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from engine.analysis.gravity_gradient import spin_axis_inertia_excess
+from engine.analysis.orbit import gg_constant, y3_row
 from engine.constants import OBLIQUITY_PAPER_RAD, R_EARTH_M
-from engine.gravity_gradient import spin_axis_inertia_excess
-from engine.orbit import gg_constant, y3_row
 from engine.units import n_m_to_ft_lb
 
 MAX_CONDITION_SINE = math.cos(math.pi / 4.0)  # [-] right side of Eq. A19: |s| at the secular-torque maximum
@@ -36,7 +36,7 @@ def orbit_normal_i(
 ) -> tuple[Any, Any, Any]:
     """Components ``(h.x_i, h.y_i, h.z_i)`` [-] of the orbit normal in the quasi-inertial frame i.
 
-    Equal to ``dcm_iI(theta_s, gamma) @ orbit_normal_I(beta, xi)`` (engine.orbit), written out so that
+    Equal to ``dcm_iI(theta_s, gamma) @ orbit_normal_I(beta, xi)`` (engine.analysis.orbit), written out so that
     it broadcasts over numpy arrays (vectorised).
     """
     ct, st = np.cos(theta_s), np.sin(theta_s)
@@ -65,7 +65,7 @@ def secular_torque_quadrature(
 ) -> tuple[float, float]:
     """``(Tsx/(K I), Tsy/(K I))`` [-] by integrating Eq. A17 over the orbit angle alpha.
 
-    Uses the printed Eq. A7 (``engine.orbit.y3_row``) and the periodic trapezoid rule on ``n`` equally
+    Uses the printed Eq. A7 (``engine.analysis.orbit.y3_row``) and the periodic trapezoid rule on ``n`` equally
     spaced alphas. ``y33 y32`` and ``y33 y31`` are trigonometric polynomials of degree 2 in alpha, and
     the n-point periodic trapezoid rule integrates every harmonic of order below n exactly, so any
     ``n >= 3`` gives the integral to rounding (n = 2 does not; see the tests).

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from engine.constants import J2_EARTH, MU_EARTH_M3_S2, OBLIQUITY_PAPER_RAD, R_EARTH_M, SUN_RATE_RAD_S
-from engine.jit import kernel
+from engine.core.jit import kernel
 
 
 def mean_motion(radius_m: float, mu_m3_s2: float = MU_EARTH_M3_S2) -> float:

@@ -31,7 +31,7 @@ def _numba_wanted() -> bool:
 
 def _engine_source_hash() -> str:
     digest = hashlib.sha256()
-    root = Path(__file__).resolve().parent
+    root = Path(__file__).resolve().parents[1]  # engine/: the core and the edge's kernels
     for path in sorted(root.rglob("*.py")):
         digest.update(path.relative_to(root).as_posix().encode())
         digest.update(path.read_bytes())

@@ -18,23 +18,36 @@ import math
 
 import numpy as np
 
-from engine.jit import kernel
+from engine.core.jit import inline_kernel, kernel
+
+Matrix9 = tuple[float, float, float, float, float, float, float, float, float]  # any 3x3 matrix, row-major
+Inertia9 = Matrix9  # an inertia tensor [kg·m²] (the compiled loop takes scalars, not arrays)
+
+
+@inline_kernel
+def dcm_BI(q0: float, q1: float, q2: float, q3: float) -> Matrix9:
+    """Row-major dcm_BI of the unit quaternion q_BI (rows: the body axes in frame I) [-]."""
+    return (
+        q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3,
+        2.0 * (q1 * q2 + q0 * q3),
+        2.0 * (q1 * q3 - q0 * q2),
+        2.0 * (q1 * q2 - q0 * q3),
+        q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3,
+        2.0 * (q2 * q3 + q0 * q1),
+        2.0 * (q1 * q3 + q0 * q2),
+        2.0 * (q2 * q3 - q0 * q1),
+        q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3,
+    )
 
 
 @kernel
 def dcm_from_quat(q: np.ndarray) -> np.ndarray:
     """DCM ``[3,3]`` from a unit scalar-first quaternion ``[4]`` (maps N to B components)."""
-    q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
+    m = dcm_BI(q[0], q[1], q[2], q[3])
     C = np.empty((3, 3))
-    C[0, 0] = q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3
-    C[0, 1] = 2.0 * (q1 * q2 + q0 * q3)
-    C[0, 2] = 2.0 * (q1 * q3 - q0 * q2)
-    C[1, 0] = 2.0 * (q1 * q2 - q0 * q3)
-    C[1, 1] = q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3
-    C[1, 2] = 2.0 * (q2 * q3 + q0 * q1)
-    C[2, 0] = 2.0 * (q1 * q3 + q0 * q2)
-    C[2, 1] = 2.0 * (q2 * q3 - q0 * q1)
-    C[2, 2] = q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3
+    for i in range(3):
+        for j in range(3):
+            C[i, j] = m[3 * i + j]
     return C
 
 

@@ -9,14 +9,13 @@ from typing import Any, Literal
 
 import numpy as np
 
-from engine import jit
-from engine.integrators import STATUS_DIVERGED, STATUS_NONFINITE, STATUS_OK
-from engine.sim import layout as L
-from engine.sim.loop import run_chunk
-from engine.sim.metrics import computed_channels, summary_metrics
-from engine.sim.setup import RunArrays, build
-from engine.sim.state import C_EV_DROPPED, C_K, C_N_EV, C_N_IV, C_N_REC
-from engine.sim.telemetry_out import channels_from_record, events_from_record
+from engine.core import jit
+from engine.core import layout as L
+from engine.core.layout import C_EV_DROPPED, C_K, C_N_EV, C_N_IV, C_N_REC, STATUS_DIVERGED, STATUS_NONFINITE, STATUS_OK
+from engine.core.loop import run_chunk
+from engine.metrics import computed_channels, summary_metrics
+from engine.setup import RunArrays, build
+from engine.telemetry import channels_from_record, events_from_record
 from schemas.scenario import Scenario
 
 RunStatus = Literal["succeeded", "failed", "cancelled"]

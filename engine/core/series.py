@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 
-from engine.jit import inline_kernel
+from engine.core.jit import inline_kernel
 
 # [rad²] below which cos_sinc_sq uses its series: |x| < 0.1, the first term left out (x^12 / 12!,
 # x^12 / 13!) below 2.1e-21 relative.
