@@ -32,6 +32,7 @@ from typing import Any
 import numpy as np
 import pytest
 
+from engine.reports import claims as paper
 from engine.analysis.orbit import dcm_iI, orbit_period
 from engine.constants import R_EARTH_M
 from engine.core import layout
@@ -89,7 +90,6 @@ def _rotation_angle(qa: np.ndarray, qb: np.ndarray) -> float:
 # ============================================================================ Mode 1: acquisition
 
 YAW_RATE_DEADZONE_DEG_S = 0.4 / 61.0  # [deg/s] Table 1 yaw: deadzone / rate gain = 6.557e-3
-PAPER_Z_RATE_DEG_S = 6.55e-3  # [deg/s] "controlled to be less than 6.55 x 10^-3 deg/sec"
 
 ACQ_CASES: dict[str, dict[str, Any]] = {
     "paper: pitch 180, rates +1 +1 +1 deg/s": {},
@@ -123,7 +123,7 @@ def test_paper_acquisition_within_250_s(acquisition_runs: dict[str, SimResult]) 
     res = acquisition_runs["paper: pitch 180, rates +1 +1 +1 deg/s"]
     assert res.status == "succeeded"
     t_acq = res.metrics["acquisition_time_s"]
-    assert t_acq is not None and t_acq <= 250.0
+    assert t_acq is not None and t_acq <= paper.ACQUISITION_TIME_S
 
 
 @pytest.mark.parametrize("case", list(ACQ_CASES))
@@ -137,7 +137,7 @@ def test_acquisition_converges(acquisition_runs: dict[str, SimResult], case: str
     t_acq = res.metrics["acquisition_time_s"]
     assert t_acq is not None and t_acq <= 300.0  # [s]
     assert len(_events(res, "acquisition_complete")) == 1
-    assert abs(tel["omega_z"][-1]) < PAPER_Z_RATE_DEG_S  # [deg/s]
+    assert abs(tel["omega_z"][-1]) < paper.Z_RATE_AFTER_ACQUISITION_DEG_S  # [deg/s]
     settled = tel["t"] >= tel["t"][-1] - 100.0
     # Limit cycle between the off and on thresholds of the yaw rate loop: never beyond D/KR (+0.1 %).
     assert float(np.max(np.abs(tel["omega_z"][settled]))) <= YAW_RATE_DEADZONE_DEG_S * 1.001
@@ -170,17 +170,17 @@ def test_scan_four_control_intervals_reach_the_deadzone(scan: SimResult) -> None
     deadband from "an initial attitude control error of almost 7 deg" (measured 6.5, 7.1, 7.3, 6.9 ->
     0.16, 0.14, 0.10, 0.17 deg)."""
     ivs = scan.metrics["control_intervals"]
-    assert scan.metrics["control_interval_count"] == 4
+    assert scan.metrics["control_interval_count"] == paper.INTERVALS_IN_200_MIN
     for iv in ivs:
         assert abs(iv["end_s"] - iv["start_s"] - 200.0) <= 1e-9  # [s]
-        assert iv["error_end_deg"] <= 0.4
+        assert iv["error_end_deg"] <= paper.DEADZONE_DEG
         assert 5.0 <= iv["error_before_deg"] <= 8.0
 
 
 def test_scan_spin_variation_and_precession_rate(scan: SimResult) -> None:
     """Paper: "uncontrolled variations in spin rate are less than +-1 %" (measured 0.90 %); the secular torque
     "precesses the spacecraft spin axis at a rate of about 10 deg/hr" (measured 9.1 deg/hr)."""
-    assert scan.metrics["spin_rate_variation_pct"] < 1.0
+    assert scan.metrics["spin_rate_variation_pct"] < paper.SPIN_RATE_VARIATION_PCT
     assert 7.0 <= scan.metrics["precession_rate_deg_per_hr"] <= 11.0
 
 
@@ -342,7 +342,7 @@ def test_offset_scan_holds_the_offset_reference(offset: SimResult) -> None:
     ivs = offset.metrics["control_intervals"]
     assert len(ivs) == 4
     for iv in ivs:
-        assert iv["error_end_deg"] <= 0.4
+        assert iv["error_end_deg"] <= paper.DEADZONE_DEG
         t_end = iv["end_s"]
         sun = dcm_iI(orbit.theta_s0_rad + orbit.theta_s_rate_rad_s * t_end, orbit.gamma_rad)[2]
         offset_now = math.degrees(math.acos(float(sun @ ref)))
@@ -579,8 +579,8 @@ def test_mission_mode_schedule(mission: SimResult) -> None:
     scan_ivs = [iv for iv in ivs if iv["start_s"] < 7200.0]
     offset_ivs = [iv for iv in ivs if iv["start_s"] > 7200.0]
     assert len(scan_ivs) == 3 and len(offset_ivs) == 4
-    assert all(iv["error_end_deg"] <= 0.4 for iv in scan_ivs)
-    assert all(iv["error_end_deg"] <= 0.4 for iv in offset_ivs[1:])
+    assert all(iv["error_end_deg"] <= paper.DEADZONE_DEG for iv in scan_ivs)
+    assert all(iv["error_end_deg"] <= paper.DEADZONE_DEG for iv in offset_ivs[1:])
     assert offset_ivs[0]["error_before_deg"] >= 25.0
 
 

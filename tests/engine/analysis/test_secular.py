@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
+from engine.reports import claims as paper
 from engine.analysis.gravity_gradient import spin_axis_inertia_excess
 from engine.analysis.orbit import dcm_iI, gg_constant, orbit_normal_I, sun_orbit_plane_sine, y3_row, y_matrix
 from engine.analysis.secular import (
@@ -198,20 +199,21 @@ def test_fig9_table_shape_and_180_degree_repeat() -> None:
 def test_K_for_200_nmi() -> None:
     K = gg_constant(R_EARTH_M + nmi_to_m(200.0))
     assert K == pytest.approx(3.8907e-6, rel=1e-4)
-    assert abs(K - 3.90e-6) / 3.90e-6 < 0.005  # paper: 3.90e-6 rad/s² (measured -0.24 %)
+    assert abs(K - paper.K_RAD_S2) / paper.K_RAD_S2 < 0.005  # paper: 3.90e-6 rad/s² (measured -0.24 %)
     # with a mean Earth radius of 6371 km instead of the equatorial one, K rounds to the paper's value
     assert gg_constant(6371000.0 + nmi_to_m(200.0)) == pytest.approx(3.9031e-6, rel=1e-4)
 
 
 def test_peak_secular_torque_of_the_scan_spacecraft() -> None:
     I_slug = spin_axis_inertia_excess(*INERTIA_SLUG_FT2)
-    assert I_slug == pytest.approx(26560.0)  # paper: 2.66e4 slug ft²
+    assert I_slug == pytest.approx(26560.0)
+    assert I_slug == pytest.approx(paper.I_EXCESS_SLUG_FT2, rel=2e-3)  # paper: 2.66e4 slug ft²
     K = gg_constant(R_EARTH_M + nmi_to_m(200.0))
     Ixx, Iyy, Izz = (slug_ft2_to_kg_m2(v) for v in INERTIA_SLUG_FT2)
     peak = peak_secular_torque(K, spin_axis_inertia_excess(Ixx, Iyy, Izz))
     assert peak == pytest.approx(0.035027, rel=1e-4)  # [N·m]
     assert n_m_to_ft_lb(peak) == pytest.approx(0.025834, rel=1e-4)
-    assert abs(n_m_to_ft_lb(peak) - 2.60e-2) / 2.60e-2 < 0.01  # paper: 2.60e-2 ft lb (measured -0.64 %)
+    assert abs(n_m_to_ft_lb(peak) - paper.PEAK_SECULAR_TORQUE_FT_LB) / paper.PEAK_SECULAR_TORQUE_FT_LB < 0.01  # -0.64 %
     assert peak_secular_torque(K, -spin_axis_inertia_excess(Ixx, Iyy, Izz)) == peak
 
 
@@ -224,8 +226,8 @@ def test_precession_rate() -> None:
 
 def test_computer_search_counts_pin_the_tolerance_interpretation() -> None:
     rel = computer_search(XI_PAPER)
-    assert rel.count == 160  # paper: 160 maxima for ±0.1 %, read as relative to cos 45°
-    assert len(rel.hits) == 160
+    assert rel.count == paper.MAXIMA_COUNT  # 160 maxima for ±0.1 %, read as relative to cos 45°
+    assert len(rel.hits) == paper.MAXIMA_COUNT
     assert computer_search(XI_PAPER, relative=False).count == 212  # absolute ±0.001 would give 212
     assert computer_search(XI_PAPER, theta_range_deg=180.0).count == 80  # theta_s 0..179 only: half
     c = math.cos(math.pi / 4)

@@ -29,7 +29,7 @@ from engine.setup import build, initial_state
 COMPILED = engine.core.jit.JIT_ENABLED or engine.core.jit.AOT is not None
 pytestmark = pytest.mark.skipif(not COMPILED, reason="the engine is not compiled in this process")
 
-REPO_ROOT = Path(__file__).resolve().parents[2]
+REPO_ROOT = Path(__file__).resolve().parents[3]
 CASES = {"gg-free-spin": 600.0, "celestial-scan": 3000.0}  # [s] short: the plain-Python run takes ~3 s
 NO_JIT_WALL_LIMIT_S = 60.0
 

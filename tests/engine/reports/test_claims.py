@@ -10,6 +10,7 @@ import math
 
 import pytest
 
+from engine.reports import claims as paper
 from engine.core.layout import ORB_K, ORB_N
 from engine.presets import resolve
 from engine.setup import build
@@ -24,7 +25,7 @@ def test_gravity_gradient_constant_at_200_nmi() -> None:
     r = R_EARTH_M + 200.0 * NMI_M
     K = 3.0 * MU_M3_S2 / r**3
     assert K == pytest.approx(3.89e-6, abs=0.005e-6)
-    assert K == pytest.approx(3.90e-6, rel=3e-3)
+    assert K == pytest.approx(paper.K_RAD_S2, rel=3e-3)
     run = build(resolve("celestial-scan", {"duration_s": 1.0}))
     assert run.orb[ORB_K] == pytest.approx(K, rel=1e-12)
 

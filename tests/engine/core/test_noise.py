@@ -22,7 +22,7 @@ from engine.core.noise import BLOCKS_PER_TICK, philox_block, round_keys, tick_no
 from engine.presets import resolve
 from engine.run import CHUNK_TICKS, simulate
 
-REPO_ROOT = Path(__file__).resolve().parents[2]
+REPO_ROOT = Path(__file__).resolve().parents[3]
 SEEDS = (0, 1, 2026, 123456789, 2**63 - 1)
 TICKS = (0, 1, 7, 239_999, 10**9)
 
