@@ -172,17 +172,37 @@ def build(scenario: Scenario, spare: dict[str, np.ndarray] | None = None) -> Run
     """
     tick_s = scenario.control.control_period_s
     k_total = ticks(scenario.duration_s, tick_s)
-    coarse = ticks(scenario.step_s, tick_s)
     sample = ticks(scenario.telemetry.sample_interval_s, tick_s)
     orbit = orbit_of(scenario)
     I_B = inertia_tensor(scenario)
+    spin_ref = scenario.control.scan.revs_per_orbit * orbit.mean_motion_rad_s
+    P = parameters(scenario, orbit, tick_s, spin_ref)
+    PI = integer_parameters(scenario, k_total, ticks(scenario.step_s, tick_s), sample)
+    eph = ephemeris(orbit)
+    x0 = initial_state(scenario, orbit)
+    C = np.zeros(C_SIZE, dtype=np.int64)
+    n_rec, n_ev = buffer_rows(k_total, sample)
+    # Not zeroed: the loop writes each sample before anything reads it (REC[:, :C_N_REC], EV[:C_N_EV]),
+    # and zeroing a run's megabytes costs about as much as the loop's own first touch of them.
+    REC = _buffer(spare, "REC", (L.REC_WIDTH, n_rec))
+    EV = _buffer(spare, "EV", (n_ev, L.EV_WIDTH))
+    IV = np.full((int(scenario.duration_s / (0.5 * orbit.period_s)) * 2 + 16, L.IV_WIDTH), np.nan)
+    F = flight_software_memory(x0, P, PI, eph, EV, C)
+    return RunArrays(
+        scenario=scenario, orbit=orbit, I_B=I_B, I9=inertia9(I_B), Iinv9=inertia9(np.linalg.inv(I_B)),
+        orb=orbit_vector(orbit), eph=eph, P=P, PI=PI, LAW=laws(scenario), CMD=command_table(scenario, tick_s),
+        S=truth_state(x0, P), F=F, A=np.zeros(A_SIZE), C=C, REC=REC, EV=EV, IV=IV, NK=round_keys(scenario.seed),
+        Z=np.zeros(L.NZ_WIDTH), tick_s=tick_s, k_total=k_total, spin_ref_rad_s=spin_ref,
+    )  # fmt: skip
+
+
+def parameters(scenario: Scenario, orbit: CircularOrbit, tick_s: float, spin_ref: float) -> np.ndarray:
+    """P: the run's fixed parameters (SI) from the scenario's units."""
     sc = scenario.spacecraft
     thr = sc.thrusters
     sens = scenario.sensors
     scan = scenario.control.scan
     acq = scenario.control.acquisition
-    spin_ref = scan.revs_per_orbit * orbit.mean_motion_rad_s
-
     P = np.zeros(L.P_SIZE)
     P[L.P_TC] = tick_s
     for j in range(3):
@@ -220,6 +240,12 @@ def build(scenario: Scenario, spare: dict[str, np.ndarray] | None = None) -> Run
     P[L.P_MAX_RATE] = scenario.max_rate_deg_s * DEG
     P[L.P_SUNRISE_REF] = last_sunrise_before_start(orbit)
 
+    return P
+
+
+def integer_parameters(scenario: Scenario, k_total: int, coarse: int, sample: int) -> np.ndarray:
+    """PI: ticks per step and per sample, the initial mode, the switches, the record mask."""
+    sens = scenario.sensors
     PI = np.zeros(L.PI_SIZE, dtype=np.int64)
     PI[L.PI_COARSE_TICKS] = coarse
     PI[L.PI_SAMPLE_TICKS] = sample
@@ -239,12 +265,22 @@ def build(scenario: Scenario, spare: dict[str, np.ndarray] | None = None) -> Run
     )
     PI[L.PI_NOISE] = 1 if noisy else 0
 
+    return PI
+
+
+def laws(scenario: Scenario) -> np.ndarray:
+    """LAW: the rate-plus-position laws of Tables 1 (acquisition) and 2 (scan), per axis."""
+    acq, scan = scenario.control.acquisition, scenario.control.scan
     LAW = np.zeros((2, 3, L.LAW_FIELDS))
     for j, name in enumerate(("roll", "pitch", "yaw")):
         LAW[L.LAW_ACQ, j] = _law_row(getattr(acq, name))
         LAW[L.LAW_SCAN, j] = _law_row(getattr(scan, name))
 
-    CMD = command_table(scenario, tick_s)
+    return LAW
+
+
+def ephemeris(orbit: CircularOrbit) -> np.ndarray:
+    """eph: the Sun ephemeris uploaded to the flight software."""
     eph = np.zeros(EPH_SIZE)
     eph[EPH_THETA0] = orbit.theta_s0_rad
     eph[EPH_THETA_RATE] = orbit.theta_s_rate_rad_s
@@ -252,22 +288,24 @@ def build(scenario: Scenario, spare: dict[str, np.ndarray] | None = None) -> Run
     eph[EPH_COS_GAMMA] = math.cos(orbit.gamma_rad)
     eph[EPH_SIN_GAMMA] = math.sin(orbit.gamma_rad)
 
-    x0 = initial_state(scenario, orbit)
+    return eph
+
+
+def truth_state(x0: np.ndarray, P: np.ndarray) -> np.ndarray:
+    """S: the truth at t = 0 (state x0, the gyro biases), its caches empty."""
     S = np.zeros(S_SIZE)
     S[S_X : S_X + 7] = x0
     for j in range(3):
         S[S_GBIAS + j] = P[L.P_GYRO_BIAS_X + j]
     S[S_TRIG_K] = -1.0
     S[S_SUN_K] = -1.0
-    A = np.zeros(A_SIZE)
-    C = np.zeros(C_SIZE, dtype=np.int64)
-    n_rec, n_ev = buffer_rows(k_total, sample)
-    # Not zeroed: the loop writes each sample before anything reads it (REC[:, :C_N_REC], EV[:C_N_EV]),
-    # and zeroing a run's megabytes costs about as much as the loop's own first touch of them.
-    REC = _buffer(spare, "REC", (L.REC_WIDTH, n_rec))
-    EV = _buffer(spare, "EV", (n_ev, L.EV_WIDTH))
-    IV = np.full((int(scenario.duration_s / (0.5 * orbit.period_s)) * 2 + 16, L.IV_WIDTH), np.nan)
+    return S
 
+
+def flight_software_memory(
+    x0: np.ndarray, P: np.ndarray, PI: np.ndarray, eph: np.ndarray, EV: np.ndarray, C: np.ndarray
+) -> np.ndarray:
+    """F: the flight software at t = 0, attitude known, in the initial mode (logged as a mode change)."""
     F = np.zeros(F_SIZE)
     F[F_MODE] = -1.0  # so that the initial mode is logged as a mode change at t = 0
     F[F_SUNRISE] = P[L.P_SUNRISE_REF]
@@ -279,13 +317,7 @@ def build(scenario: Scenario, spare: dict[str, np.ndarray] | None = None) -> Run
     F[F_OFFSET] = P[L.P_OFFSET]
     F[F_OFFSET_AZ] = P[L.P_OFFSET_AZ]
     enter_mode(int(PI[L.PI_INITIAL_MODE]), 0.0, False, F, P, eph, EV, C)
-
-    return RunArrays(
-        scenario=scenario, orbit=orbit, I_B=I_B, I9=inertia9(I_B), Iinv9=inertia9(np.linalg.inv(I_B)),
-        orb=orbit_vector(orbit), eph=eph, P=P, PI=PI, LAW=LAW, CMD=CMD, S=S, F=F, A=A, C=C,
-        REC=REC, EV=EV, IV=IV, NK=round_keys(scenario.seed), Z=np.zeros(L.NZ_WIDTH), tick_s=tick_s, k_total=k_total,
-        spin_ref_rad_s=spin_ref,
-    )  # fmt: skip
+    return F
 
 
 def _buffer(spare: dict[str, np.ndarray] | None, name: str, shape: tuple[int, int]) -> np.ndarray:

@@ -137,7 +137,7 @@ def events_from_record(ev: np.ndarray) -> list[dict[str, Any]]:
 def dcm_from_quat_batch(q: np.ndarray) -> np.ndarray:
     """``[n, 3, 3]`` DCMs from ``[n, 4]`` scalar-first quaternions (maps I to B components): the core's
     :func:`engine.core.frames.dcm_BI`, element by element on the columns."""
-    dcm = getattr(dcm_BI, "py_func", dcm_BI)  # the Python source: it takes arrays as well as floats
+    dcm: Any = getattr(dcm_BI, "py_func", dcm_BI)  # the Python source: it takes arrays as well as floats
     return np.stack(dcm(q[:, 0], q[:, 1], q[:, 2], q[:, 3]), axis=-1).reshape(q.shape[0], 3, 3)
 
 
