@@ -32,7 +32,6 @@ from typing import Any
 import numpy as np
 import pytest
 
-from engine.reports import claims as paper
 from engine.analysis.orbit import dcm_iI, orbit_period
 from engine.constants import R_EARTH_M
 from engine.core import layout
@@ -56,6 +55,7 @@ from engine.core.layout import (
     S_X,
 )
 from engine.presets import resolve
+from engine.reports import claims as paper
 from engine.run import SimResult, advance, simulate
 from engine.setup import build, orbit_of
 from engine.units import DEG, RPM_RAD_S

@@ -11,7 +11,6 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from engine.reports import claims as paper
 from engine.analysis.gravity_gradient import spin_axis_inertia_excess
 from engine.analysis.orbit import dcm_iI, gg_constant, orbit_normal_I, sun_orbit_plane_sine, y3_row, y_matrix
 from engine.analysis.secular import (
@@ -29,6 +28,7 @@ from engine.analysis.secular import (
     zero_condition_theta_s_printed_A20,
 )
 from engine.constants import OBLIQUITY_PAPER_RAD, R_EARTH_M
+from engine.reports import claims as paper
 from engine.units import n_m_to_ft_lb, nmi_to_m, rpm_to_rad_s, slug_ft2_to_kg_m2
 from service.cli.main import main
 

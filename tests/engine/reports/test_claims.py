@@ -10,9 +10,9 @@ import math
 
 import pytest
 
-from engine.reports import claims as paper
 from engine.core.layout import ORB_K, ORB_N
 from engine.presets import resolve
+from engine.reports import claims as paper
 from engine.setup import build
 
 NMI_M = 1852.0  # [m] international nautical mile
