@@ -30,13 +30,12 @@ from engine.core import layout as L
 from engine.core.jit import kernel
 from engine.core.layout import A_IMP_AXIS, A_IMPULSE, A_PROP, A_PULSES
 from engine.core.truth import NO_ROW, TRUTH_ROW_NAMES, truth_rows
-from engine.telemetry import sun_I_batch
+from engine.telemetry import AXES, sun_I_batch
 from engine.units import DEG
 
 if TYPE_CHECKING:
     from engine.setup import RunArrays
 
-AXES = ("x", "y", "z")
 ACQUIRED_DEG = 1.0  # [deg]
 MIN_STRETCH_S = 600.0  # [s]
 
