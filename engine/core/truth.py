@@ -194,14 +194,16 @@ def _polynomial_rows(
                 hz[r] = H2
 
 
-@kernel
+@inline_kernel
 def _general_rows(
     t: np.ndarray, X: np.ndarray, orb: np.ndarray, I9: Matrix9, spin_ref_rad_s: float, want: np.ndarray,
     row: np.ndarray, out: np.ndarray, ref_err: np.ndarray, redo: np.ndarray, general: bool,
 ) -> None:  # fmt: skip
     """truth_rows' second pass: the rows that need libm (the angles, the Sun error, the torque, the
     eclipse flag) at every sample, and the polynomial rows at the samples the first pass left
-    (``redo[r] = 1``). ``general``: any libm row asked for."""
+    (``redo[r] = 1``). ``general``: any libm row asked for. Inlined: ``out`` and ``row``, allocated by
+    the caller, then do not alias each other for the compiler (as a call, benchmarks/truth_rows_bench.py
+    took 1.08-1.10 ms for every row against 1.03-1.06 ms)."""
     angles = want[0] or want[1] or want[2]
     sun = want[3] or want[4]
     sun_err = want[5]
