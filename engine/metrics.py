@@ -103,7 +103,7 @@ def open_loop_statistics(
     hz: np.ndarray, first_end_s: float, min_stretch_s: float,
 ) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
     """One compiled pass for :func:`uncontrolled_mask` and :func:`open_stretches` (their numpy forms
-    are the reference, tests/engine/test_metrics_stretches.py) and the statistics over that mask.
+    are the reference, tests/engine/test_metrics.py) and the statistics over that mask.
 
     ``first_end_s``: the end of the first complete control interval (inf without one). Returns
     ``[samples in the mask, mean wz, max |wz - mean|, mean |H|]`` (NaN without samples) and the

@@ -7,7 +7,7 @@ of nodes and m = h x n, so the orbit average of ``(r.u)(r.v)`` is ``1/2 (u.v - (
 orthogonal axes of frame i this gives ``<y33 y32> = -1/2 s (h.y_i)`` and ``<y33 y31> = -1/2 s (h.x_i)``
 with ``s = h.z_i`` the left side of Eq. A19 (the sine of the Sun-line/orbit-plane angle). Eqs. A17-A18
 then reduce to ``Ts / (K I) = 1/2 |s| sqrt(1 - s²)``: largest (1/4) at ``|s| = cos 45°`` and zero at
-``s = 0``. The derivation is checked against quadrature of Eq. A17 in tests/engine/test_secular.py and
+``s = 0``. The derivation is checked against quadrature of Eq. A17 in tests/engine/analysis/test_secular.py and
 recorded in docs/paper-notes.md.
 """
 

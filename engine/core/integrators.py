@@ -21,7 +21,7 @@ from engine.core.jit import inline_kernel, loop_kernel
 from engine.core.layout import ORB_K, STATUS_DIVERGED, STATUS_NONFINITE, STATUS_OK
 
 # Orbit cos/sin advance by angle addition between exact evaluations from the integer tick; the
-# rounding drift over 64 steps is ~1e-15 (tests/engine/test_integrators.py).
+# rounding drift over 64 steps is ~1e-15 (tests/engine/core/test_integrators.py).
 REANCHOR_STEPS = 64
 
 # |q|² - 1 beyond which a step renormalises the attitude quaternion: its DCM is then orthonormal to
@@ -248,7 +248,7 @@ def hermite_state(x0: State7, f0: State7, x1: State7, f1: State7, s: float, h: f
 
     The cubic Hermite interpolant: RK4's continuous extension of order 3, its error inside the step
     O(h^4) against the step's own O(h^5): 3e-13 of the state for a 0.5-s step at 0.67 deg/s
-    (tests/engine/test_integrators.py). Not renormalised: |q| stays within that of 1.
+    (tests/engine/core/test_integrators.py). Not renormalised: |q| stays within that of 1.
     """
     s2 = s * s
     s3 = s2 * s

@@ -1,6 +1,6 @@
 """Sensor models: truth in, measurements out, each a chain of small stages.
 
-Stages (each tested alone in tests/engine/test_sensors.py): true value -> scale -> bias + noise ->
+Stages (each tested alone in tests/engine/core/test_sensors.py): true value -> scale -> bias + noise ->
 quantization -> limit / validity. The measurement tuple handed to the flight software is
 
     (mu_x, mu_y, fine_valid, cs_x, cs_y, cs_z, coarse_valid, gyro_x, gyro_y, gyro_z)

@@ -4,7 +4,7 @@ A libm call in the compiled loop clobbers every floating-point register (all are
 x86-64), so each call costs the spills and reloads of whatever the pass keeps live around it. The
 flight software calls these functions at every sample with small arguments (gyro rotation over one
 sample, sun-sensor angles near null); there a few Taylor terms are exact to within an ulp or two of
-libm (tests/engine/test_series.py), and larger arguments take the libm call as before.
+libm (tests/engine/core/test_series.py), and larger arguments take the libm call as before.
 """
 
 from __future__ import annotations

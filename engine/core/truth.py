@@ -55,7 +55,7 @@ def truth_rows(
 
     ``X`` is ``[7, n]``, the state one component per row (the loop's record layout); ``want[j]``
     (0 or 1) asks for column j of TRUTH_ROW_NAMES, and the rows returned are those asked for, in that
-    order. The same formulas as :func:`truth_channels` (the reference, tests/engine/test_truth_rows.py),
+    order. The same formulas as :func:`truth_channels` (the reference, tests/engine/core/test_truth.py),
     without its n x 3 x 3 temporaries; a group of columns not asked for costs nothing.
 
     ``ref_err``: the record's ``ref_error`` row (or an empty array), completed in place where the loop
@@ -201,16 +201,11 @@ def _general_rows(
 ) -> None:  # fmt: skip
     """truth_rows' second pass: the rows that need libm (the angles, the Sun error, the torque, the
     eclipse flag) at every sample, and the polynomial rows at the samples the first pass left
-    (``redo[r] = 1``). ``general``: any libm row asked for. Inlined: ``out`` and ``row``, allocated by
-    the caller, then do not alias each other for the compiler (as a call, benchmarks/truth_rows_bench.py
-    took 1.08-1.10 ms for every row against 1.03-1.06 ms)."""
-    angles = want[0] or want[1] or want[2]
-    sun = want[3] or want[4]
-    sun_err = want[5]
-    fill = ref_err.shape[0] > 0
+    (``redo[r] = 1``); ``general``: any libm row asked for. Inlined, so that the caller's ``out`` and
+    ``row`` do not alias for the compiler (as a call: 1.08-1.10 against 1.03-1.06 ms, truth_rows_bench)."""
+    angles, sun, sun_err, fill = want[0] or want[1] or want[2], want[3] or want[4], want[5], ref_err.shape[0] > 0
     frame_i = angles or sun or sun_err or fill
-    torque = want[7] or want[8] or want[9]
-    momentum = want[10] or want[11] or want[12]
+    torque, momentum = want[7] or want[8] or want[9], want[10] or want[11] or want[12]
     nadir = torque or want[13]
     cg, sg = math.cos(orb[ORB_GAMMA]), math.sin(orb[ORB_GAMMA])
     c_th0, s_th0 = math.cos(orb[ORB_THETA0]), math.sin(orb[ORB_THETA0])
