@@ -31,7 +31,7 @@ from engine.core.jit import kernel
 from engine.core.layout import A_IMP_AXIS, A_IMPULSE, A_PROP, A_PULSES
 from engine.core.truth import NO_ROW, TRUTH_ROW_NAMES, truth_rows
 from engine.telemetry import AXES, sun_I_batch
-from engine.units import DEG
+from schemas.units import DEG
 
 if TYPE_CHECKING:
     from engine.setup import RunArrays

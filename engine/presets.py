@@ -8,7 +8,7 @@ from functools import cache
 from typing import Any
 
 from engine.constants import OBLIQUITY_PAPER_RAD
-from engine.units import slug_ft2_to_kg_m2
+from schemas.units import slug_ft2_to_kg_m2
 
 SCAN_INERTIA_SLUG_FT2 = (4580.0, 53700.0, 55700.0)  # celestial-scan simulation, "System Performance"
 ACQ_INERTIA_SLUG_FT2 = (4824.0, 77140.0, 78214.0)  # sun-acquisition simulation

@@ -42,8 +42,8 @@ from engine.core.layout import (
 from engine.core.noise import round_keys
 from engine.metrics import computed_channels
 from engine.telemetry import record_mask
-from engine.units import DEG, RPM_RAD_S
 from schemas.scenario import AxisLaw, GainCommand, GroundUpdateCommand, ModeCommand, OffsetCommand, Scenario
+from schemas.units import DEG, RPM_RAD_S
 
 G0_M_S2 = 9.80665  # [m/s²] standard gravity (specific impulse)
 

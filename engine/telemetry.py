@@ -30,8 +30,8 @@ from engine.core.layout import (
     ORB_THETA_RATE,
 )
 from engine.core.truth import NO_ROW, TRUTH_ROW_NAMES, truth_rows
-from engine.units import DEG
 from schemas.telemetry import CHANNELS
+from schemas.units import DEG
 
 if TYPE_CHECKING:
     from engine.setup import RunArrays

@@ -12,9 +12,9 @@ from typing import Annotated, Literal
 from pydantic import Field, ValidationError, field_validator, model_validator
 from pydantic_core import InitErrorDetails
 
-from engine.units import ft_lb_to_n_m
 from schemas._base import InputModel
 from schemas.telemetry import CHANNEL_NAMES
+from schemas.units import ft_lb_to_n_m
 
 Vec3 = tuple[float, float, float]
 PositiveVec3 = tuple[Annotated[float, Field(gt=0)], Annotated[float, Field(gt=0)], Annotated[float, Field(gt=0)]]

@@ -24,7 +24,7 @@ from numpy.typing import ArrayLike
 from engine.analysis.gravity_gradient import spin_axis_inertia_excess
 from engine.analysis.orbit import gg_constant, y3_row
 from engine.constants import OBLIQUITY_PAPER_RAD, R_EARTH_M
-from engine.units import n_m_to_ft_lb
+from schemas.units import n_m_to_ft_lb
 
 MAX_CONDITION_SINE = math.cos(math.pi / 4.0)  # [-] right side of Eq. A19: |s| at the secular-torque maximum
 PEAK_NORMALIZED_TORQUE = 0.25  # [-] max of Ts/(K I) = 1/2 |s| sqrt(1 - s²) at |s| = cos 45°

@@ -91,7 +91,7 @@ def appendix_checks() -> list[Check]:
     from engine.analysis.secular import computer_search, peak_secular_torque
     from engine.constants import R_EARTH_M
     from engine.presets import SCAN_INERTIA_SLUG_FT2
-    from engine.units import FT_LB_NM, slug_ft2_to_kg_m2
+    from schemas.units import FT_LB_NM, slug_ft2_to_kg_m2
 
     r = R_EARTH_M + 370400.0
     K = gg_constant(r)

@@ -16,7 +16,7 @@ from collections.abc import Callable
 from typing import Any
 
 from engine.analysis.secular import SecularReport, secular_report
-from engine.units import kg_m2_to_slug_ft2, nmi_to_m, rpm_to_rad_s, slug_ft2_to_kg_m2
+from schemas.units import kg_m2_to_slug_ft2, nmi_to_m, rpm_to_rad_s, slug_ft2_to_kg_m2
 from service.cli.errors import CLIError
 
 DEFAULT_INCLINATION_DEG = 28.5  # [deg] the paper's orbit

@@ -58,7 +58,7 @@ from engine.presets import resolve
 from engine.reports import claims as paper
 from engine.run import SimResult, advance, simulate
 from engine.setup import build, orbit_of
-from engine.units import DEG, RPM_RAD_S
+from schemas.units import DEG, RPM_RAD_S
 
 # ------------------------------------------------------------------------------------ helpers
 

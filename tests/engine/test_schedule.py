@@ -25,7 +25,7 @@ from engine.core import layout
 from engine.presets import resolve
 from engine.run import SimResult, advance, simulate
 from engine.setup import build
-from engine.units import DEG
+from schemas.units import DEG
 
 ONE_INTERVAL_S = 3100.0  # [s] the celestial-scan preset's first control interval is 2794.5-2994.5 s
 

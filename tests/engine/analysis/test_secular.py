@@ -29,7 +29,7 @@ from engine.analysis.secular import (
 )
 from engine.constants import OBLIQUITY_PAPER_RAD, R_EARTH_M
 from engine.reports import claims as paper
-from engine.units import n_m_to_ft_lb, nmi_to_m, rpm_to_rad_s, slug_ft2_to_kg_m2
+from schemas.units import n_m_to_ft_lb, nmi_to_m, rpm_to_rad_s, slug_ft2_to_kg_m2
 from service.cli.main import main
 
 XI_PAPER = math.radians(28.5)

@@ -44,7 +44,7 @@ from engine.core.layout import (
 from engine.presets import resolve
 from engine.run import advance, collect
 from engine.setup import build
-from engine.units import DEG
+from schemas.units import DEG
 
 G0 = 9.80665  # [m/s^2] standard gravity, as in the definition of Isp
 TAU = (10.0, 30.0, 25.0)  # [N·m] couple torques of the unit tests

@@ -32,7 +32,7 @@ from engine.core.dynamics import (
     state_derivative_principal,
 )
 from engine.core.frames import dcm_from_euler_pry, dcm_from_quat, euler_pry_from_dcm, quat_from_dcm
-from engine.units import slug_ft2_to_kg_m2
+from schemas.units import slug_ft2_to_kg_m2
 
 RNG_SEED = 19731103
 

@@ -37,7 +37,7 @@ from engine.core.sensors import (
     stage_scale,
     sun_in_body,
 )
-from engine.units import DEG
+from schemas.units import DEG
 
 RNG_SEED = 19730246  # AIAA paper 73-246
 THETA_S = 1.2  # [rad] Sun ecliptic angle used to place frame i in frame I

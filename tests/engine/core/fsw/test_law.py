@@ -24,7 +24,7 @@ from engine.core import layout
 from engine.core.fsw.law import control_law, control_signals, limited_errors
 from engine.presets import resolve
 from engine.setup import build
-from engine.units import DEG
+from schemas.units import DEG
 
 # (deadzone [deg], position gain, rate gain [s], hysteresis [%]) per axis, as printed.
 TABLE_1 = ((0.4, 1.0, 20.0, 20.0), (0.4, 1.0, 20.0, 20.0), (0.4, 0.0, 61.0, 95.0))

@@ -32,7 +32,7 @@ from engine.core import layout
 from engine.core.fsw.modulator import schmitt
 from engine.presets import resolve
 from engine.setup import build
-from engine.units import DEG
+from schemas.units import DEG
 
 D = 0.4  # [deg] Tables 1-2 control deadzone, every axis
 EXACT = 0.0  # the modulator returns one of -1, 0, +1: compared exactly

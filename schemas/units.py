@@ -1,6 +1,8 @@
-"""Unit conversions at the edges of the engine: imperial and degrees in, SI and radians inside.
+"""Unit conversions: imperial and degrees at the edges, SI and radians inside the engine.
 
-Every imperial value of the paper passes through one of these helpers exactly once.
+Every imperial value of the paper passes through one of these helpers exactly once. They live in
+schemas/ (which imports nothing of engine/ or service/) because the scenario schema converts the
+paper's inputs too; the engine imports them from here.
 """
 
 from __future__ import annotations
