@@ -1,8 +1,12 @@
 """Sweep expansion and aggregation: members from a grid or Monte Carlo dispersions, stats of metrics.
 
-Member i of a Monte Carlo draws from ``SeedSequence(entropy=sweep_seed, spawn_key=(i,))``, so its
+Member i of a Monte Carlo draws from ``SeedSequence(entropy=sweep_seed, spawn_key=(i, 0))``, so its
 values, and the noise seed it gets, do not depend on how members are chunked or who runs them; the
-member's fully resolved scenario is what gets stored, so any member re-runs bit for bit alone.
+member's fully resolved scenario is what gets stored, so any member re-runs bit for bit alone. With
+``invalid_members="redraw"`` an invalid draw k is replaced by draw k + 1 from ``spawn_key=(i, k + 1)``.
+
+Every member is validated here with :class:`schemas.scenario.Scenario`, the model a worker validates
+a stored scenario with, so whether a member is valid is decided once, at creation.
 """
 
 from __future__ import annotations
@@ -17,29 +21,36 @@ from typing import Any
 import numpy as np
 from pydantic import ValidationError
 
-from engine.presets import get_preset
+from engine.presets import resolve
 from schemas.overrides import OverrideError, apply_overrides
 from schemas.scenario import Scenario
-from schemas.sweeps import Dispersion, SweepCreate
+from schemas.sweeps import MAX_REDRAWS, Dispersion, SweepCreate
 
 PERCENTILES = (5, 50, 95)
 
 
 @dataclass
 class Member:
-    """One member: its index, the values it was given, and its scenario or why it has none."""
+    """One member: its index, the values it was given, and its scenario or why it has none.
+
+    ``redraws``: the invalid Monte Carlo draws replaced before this one (invalid_members redraw).
+    """
 
     index: int
     params: dict[str, Any]
     scenario: Scenario | None
     error: str | None = None
+    redraws: int = 0
 
 
 def base_scenario(request: SweepCreate) -> dict[str, Any]:
-    """The sweep's base as a complete scenario dict (every default explicit)."""
-    base = get_preset(request.preset) if request.preset is not None else dict(request.scenario or {})
-    resolved = Scenario.model_validate(apply_overrides(base, request.overrides, Scenario))
-    return resolved.model_dump(mode="json")
+    """The sweep's base as a complete scenario dict (every default explicit), by the one scenario resolver.
+
+    Raises KeyError for an unknown preset, OverrideError for a bad override path, pydantic's
+    ValidationError for a bad value.
+    """
+    scenario = request.scenario.model_dump(mode="json") if request.scenario is not None else None
+    return resolve(request.preset, dict(request.overrides), scenario).model_dump(mode="json")
 
 
 def member_count(request: SweepCreate) -> int:
@@ -104,22 +115,37 @@ def expand(request: SweepCreate, base: dict[str, Any] | None = None) -> Iterator
         return
     mc = request.monte_carlo
     assert mc is not None
+    tries = 1 + (MAX_REDRAWS if request.invalid_members == "redraw" else 0)
     for index in range(mc.count):
-        rng = np.random.default_rng(np.random.SeedSequence(entropy=mc.seed, spawn_key=(index, 0)))
-        params: dict[str, Any] = {}
-        try:
-            for d in mc.dispersions:
-                params[d.path] = _draw(rng, d, _read(base, d.path))
-        except (KeyError, IndexError, ValueError, TypeError) as exc:
-            yield Member(index, params, None, f"cannot disperse: {exc}")
-            continue
-        params["seed"] = member_seed(mc.seed, index)
-        yield _member(index, params, base)
+        for k in range(tries):
+            member = _drawn_member(request, index, k, base)
+            if member.scenario is not None:
+                break
+        yield member
+
+
+def _drawn_member(request: SweepCreate, index: int, k: int, base: dict[str, Any]) -> Member:
+    """Monte Carlo member ``index`` from draw ``k`` of its seed sequence (k = 0 unless redrawn)."""
+    mc = request.monte_carlo
+    assert mc is not None
+    rng = np.random.default_rng(np.random.SeedSequence(entropy=mc.seed, spawn_key=(index, k)))
+    params: dict[str, Any] = {}
+    try:
+        for d in mc.dispersions:
+            params[d.path] = _draw(rng, d, _read(base, d.path))
+    except (KeyError, IndexError, ValueError, TypeError) as exc:
+        return Member(index, params, None, f"cannot disperse: {exc}", redraws=k)
+    params["seed"] = member_seed(mc.seed, index)
+    if request.invalid_members == "redraw":
+        params["redraws"] = k
+    member = _member(index, params, base)
+    member.redraws = k
+    return member
 
 
 def _member(index: int, params: dict[str, Any], base: dict[str, Any]) -> Member:
     try:
-        scenario = Scenario.model_validate(apply_overrides(base, params, Scenario))
+        scenario = Scenario.model_validate(apply_overrides(base, _swept(params), Scenario))
     except OverrideError as exc:
         return Member(index, params, None, str(exc))
     except ValidationError as exc:
@@ -129,14 +155,30 @@ def _member(index: int, params: dict[str, Any], base: dict[str, Any]) -> Member:
     return Member(index, params, scenario)
 
 
+def _swept(params: dict[str, Any]) -> dict[str, Any]:
+    """The member's values as overrides: the bookkeeping ``redraws`` is no scenario field."""
+    return {k: v for k, v in params.items() if k != "redraws"}
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
 def check_paths(request: SweepCreate, base: dict[str, Any]) -> None:
-    """Refuse a sweep whose swept paths do not exist (before anything is queued)."""
-    paths = [a.path for a in request.grid] if request.grid else [d.path for d in request.monte_carlo.dispersions]  # type: ignore[union-attr]
-    for path in paths:
+    """Refuse a sweep whose swept paths do not exist, or whose dispersed fields are not numbers
+    or vectors of numbers (before anything is queued). Raises OverrideError naming the path."""
+    if request.grid is not None:
+        paths = [(a.path, False) for a in request.grid]
+    else:
+        assert request.monte_carlo is not None  # the schema: exactly one of grid and monte_carlo
+        paths = [(d.path, True) for d in request.monte_carlo.dispersions]
+    for path, dispersed in paths:
         try:
-            _read(base, path)
+            value = _read(base, path)
         except (KeyError, IndexError, ValueError, TypeError):
             raise OverrideError(path, "no such field in the scenario") from None
+        if dispersed and not (_is_number(value) or (isinstance(value, list) and value and all(map(_is_number, value)))):
+            raise OverrideError(path, "a dispersion needs a number or a vector of numbers here")
 
 
 def scalar_metrics(metrics: dict[str, Any]) -> dict[str, float]:

@@ -18,7 +18,8 @@ from engine.sweeps import (
     member_seed,
     scalar_metrics,
 )
-from schemas.overrides import OverrideError
+from schemas.overrides import OverrideError, apply_overrides
+from schemas.scenario import Scenario
 from schemas.sweeps import SweepCreate
 
 
@@ -189,3 +190,71 @@ def test_a_shared_normal_draw_shifts_or_scales_every_element_alike():
     ratio = scaled / base
     np.testing.assert_allclose(ratio[:, 1], ratio[:, 0], rtol=1e-13)
     assert 0.005 < (ratio[:, 0] - 1.0).std() < 0.015
+
+
+# --- invalid members and the paths a sweep may name ------------------------------------------------
+
+# The Monte Carlo of benchmarks/scale_montecarlo.py: inertia dispersed 1 % per axis. Its member 262
+# draws principal moments 6193.98, 70917.3, 77342.4 kg·m², which break the triangle inequality.
+INERTIA_1PCT = {
+    "count": 300,
+    "seed": 2026,
+    "dispersions": [
+        {"path": "spacecraft.inertia_kg_m2", "kind": "normal", "sigma": 0.01, "relative": True, "per_axis": True}
+    ],
+}
+
+
+def test_member_262_of_the_inertia_monte_carlo_is_invalid_by_the_workers_model():
+    """Whether a member is valid is what Scenario says of its stored JSON, as a worker reads it."""
+    members = list(expand(SweepCreate(preset="celestial-scan", monte_carlo=INERTIA_1PCT)))
+    invalid = [m for m in members if m.scenario is None]
+    assert [m.index for m in invalid] == [262]
+    assert "triangle inequality" in invalid[0].error and invalid[0].error.startswith("spacecraft.inertia_kg_m2")
+    for m in members[255:270]:
+        stored = m.scenario.model_dump(mode="json") if m.scenario is not None else None
+        if stored is None:
+            base = base_scenario(SweepCreate(preset="celestial-scan", monte_carlo=INERTIA_1PCT))
+            with pytest.raises(ValidationError, match="triangle inequality"):
+                Scenario.model_validate(apply_overrides(base, m.params, Scenario))
+        else:
+            assert Scenario.model_validate(stored) == m.scenario
+
+
+def test_redraw_replaces_an_invalid_member_from_its_own_stream_and_leaves_the_others():
+    plain = list(expand(SweepCreate(preset="celestial-scan", monte_carlo=INERTIA_1PCT)))
+    redraw = SweepCreate(preset="celestial-scan", monte_carlo=INERTIA_1PCT, invalid_members="redraw")
+    members = list(expand(redraw))
+    assert all(m.scenario is not None for m in members)
+    assert members[262].redraws >= 1 and members[262].params["redraws"] == members[262].redraws
+    for a, b in zip(plain, members, strict=True):
+        if a.index != 262:
+            assert b.redraws == 0 and b.scenario == a.scenario
+    # Deterministic: the same member whether 263 or 300 members are expanded.
+    shorter = SweepCreate(preset="celestial-scan", monte_carlo={**INERTIA_1PCT, "count": 263}, invalid_members="redraw")
+    assert list(expand(shorter))[262].scenario == members[262].scenario
+    moments = members[262].scenario.spacecraft.inertia_kg_m2
+    a, b, c = sorted(moments)
+    assert c <= a + b
+
+
+def test_redraw_is_for_monte_carlo_only():
+    with pytest.raises(ValidationError, match="redraw"):
+        SweepCreate(preset="celestial-scan", grid=[{"path": "duration_s", "values": [10]}], invalid_members="redraw")
+
+
+def test_an_empty_grid_is_refused_by_the_schema_and_check_paths_reads_the_grid():
+    """Regression: ``"grid": []`` with a preset made check_paths read monte_carlo (None): HTTP 500."""
+    with pytest.raises(ValidationError, match="grid"):
+        SweepCreate(preset="celestial-scan", grid=[])
+    req = SweepCreate.model_construct(preset="celestial-scan", grid=[], monte_carlo=None, overrides={})
+    check_paths(req, base_scenario(SweepCreate(preset="celestial-scan", grid=[{"path": "duration_s", "values": [1]}])))
+
+
+def test_a_dispersion_of_a_field_that_is_no_number_is_refused_by_path():
+    req = SweepCreate(
+        preset="celestial-scan",
+        monte_carlo={"count": 2, "dispersions": [{"path": "name", "kind": "uniform", "low": 0, "high": 1}]},
+    )
+    with pytest.raises(OverrideError, match="name: a dispersion needs a number"):
+        check_paths(req, base_scenario(req))
