@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 from pydantic import BaseModel, ConfigDict
 
 
@@ -15,3 +17,16 @@ class OutputModel(BaseModel):
     """Base of every response model: unknown fields are kept, so older clients read newer servers."""
 
     model_config = ConfigDict(extra="allow")
+
+
+_GIVEN: dict[str, Any] = {"not": {"type": "null"}}
+
+
+def exactly_one(a: str, b: str) -> dict[str, Any]:
+    """JSON Schema for "exactly one of the fields ``a`` and ``b`` is given" (null counts as absent)."""
+    return {
+        "oneOf": [
+            {"required": [a], "properties": {a: _GIVEN, b: {"type": "null"}}},
+            {"required": [b], "properties": {b: _GIVEN, a: {"type": "null"}}},
+        ]
+    }

@@ -7,12 +7,13 @@ Inputs derive from :class:`InputModel` (unknown fields and NaN refused); outputs
 from __future__ import annotations
 
 import datetime as dt
-from typing import Any, Literal
+from typing import Annotated, Literal
 
 from pydantic import Field, JsonValue, model_validator
 
-from schemas._base import InputModel, OutputModel
-from schemas.scenario import Scenario
+from schemas._base import InputModel, OutputModel, exactly_one
+from schemas.metrics import Metrics
+from schemas.scenario import ModeName, Scenario
 
 RunState = Literal["queued", "running", "succeeded", "failed", "cancelled"]
 RUN_STATES: tuple[str, ...] = ("queued", "running", "succeeded", "failed", "cancelled")
@@ -49,10 +50,6 @@ class Problem(OutputModel):
 # --- runs ----------------------------------------------------------------------------------------
 
 
-_GIVEN: dict[str, Any] = {"not": {"type": "null"}}
-_GIVEN_PRESET: dict[str, Any] = {"type": "string"}
-
-
 class RunCreate(InputModel):
     """A run: a preset by name with dotted-path overrides, or a complete scenario (overrides apply to either)."""
 
@@ -63,21 +60,8 @@ class RunCreate(InputModel):
                 {"preset": "celestial-scan"},
                 {"preset": "gg-free-spin", "overrides": {"duration_s": 600, "orbit.altitude_m": 400000}},
             ],
-            # _one_source, in the schema too: not both a preset and a scenario, and not neither (null =
-            # absent). Written as a `not` so that generated clients keep one RunCreate model.
-            "not": {
-                "anyOf": [
-                    {"required": ["preset", "scenario"], "properties": {"preset": _GIVEN_PRESET, "scenario": _GIVEN}},
-                    {
-                        "not": {
-                            "anyOf": [
-                                {"required": ["preset"], "properties": {"preset": _GIVEN_PRESET}},
-                                {"required": ["scenario"], "properties": {"scenario": _GIVEN}},
-                            ]
-                        }
-                    },
-                ]
-            },
+            # _one_source, in the schema too (null counts as absent).
+            **exactly_one("preset", "scenario"),
         },
     }
 
@@ -95,6 +79,8 @@ class RunCreate(InputModel):
 
 
 class RunTelemetryInfo(OutputModel):
+    """What a finished run stored."""
+
     samples: int = Field(description="time points stored")
     channels: list[str] = Field(description="channels stored, in catalog order (always starts with t)")
 
@@ -121,7 +107,7 @@ class Run(OutputModel):
     duration_s: float = Field(description="simulated duration of the run [s]")
     scenario_name: str
     preset: str | None = None
-    overrides: dict[str, Any] | None = None
+    overrides: dict[str, JsonValue] | None = Field(default=None, description="the request's overrides, if any")
     sweep_id: str | None = Field(
         default=None, description="the sweep this run is a member of (null for a run of its own)",
         examples=["swp_01jf3v5k9q2w8x7y6z5a4b3c2d"],
@@ -131,46 +117,97 @@ class Run(OutputModel):
     cancel_requested: bool = False
     error: Problem | None = Field(default=None, description="why the run failed (a problem object)")
     telemetry: RunTelemetryInfo | None = None
-    scenario: dict[str, Any] | None = Field(
-        default=None, description="the fully resolved scenario (GET /v1/runs/{id} only); POST it to repeat the run"
+    scenario: Scenario | None = Field(
+        default=None,
+        description="the fully resolved scenario (GET /v1/runs/{id}; null in lists); POST it to repeat the run",
     )
     links: RunLinks
 
 
 class RunList(OutputModel):
-    runs: list[Run]
+    """A page of runs, newest first."""
+
+    runs: list[Run] = Field(description="without their scenario (GET /v1/runs/{id} has it)")
     next_page_token: str = Field(description="pass as page_token for the next page; empty at the end")
 
 
 class RunMetrics(OutputModel):
     run_id: str
-    metrics: dict[str, Any]
+    metrics: Metrics
 
 
-class RunEvent(OutputModel):
-    """An event of the run: always ``t_s`` and ``type``, other fields depend on the type."""
+# The event types the engine records (engine/sim/layout.py EVENT_NAMES; a test keeps the two equal).
+EventTypeName = Literal[
+    "mode_change", "armed", "control_start", "control_end", "eclipse_entry", "eclipse_exit", "thruster_pulse",
+    "acquisition_complete", "ground_update", "offset_change", "sunrise_detected",
+]  # fmt: skip
+EVENT_TYPES: tuple[str, ...] = EventTypeName.__args__  # type: ignore[attr-defined]
 
-    t_s: float
-    type: str
+
+class ModeChangeEvent(OutputModel):
+    """The flight software changed control mode."""
+
+    t_s: float = Field(description="simulated time [s]")
+    type: Literal["mode_change"]
+    mode: ModeName = Field(description="the new mode")
+
+
+class ThrusterPulseEvent(OutputModel):
+    """A thruster pulse began."""
+
+    t_s: float = Field(description="simulated time [s]")
+    type: Literal["thruster_pulse"]
+    axis: Literal["x", "y", "z"]
+    sign: Literal[-1, 1]
+    width_s: float = Field(ge=0, description="valve-open time [s]")
+
+
+class OffsetChangeEvent(OutputModel):
+    """The commanded offset angle changed."""
+
+    t_s: float = Field(description="simulated time [s]")
+    type: Literal["offset_change"]
+    offset_deg: float = Field(description="the new offset [deg]")
+
+
+class PlainEvent(OutputModel):
+    """An event that carries only its time and type."""
+
+    t_s: float = Field(description="simulated time [s]")
+    type: Literal[
+        "armed", "control_start", "control_end", "eclipse_entry", "eclipse_exit", "acquisition_complete",
+        "ground_update", "sunrise_detected",
+    ]  # fmt: skip
+
+
+RunEvent = Annotated[ModeChangeEvent | ThrusterPulseEvent | OffsetChangeEvent | PlainEvent, Field(discriminator="type")]
 
 
 class RunEvents(OutputModel):
+    """A page of a run's events, in time order."""
+
     run_id: str
     events: list[RunEvent]
-    next_page_token: str
+    next_page_token: str = Field(description="pass as page_token for the next page; empty at the end")
 
 
 # --- telemetry -----------------------------------------------------------------------------------
 
 
 class TelemetryChannel(OutputModel):
-    name: str = Field(examples=["delta_x"])
-    unit: str = Field(examples=["deg"])
-    column: str = Field(description="CSV header: name_unit (or name when unitless)", examples=["delta_x_deg"])
+    name: str = Field(examples=["omega_z"])
+    unit: str = Field(description="UCUM code of the unit; 1 when dimensionless", examples=["deg/s"])
+    column: str = Field(
+        description="CSV header: name_suffix, the suffix being the unit as an identifier (deg/s -> deg_s, "
+        "% -> pct, N.m -> N_m); the bare name when dimensionless",
+        examples=["omega_z_deg_s"],
+    )
     description: str
 
 
 class ChannelCatalog(OutputModel):
+    """Every telemetry channel, in catalog order."""
+
     channels: list[TelemetryChannel]
 
 
@@ -212,12 +249,12 @@ class PresetList(OutputModel):
 
 class Preset(OutputModel):
     name: str
-    scenario: dict[str, Any] = Field(description="the preset's resolved scenario")
+    scenario: Scenario = Field(description="the preset's resolved scenario")
 
 
 class ScenarioValidation(OutputModel):
     valid: bool = True
-    scenario: dict[str, Any] = Field(description="the fully resolved scenario (defaults filled in)")
+    scenario: Scenario = Field(description="the fully resolved scenario (defaults filled in)")
     telemetry_samples: int = Field(description="time points the run would record")
 
 
@@ -226,4 +263,31 @@ class ScenarioValidation(OutputModel):
 
 class Health(OutputModel):
     status: Literal["ok", "unavailable"]
-    checks: dict[str, Any] = Field(default_factory=dict)
+    checks: dict[str, JsonValue] = Field(default_factory=dict)
+
+
+# --- problem catalog and the root --------------------------------------------------------------
+
+
+class ProblemTypeInfo(OutputModel):
+    """One problem ``type`` the service answers with (or stores as a run's ``error``)."""
+
+    type: str = Field(examples=["/problems/not-found"])
+    title: str
+    status: int | None = Field(description="its HTTP status (null: only stored as a run's error)")
+    description: str
+
+
+class ProblemTypeList(OutputModel):
+    problems: list[ProblemTypeInfo]
+
+
+class ServiceRoot(OutputModel):
+    """``GET /`` for API clients: where the API, its documentation and the dashboard are."""
+
+    service: Literal["spinaxis"] = "spinaxis"
+    version: str
+    api: str = Field(examples=["/v1"])
+    openapi: str = Field(examples=["/v1/openapi.json"])
+    docs: str = Field(examples=["/v1/docs"])
+    dashboard: str = Field(examples=["/dashboard/"])

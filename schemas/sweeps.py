@@ -7,11 +7,11 @@ The request (:class:`SweepCreate`) and the documents the API answers with (:clas
 from __future__ import annotations
 
 import datetime as dt
-from typing import Any, Literal
+from typing import Literal
 
 from pydantic import Field, JsonValue, model_validator
 
-from schemas._base import InputModel, OutputModel
+from schemas._base import InputModel, OutputModel, exactly_one
 from schemas.scenario import Scenario
 
 MAX_MEMBERS = 100_000
@@ -98,19 +98,6 @@ class MonteCarlo(InputModel):
     dispersions: list[Dispersion] = Field(min_length=1, max_length=200)
 
 
-_GIVEN: dict[str, Any] = {"not": {"type": "null"}}
-
-
-def _exactly_one(a: str, b: str) -> dict[str, Any]:
-    """JSON Schema for "exactly one of ``a`` and ``b`` is given and not null" (null counts as absent)."""
-    return {
-        "oneOf": [
-            {"required": [a], "properties": {a: _GIVEN, b: {"type": "null"}}},
-            {"required": [b], "properties": {b: _GIVEN, a: {"type": "null"}}},
-        ]
-    }
-
-
 class SweepCreate(InputModel):
     """A sweep: exactly one of ``preset`` / ``scenario``, and exactly one of ``grid`` / ``monte_carlo``.
 
@@ -121,7 +108,7 @@ class SweepCreate(InputModel):
     model_config = {
         **InputModel.model_config,
         "json_schema_extra": {
-            "allOf": [_exactly_one("preset", "scenario"), _exactly_one("grid", "monte_carlo")],
+            "allOf": [exactly_one("preset", "scenario"), exactly_one("grid", "monte_carlo")],
             "examples": [
                 {
                     "name": "deadzone",
