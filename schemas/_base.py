@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
-from typing import Any
+import datetime as dt
+from typing import Annotated, Any
 
-from pydantic import BaseModel, ConfigDict
+from pydantic import BaseModel, ConfigDict, PlainSerializer
 
 
 class InputModel(BaseModel):
@@ -30,3 +31,13 @@ def exactly_one(a: str, b: str) -> dict[str, Any]:
             {"required": [b], "properties": {b: _GIVEN, a: {"type": "null"}}},
         ]
     }
+
+
+def _rfc3339_utc(value: dt.datetime) -> str:
+    """UTC with microseconds and ``Z`` always, so that timestamps sort as text too."""
+    if value.tzinfo is None:
+        value = value.replace(tzinfo=dt.UTC)
+    return value.astimezone(dt.UTC).isoformat(timespec="microseconds").replace("+00:00", "Z")
+
+
+Timestamp = Annotated[dt.datetime, PlainSerializer(_rfc3339_utc, return_type=str, when_used="json")]

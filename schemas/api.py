@@ -6,14 +6,14 @@ Inputs derive from :class:`InputModel` (unknown fields and NaN refused); outputs
 
 from __future__ import annotations
 
-import datetime as dt
 from typing import Annotated, Literal
 
 from pydantic import Field, JsonValue, model_validator
 
-from schemas._base import InputModel, OutputModel, exactly_one
+from schemas._base import InputModel, OutputModel, Timestamp, exactly_one
 from schemas.metrics import Metrics
 from schemas.scenario import ModeName, Scenario
+from schemas.telemetry import Channel
 
 RunState = Literal["queued", "running", "succeeded", "failed", "cancelled"]
 RUN_STATES: tuple[str, ...] = ("queued", "running", "succeeded", "failed", "cancelled")
@@ -98,10 +98,10 @@ class Run(OutputModel):
 
     id: str = Field(examples=["run_01jf3v5k9q2w8x7y6z5a4b3c2d"])
     state: RunState
-    created_at: dt.datetime
-    updated_at: dt.datetime
-    started_at: dt.datetime | None = None
-    finished_at: dt.datetime | None = None
+    created_at: Timestamp
+    updated_at: Timestamp
+    started_at: Timestamp | None = None
+    finished_at: Timestamp | None = None
     progress: float = Field(ge=0, le=1, description="simulated-time fraction done")
     sim_time_s: float = Field(description="simulated time reached [s]")
     duration_s: float = Field(description="simulated duration of the run [s]")
@@ -203,6 +203,11 @@ class TelemetryChannel(OutputModel):
         examples=["omega_z_deg_s"],
     )
     description: str
+
+    @classmethod
+    def of(cls, channel: Channel) -> TelemetryChannel:
+        """The document of a catalog channel (schemas.telemetry)."""
+        return cls(name=channel.name, unit=channel.ucum, column=channel.column, description=channel.description)
 
 
 class ChannelCatalog(OutputModel):

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import copy
 import json
+import re
 from collections.abc import Mapping
 from typing import Any
 
@@ -64,42 +65,53 @@ def apply_overrides(data: Mapping[str, Any], overrides: Mapping[str, Any], model
     """
     out: dict[str, Any] = copy.deepcopy(dict(data))
     for path, value in _flatten(overrides).items():
-        parts = path.split(".")
-        if not all(parts):
-            raise OverrideError(path, "empty path segment")
-        _check_path(model, parts, path)
-        node: Any = out
-        current: type[BaseModel] | None = model
-        for depth, part in enumerate(parts[:-1]):
-            if not isinstance(node, dict | list):
-                raise OverrideError(path, f"'{'.'.join(parts[:depth])}' is a value, not an object or a list")
-            if isinstance(node, list):
-                idx = int(part)
-                if not 0 <= idx < len(node):
-                    raise OverrideError(path, f"index {idx} out of range")
-                node = node[idx]
-                current = None
-                continue
-            nxt = node.get(part)
-            if nxt is None:
-                nxt = _default_json(current, part)
-                node[part] = nxt
-            elif isinstance(nxt, tuple):
-                nxt = list(nxt)
-                node[part] = nxt
-            current = _model_of(current.model_fields[part].annotation) if current is not None else None
-            node = nxt
-        last = parts[-1]
+        try:
+            _apply_one(out, path, value, model)
+        except OverrideError:
+            raise
+        except (TypeError, ValueError, KeyError, IndexError, AttributeError) as exc:
+            # A path that indexes into a scalar or a defaulted tuple (``orbit.altitude_m.0``).
+            raise OverrideError(path, f"cannot be applied to this scenario ({type(exc).__name__}: {exc})") from None
+    return out
+
+
+def _apply_one(out: dict[str, Any], path: str, value: Any, model: type[BaseModel]) -> None:
+    """Set ``path`` to ``value`` in ``out`` (in place)."""
+    parts = path.split(".")
+    if not all(parts):
+        raise OverrideError(path, "empty path segment")
+    _check_path(model, parts, path)
+    node: Any = out
+    current: type[BaseModel] | None = model
+    for depth, part in enumerate(parts[:-1]):
         if not isinstance(node, dict | list):
-            raise OverrideError(path, f"'{'.'.join(parts[:-1])}' is a value, not an object or a list")
+            raise OverrideError(path, f"'{'.'.join(parts[:depth])}' is a value, not an object or a list")
         if isinstance(node, list):
-            idx = int(last)
+            idx = int(part)
             if not 0 <= idx < len(node):
                 raise OverrideError(path, f"index {idx} out of range")
-            node[idx] = value
-        else:
-            node[last] = copy.deepcopy(value)
-    return out
+            node = node[idx]
+            current = None
+            continue
+        nxt = node.get(part)
+        if nxt is None:
+            nxt = _default_json(current, part)
+            node[part] = nxt
+        elif isinstance(nxt, tuple):
+            nxt = list(nxt)
+            node[part] = nxt
+        current = _model_of(current.model_fields[part].annotation) if current is not None else None
+        node = nxt
+    last = parts[-1]
+    if not isinstance(node, dict | list):
+        raise OverrideError(path, f"'{'.'.join(parts[:-1])}' is a value, not an object or a list")
+    if isinstance(node, list):
+        idx = int(last)
+        if not 0 <= idx < len(node):
+            raise OverrideError(path, f"index {idx} out of range")
+        node[idx] = value
+    else:
+        node[last] = copy.deepcopy(value)
 
 
 def _flatten(overrides: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
@@ -127,3 +139,102 @@ def parse_assignment(text: str) -> tuple[str, Any]:
     except json.JSONDecodeError:
         value = raw
     return path, value
+
+
+# --- the JSON Schema of overrides ----------------------------------------------------------------
+
+REF = "#/components/schemas/{model}"
+
+
+def _sub_model(prop: dict[str, Any], defs: dict[str, Any]) -> str | None:
+    """The name of the object model a property holds (directly or through allOf), else None."""
+    ref = prop.get("$ref") or next((p["$ref"] for p in prop.get("allOf", []) if "$ref" in p), None)
+    if ref is None:
+        return None
+    name = str(ref).rsplit("/", 1)[-1]
+    return name if defs.get(name, {}).get("type") == "object" and "properties" in defs[name] else None
+
+
+def _is_vector(schema: dict[str, Any]) -> bool:
+    return schema.get("type") == "array" and "prefixItems" in schema
+
+
+def override_schema(model: type[BaseModel]) -> tuple[dict[str, Any], dict[str, Any]]:
+    """The JSON Schema of ``overrides`` for ``model``, and the components it refers to.
+
+    Keys are dotted paths: every leaf field with its own schema; every object field with the
+    ``Partial<Model>`` of its model (any subset of its fields, nested the same way, merged into the
+    base); an element of a vector field (``spacecraft.inertia_kg_m2.0``); and an item of a list
+    field or a field of it (``schedule.commands.0.t_s``: checked when the scenario is).
+    """
+    full = model.model_json_schema(ref_template=REF)
+    defs: dict[str, Any] = full.get("$defs", {})
+    properties: dict[str, Any] = {}
+    vectors: list[str] = []
+    lists: list[str] = []
+    components: dict[str, Any] = {}
+
+    def partial(name: str) -> str:
+        key = f"Partial{name}"
+        if key not in components:
+            components[key] = {}  # reserved first: the models nest, never recursively
+            sub = defs[name]
+            props = {k: _value_schema(v) for k, v in sub["properties"].items()}
+            components[key] = {
+                "type": "object", "properties": props, "additionalProperties": False,
+                "description": f"any of the fields of {name}, merged into the base scenario's",
+                **({"minProperties": 1} if sub.get("required") else {}),
+            }  # fmt: skip
+        return key
+
+    def _value_schema(prop: dict[str, Any]) -> dict[str, Any]:
+        name = _sub_model(prop, defs)
+        return {"$ref": REF.format(model=partial(name))} if name else prop
+
+    def walk(props: dict[str, Any], prefix: str) -> None:
+        for key, prop in props.items():
+            path = prefix + key
+            name = _sub_model(prop, defs)
+            if name is not None:
+                properties[path] = {"$ref": REF.format(model=partial(name))}
+                walk(defs[name]["properties"], path + ".")
+                continue
+            properties[path] = prop
+            if _is_vector(prop):
+                vectors.append(path)
+            elif prop.get("type") == "array":
+                lists.append(path)
+
+    walk(full["properties"], "")
+    patterns: dict[str, Any] = {}
+    if vectors:
+        patterns["^(?:" + "|".join(re.escape(v) for v in vectors) + r")\.[0-9]+$"] = {"type": "number"}
+    if lists:
+        patterns["^(?:" + "|".join(re.escape(v) for v in lists) + r")\.[0-9]+(?:\.[a-z_]+)?$"] = {}
+    schema = {
+        "type": "object",
+        "description": 'dotted path -> value, applied in order, e.g. {"duration_s": 600, '
+        '"control.scan.roll.deadzone_deg": 0.2}; an object value sets some fields of that object',
+        "properties": properties,
+        "patternProperties": patterns,
+        "additionalProperties": False,
+        "maxProperties": 1000,
+    }
+    return schema, components
+
+
+def leaf_paths(model: type[BaseModel]) -> dict[str, dict[str, Any]]:
+    """Every leaf field of ``model`` as a dotted path, with its JSON Schema (what a grid axis may sweep)."""
+    properties = override_schema(model)[0]["properties"]
+    return {path: prop for path, prop in properties.items() if "$ref" not in prop or "Partial" not in prop["$ref"]}
+
+
+def numeric_paths(model: type[BaseModel]) -> list[str]:
+    """The leaf fields holding a number or a vector of numbers (what a dispersion may draw)."""
+
+    def numeric(prop: dict[str, Any]) -> bool:
+        if prop.get("type") in ("number", "integer"):
+            return True
+        return _is_vector(prop) and all(p.get("type") in ("number", "integer") for p in prop["prefixItems"])
+
+    return [path for path, prop in leaf_paths(model).items() if numeric(prop)]

@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 from typing import Annotated, Literal
 
-from pydantic import Field, ValidationError, field_validator, model_validator
+from pydantic import Field, ValidationError, WithJsonSchema, field_validator, model_validator
 from pydantic_core import InitErrorDetails
 
 from schemas._base import InputModel
@@ -23,6 +23,13 @@ _INERTIA = Annotated[float, Field(gt=0, le=1e12)]
 _PRODUCT = Annotated[float, Field(ge=-1e12, le=1e12)]
 ModeName = Literal["free", "acquisition", "celestial_scan", "offset_scan"]
 MODE_CODES: dict[str, int] = {"free": 0, "acquisition": 1, "celestial_scan": 2, "offset_scan": 3}
+
+# Bounds per element of a vector, in the schema (a validator's bound would be invisible to clients).
+_Tilt = Annotated[float, Field(ge=-10, le=10)]
+_Tilt3 = tuple[_Tilt, _Tilt, _Tilt]
+_Scale = Annotated[float, Field(ge=-0.9, le=1.0)]
+_Scale3 = tuple[_Scale, _Scale, _Scale]
+_Rate = Annotated[float, Field(ge=-360, le=360)]
 
 _TIME_QUANTUM_S = 1e-9  # [s] all times are whole nanoseconds
 
@@ -53,27 +60,13 @@ class Thrusters(InputModel):
         default=(2.0, 4.0, 4.0),
         description="distance between the two thrusters of each couple [m]; unstated in the paper",
     )
-    misalignment_deg: Vec3 = Field(
+    misalignment_deg: _Tilt3 = Field(
         default=(0.0, 0.0, 0.0),
-        description="small tilt of each couple's torque axis [deg]: x toward y, y toward z, z toward x",
+        description="small tilt of each couple's torque axis, within ±10 [deg]: x toward y, y toward z, z toward x",
     )
-    torque_scale_error: Vec3 = Field(
-        default=(0.0, 0.0, 0.0), description="fractional torque error per axis (0.05 = 5 % high) [-]"
+    torque_scale_error: _Scale3 = Field(
+        default=(0.0, 0.0, 0.0), description="fractional torque error per axis, within [-0.9, 1] (0.05 = 5 % high) [-]"
     )
-
-    @field_validator("misalignment_deg")
-    @classmethod
-    def _small_tilt(cls, v: Vec3) -> Vec3:
-        if any(abs(a) > 10.0 for a in v):
-            raise ValueError("misalignment must be within ±10 deg per axis")
-        return v
-
-    @field_validator("torque_scale_error")
-    @classmethod
-    def _scale_bounds(cls, v: Vec3) -> Vec3:
-        if any(not -0.9 <= a <= 1.0 for a in v):
-            raise ValueError("torque scale error must be within [-0.9, 1.0]")
-        return v
 
 
 class Spacecraft(InputModel):
@@ -157,16 +150,9 @@ class InitialState(InputModel):
     roll_deg: float = Field(default=0.0, ge=-90, le=90, description="phi about x_i' at t = 0 [deg]")
     yaw_deg: float = Field(default=0.0, ge=-360, le=360, description="psi about z_b at t = 0 [deg]")
     spin_rate_rpm: float = Field(default=0.109, ge=-60, le=60, description="body rate about z_b at t = 0 [rpm]")
-    transverse_rates_deg_s: tuple[float, float] = Field(
-        default=(0.0, 0.0), description="body rates about x_b and y_b at t = 0 [deg/s]"
+    transverse_rates_deg_s: tuple[_Rate, _Rate] = Field(
+        default=(0.0, 0.0), description="body rates about x_b and y_b at t = 0, within ±360 [deg/s]"
     )
-
-    @field_validator("transverse_rates_deg_s")
-    @classmethod
-    def _rate_bounds(cls, v: tuple[float, float]) -> tuple[float, float]:
-        if any(abs(a) > 360.0 for a in v):
-            raise ValueError("transverse rates must be within ±360 deg/s")
-        return v
 
 
 class FineSunSensor(InputModel):
@@ -331,7 +317,12 @@ class Schedule(InputModel):
 
 class TelemetrySettings(InputModel):
     sample_interval_s: float = Field(default=1.0, ge=1e-3, le=3600, description="telemetry sample interval [s]")
-    channels: list[str] | None = Field(default=None, description="channels to keep; None = all")
+    channels: Annotated[
+        list[str] | None,
+        WithJsonSchema(
+            {"anyOf": [{"type": "array", "items": {"type": "string", "enum": list(CHANNEL_NAMES)}}, {"type": "null"}]}
+        ),
+    ] = Field(default=None, description="channels to keep (t is always kept); null = all")
 
     @field_validator("channels")
     @classmethod

@@ -6,12 +6,11 @@ The request (:class:`SweepCreate`) and the documents the API answers with (:clas
 
 from __future__ import annotations
 
-import datetime as dt
 from typing import Literal
 
 from pydantic import Field, JsonValue, model_validator
 
-from schemas._base import InputModel, OutputModel, exactly_one
+from schemas._base import InputModel, OutputModel, Timestamp, exactly_one
 from schemas.scenario import Scenario
 
 MAX_MEMBERS = 100_000
@@ -58,6 +57,17 @@ class Dispersion(InputModel):
     model_config = {
         **InputModel.model_config,
         "json_schema_extra": {
+            # The parameters each kind needs (low <= high is stated in words only).
+            "oneOf": [
+                {
+                    "properties": {"kind": {"const": "uniform"}, "low": {"type": "number"}, "high": {"type": "number"}},
+                    "required": ["low", "high"],
+                },
+                {
+                    "properties": {"kind": {"const": "normal"}, "sigma": {"type": "number", "minimum": 0}},
+                    "required": ["sigma"],
+                },
+            ],
             "examples": [
                 {
                     "path": "spacecraft.inertia_kg_m2",
@@ -67,7 +77,7 @@ class Dispersion(InputModel):
                     "per_axis": True,
                 },
                 {"path": "initial.transverse_rates_deg_s", "kind": "uniform", "low": -0.01, "high": 0.01},
-            ]  # fmt: skip
+            ],  # fmt: skip
         },
     }
 
@@ -246,7 +256,7 @@ class Sweep(OutputModel):
     skipped: int = Field(default=0, ge=0, description="members left out at creation (invalid_members: skip)")
     progress: float = Field(ge=0, le=1, description="finished members / count")
     invalid_members: InvalidMembers = "refuse"
-    created_at: dt.datetime
+    created_at: Timestamp
     cancel_requested: bool
     failures: list[FailureReason] = Field(default_factory=list, description="why members failed, by problem type")
     skipped_members: list[SkippedMember] = Field(default_factory=list, description="the first 20 skipped")
