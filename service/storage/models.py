@@ -115,10 +115,13 @@ class SweepRow(Base):
     base_scenario: Mapped[dict[str, Any]]
     kind: Mapped[str] = mapped_column(sa.String(16))  # grid | monte_carlo
     seed: Mapped[int | None] = mapped_column(sa.BigInteger)
-    count: Mapped[int] = mapped_column(sa.Integer)
+    count: Mapped[int] = mapped_column(sa.Integer)  # members created (requested minus skipped)
     cancel_requested: Mapped[bool] = mapped_column(sa.Boolean, default=False)
     service_version: Mapped[str] = mapped_column(sa.String(40))
     owner: Mapped[str | None] = mapped_column(sa.String(40))
+    # Members left out at creation (invalid_members "skip"), and the first of them with their reasons.
+    skipped: Mapped[int] = mapped_column(sa.Integer, default=0, server_default="0")
+    skipped_members: Mapped[list[Any] | None]
 
 
 class RunAttemptRow(Base):

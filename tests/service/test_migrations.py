@@ -316,12 +316,15 @@ def test_a_server_that_refuses_lz4_keeps_pglz_and_migrates_on(
         with engine.begin() as conn:
             conn.exec_driver_sql(_REFUSE_LZ4)
         with caplog.at_level("WARNING"):
-            upgrade(url)
+            upgrade(url, "0005")  # the trigger refuses every ALTER TABLE, later migrations' too
         assert "telemetry chunks stay compressed with pglz: compression method lz4 not supported" in caplog.text
         with engine.begin() as conn:
-            assert current_revision(conn) == head_revision()
+            assert current_revision(conn) == "0005"
             assert conn.execute(_COMPRESSION).scalar_one() == ""
             conn.exec_driver_sql("DROP EVENT TRIGGER refuse_lz4")
+        upgrade(url)
+        with engine.begin() as conn:
+            assert current_revision(conn) == head_revision()
     finally:
         engine.dispose()
 

@@ -93,7 +93,8 @@ def test_a_monte_carlo_member_reruns_bit_for_bit_as_a_plain_run(client: Any, run
     assert simulated(member["id"]) == simulated(again["id"])
 
 
-def test_a_member_whose_draw_is_no_valid_scenario_fails_at_once(client: Any, run_inline: Any) -> None:
+def test_a_member_whose_draw_is_no_valid_scenario_is_refused_or_skipped(client: Any, run_inline: Any) -> None:
+    """Member 2 of this dispersion breaks the triangle inequality: refused by default, or left out."""
     wild = {
         **MC,
         "monte_carlo": {
@@ -109,15 +110,14 @@ def test_a_member_whose_draw_is_no_valid_scenario_fails_at_once(client: Any, run
             ],
         },
     }
-    sweep = client.post("/v1/sweeps", json=wild).json()
-    assert sweep["failed"] == 1 and sweep["queued"] == 2  # member 2 breaks the triangle inequality
-    assert _drain(client, run_inline, sweep["id"]) == ["succeeded", "succeeded", "failed"]
+    refused = assert_problem(client.post("/v1/sweeps", json=wild), 422, "validation-error")
+    assert [e["loc"] for e in refused["errors"]] == [["body", "monte_carlo", "members", 2]]
+    assert "triangle" in refused["errors"][0]["msg"]
+    sweep = client.post("/v1/sweeps", json={**wild, "invalid_members": "skip"}).json()
+    assert sweep["count"] == 2 and sweep["skipped"] == 1 and sweep["queued"] == 2 and sweep["failed"] == 0
+    assert _drain(client, run_inline, sweep["id"]) == ["succeeded", "succeeded"]
     doc = client.get(f"/v1/sweeps/{sweep['id']}").json()
-    assert doc["state"] == "failed" and doc["completed"] == 2 and doc["failed"] == 1
-    rows = list(csv.DictReader(io.StringIO(client.get(f"/v1/sweeps/{sweep['id']}/runs.csv").text)))
-    assert [r["state"] for r in rows] == ["succeeded", "succeeded", "failed"]
-    error = client.get(f"/v1/runs/{rows[2]['run_id']}").json()["error"]
-    assert error["type"] == "/problems/scenario-invalid" and "triangle" in error["detail"]
+    assert doc["state"] == "succeeded" and doc["completed"] == 2 and doc["skipped_members"][0]["index"] == 2
 
 
 def test_members_name_their_sweep_and_sweeps_have_their_own_prefix(client: Any, db: Any) -> None:
