@@ -45,7 +45,7 @@ def direct_csv(db_path: Path, run_id: str, out: Path, *, fast: bool = False) -> 
     names = [n for n in CHANNEL_NAMES if n in parts]
     arrays = [np.concatenate([a for _, a in sorted(parts[n], key=lambda p: p[0])]) for n in names]
     if fast:
-        from service.storage.formats import csv_header, csv_rows
+        from engine.encoders import csv_header, csv_rows
 
         out.write_text(csv_header([CHANNELS_BY_NAME[n].column for n in names]) + csv_rows(arrays))
         return out.stat().st_size

@@ -2,16 +2,16 @@
 
 from __future__ import annotations
 
-import json
 import logging
 
 from fastapi import APIRouter
 from fastapi.responses import Response
 
-from schemas.api import Health
+from schemas.api import Health, Problem
 from service.jobs.workers import live_workers
 from service.kit.deps import StateDep
-from service.kit.problems import PROBLEM_MEDIA_TYPE, problem_openapi
+from service.kit.problems import PROBLEM_MEDIA_TYPE, PROBLEM_TYPES, problem_openapi
+from service.kit.responses import model_response
 from service.storage.db import current_revision, head_revision
 
 log = logging.getLogger(__name__)
@@ -23,12 +23,13 @@ READY_WRITE_WAIT_MS = 1000
 
 
 @router.get("/healthz", response_model=Health, summary="Liveness")
-def healthz() -> Response:
-    return Response('{"status": "ok", "checks": {}}', media_type="application/json")
+def get_liveness() -> Response:
+    """200 while the process answers (no database access)."""
+    return model_response(Health(status="ok", checks={}))
 
 
 @router.get("/readyz", response_model=Health, summary="Readiness", responses=problem_openapi(503))
-def readyz(state: StateDep) -> Response:
+def get_readiness(state: StateDep) -> Response:
     """200 when the database answers at the current schema and (if required) a worker is alive.
 
     On SQLite the database must also be writable: another process holding the write lock longer
@@ -57,13 +58,14 @@ def readyz(state: StateDep) -> Response:
         checks["database"] = {"ok": False, "error": f"{type(exc).__name__}: {exc}"[:500]}
         ok = False
     if ok:
-        return Response(json.dumps({"status": "ok", "checks": checks}, default=str), media_type="application/json")
-    body = {
-        "type": "/problems/not-ready",
-        "title": "Service not ready",
-        "status": 503,
-        "detail": "; ".join(f"{k} not ready" for k, v in checks.items() if isinstance(v, dict) and not v.get("ok")),
-        "checks": checks,
-    }
-    return Response(json.dumps(body, default=str), status_code=503, media_type=PROBLEM_MEDIA_TYPE,
-                    headers={"Retry-After": "5"})  # fmt: skip
+        return model_response(Health(status="ok", checks=checks))  # type: ignore[arg-type]
+    kind = PROBLEM_TYPES["not-ready"]
+    body = Problem(
+        type=kind.uri,
+        title=kind.title,
+        status=503,
+        detail="; ".join(f"{k} not ready" for k, v in checks.items() if isinstance(v, dict) and not v.get("ok")),
+        checks=checks,  # type: ignore[call-arg]
+    )
+    return Response(body.model_dump_json(exclude_none=True, warnings=False), status_code=503,
+                    media_type=PROBLEM_MEDIA_TYPE, headers={"Retry-After": "5"})  # fmt: skip

@@ -2,29 +2,31 @@
 
 from __future__ import annotations
 
-from typing import Any
-
 from fastapi import APIRouter
+from fastapi.responses import Response
 
-from service.kit.problems import PROBLEM_TYPES, ProblemError, problem_openapi
+from schemas.api import ProblemTypeInfo, ProblemTypeList
+from service.kit.problems import PROBLEM_TYPES, ProblemError, ProblemType, problem_openapi
+from service.kit.responses import model_response
 
 router = APIRouter(tags=["problems"])
 
 
-@router.get("/problems", summary="Problem types")
-def list_problem_types() -> dict[str, Any]:
+def _info(kind: ProblemType) -> ProblemTypeInfo:
+    return ProblemTypeInfo(type=kind.uri, title=kind.title, status=kind.status, description=kind.description)
+
+
+@router.get("/problems", response_model=ProblemTypeList, summary="Problem types")
+def list_problem_types() -> Response:
     """Every problem ``type`` the service answers with (or stores as a run's ``error``)."""
-    return {
-        "problems": [
-            {"type": t.uri, "title": t.title, "status": t.status, "description": t.description}
-            for t in PROBLEM_TYPES.values()
-        ]
-    }
+    return model_response(ProblemTypeList(problems=[_info(t) for t in PROBLEM_TYPES.values()]))
 
 
-@router.get("/problems/{slug}", summary="Describe a problem type", responses=problem_openapi(404, database=False))
-def get_problem_type(slug: str) -> dict[str, Any]:
+@router.get("/problems/{slug}", response_model=ProblemTypeInfo, summary="Describe a problem type",
+            responses=problem_openapi(404, database=False))  # fmt: skip
+def get_problem_type(slug: str) -> Response:
+    """One problem type: its title, HTTP status (null: only a run's stored ``error``) and meaning."""
     kind = PROBLEM_TYPES.get(slug)
     if kind is None:
         raise ProblemError("not-found", f"no problem type {slug!r}")
-    return {"type": kind.uri, "title": kind.title, "status": kind.status, "description": kind.description}
+    return model_response(_info(kind))

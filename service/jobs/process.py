@@ -20,8 +20,10 @@ from typing import Any
 
 import numpy as np
 import sqlalchemy.exc
-from pydantic import ValidationError
+from pydantic import TypeAdapter, ValidationError
 
+from schemas.api import RunEvent
+from schemas.metrics import Metrics
 from schemas.scenario import Scenario
 from schemas.telemetry import CHANNEL_NAMES
 from service.jobs import lease
@@ -31,9 +33,11 @@ from service.kit.problems import run_error
 from service.kit.settings import Settings
 from service.runs import repository
 from service.storage.db import Database, utcnow
-from service.storage.results import prepare_results, write_results
+from service.storage.results import json_safe, prepare_results, write_results
 
 log = logging.getLogger(__name__)
+# A run's events and metrics are stored as their schemas/ documents (what GET .../events and .../metrics serve).
+_EVENTS: TypeAdapter[list[Any]] = TypeAdapter(list[RunEvent])
 
 INFRA_ERRORS: tuple[type[BaseException], ...] = (OSError, MemoryError, sqlalchemy.exc.OperationalError)
 
@@ -114,8 +118,8 @@ def _store(ctx: WorkerContext, claim: repository.Claim, state: str, result: Any,
     prepared = prepare_results(
         claim.run_id,
         telemetry=telemetry,
-        events=list(result.events or []),
-        metrics=dict(result.metrics or {}),
+        events=_EVENTS.dump_python(_EVENTS.validate_python(list(result.events or [])), mode="json"),
+        metrics=Metrics.model_validate(json_safe(dict(result.metrics or {}))).model_dump(mode="json"),
         chunk_samples=ctx.settings.telemetry_chunk_samples,
     )
 

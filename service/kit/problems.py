@@ -6,7 +6,6 @@ Every error response of the API is ``application/problem+json``. Types are relat
 
 from __future__ import annotations
 
-import json
 import logging
 from dataclasses import dataclass
 from typing import Any
@@ -16,6 +15,7 @@ from fastapi.exceptions import RequestValidationError
 from fastapi.responses import Response
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
+from schemas.api import Problem
 from service.storage.db import UNAVAILABLE_ERRORS, unavailable_reason
 
 log = logging.getLogger(__name__)
@@ -141,9 +141,11 @@ def run_error(slug: str, detail: str, **extensions: Any) -> dict[str, Any]:
 
 
 def problem_response(problem: ProblemError, request: Request | None = None) -> Response:
+    """The problem as its schemas.api.Problem document (extension members kept, in order)."""
     instance = request.url.path if request is not None else None
+    document = Problem.model_construct(**problem.body(instance))
     return Response(
-        content=json.dumps(problem.body(instance), allow_nan=False, default=str),
+        content=document.model_dump_json(exclude_unset=True, warnings=False, fallback=str),
         status_code=problem.status,
         media_type=PROBLEM_MEDIA_TYPE,
         headers=problem.headers,

@@ -1,23 +1,20 @@
-"""The hot read of GET /v1/runs/{id}: one primary-key SELECT, the stored JSON spliced in as text.
+"""The hot read of GET /v1/runs/{id}: one primary-key SELECT on a pooled DBAPI connection.
 
-The general path (repository.get_run + views.run_document) parses the stored JSON columns and
-encodes them again; this one compiles the SELECT once per dialect, runs it on a pooled DBAPI
-connection (no transaction round trips: a single SELECT is its own snapshot) and copies the JSON
-text of ``scenario``, ``overrides``, ``error`` and ``telemetry_channels`` into the document. It
-returns the same document as ``run_document`` (tests compare the two).
+The general path goes through SQLAlchemy's ORM-free Core (repository.get_run); this one compiles the
+SELECT once per dialect and runs it on a pooled DBAPI connection (no transaction round trips: a single
+SELECT is its own snapshot). Both build the document with service.runs.document.run_document, the
+one definition of the Run document.
 """
 
 from __future__ import annotations
 
-import datetime as dt
-import json
 from typing import Any
 
 import sqlalchemy as sa
 from sqlalchemy.engine import Engine
 
 from service.kit.auth import OPEN, Principal
-from service.runs.views import run_links
+from service.runs.document import run_json
 from service.storage.models import runs
 
 _COLUMNS = (
@@ -25,28 +22,6 @@ _COLUMNS = (
     "scenario_name", "preset", "overrides", "attempt", "cancel_requested", "error", "results_stored",
     "telemetry_samples", "telemetry_channels", "scenario", "sweep_id", "member_index", "owner",
 )  # fmt: skip
-
-
-def _iso(value: Any) -> str | None:
-    if value is None:
-        return None
-    if isinstance(value, dt.datetime):
-        if value.tzinfo is None:
-            value = value.replace(tzinfo=dt.UTC)
-        return value.astimezone(dt.UTC).isoformat(timespec="microseconds").replace("+00:00", "Z")
-    text = str(value)  # SQLite: "YYYY-MM-DD HH:MM:SS.ffffff" in UTC (SQLAlchemy's storage format)
-    if "." not in text:
-        text += ".000000"
-    return text.replace(" ", "T", 1) + "Z"
-
-
-def _raw_json(value: Any) -> str:
-    """JSON text of a JSON column as the driver returns it (text on SQLite, objects on PostgreSQL)."""
-    if value is None:
-        return "null"
-    if isinstance(value, str | bytes):
-        return value.decode() if isinstance(value, bytes) else value
-    return json.dumps(value, allow_nan=False)
 
 
 class RunReader:
@@ -81,39 +56,4 @@ class RunReader:
         r = dict(zip(_COLUMNS, row, strict=True))
         if not principal.sees(r["owner"]):
             return None
-        progress = float(r["progress"])
-        duration = float(r["duration_s"])
-        head = {
-            "id": r["id"],
-            "state": r["state"],
-            "created_at": _iso(r["created_at"]),
-            "updated_at": _iso(r["updated_at"]),
-            "started_at": _iso(r["started_at"]),
-            "finished_at": _iso(r["finished_at"]),
-            "progress": progress,
-            "sim_time_s": progress * duration,
-            "duration_s": duration,
-            "scenario_name": r["scenario_name"],
-            "preset": r["preset"],
-        }
-        telemetry = "null"
-        if r["results_stored"]:
-            telemetry = (
-                f'{{"samples": {int(r["telemetry_samples"] or 0)}, '
-                f'"channels": {_raw_json(r["telemetry_channels"]) if r["telemetry_channels"] else "[]"}}}'
-            )
-        parts = [
-            json.dumps(head, allow_nan=False)[:-1],
-            f', "overrides": {_raw_json(r["overrides"])}',
-            f', "sweep_id": {json.dumps(r["sweep_id"])}',
-            f', "member_index": {"null" if r["member_index"] is None else int(r["member_index"])}',
-            f', "attempt": {int(r["attempt"])}',
-            f', "cancel_requested": {"true" if r["cancel_requested"] else "false"}',
-            f', "error": {_raw_json(r["error"])}',
-            f', "telemetry": {telemetry}',
-            f', "links": {json.dumps(run_links(r["id"]))}',
-        ]
-        if with_scenario:
-            parts.append(f', "scenario": {_raw_json(r["scenario"])}')
-        parts.append("}")
-        return "".join(parts)
+        return run_json(r, with_scenario=with_scenario)

@@ -7,7 +7,7 @@ from typing import Any
 
 from sqlalchemy.engine import RowMapping
 
-from schemas.api import RunCreate
+from schemas.api import Run, RunCreate, RunList
 from service.jobs.admission import check_queue_room
 from service.jobs.queue import Job
 from service.kit.auth import Principal
@@ -18,7 +18,7 @@ from service.kit.pagination import page_size
 from service.kit.problems import ProblemError
 from service.kit.version import service_version
 from service.runs import repository
-from service.runs.views import run_document
+from service.runs.document import run_document, run_json
 from service.scenarios.resolve import check_limits, resolve_run
 from service.storage.db import utcnow
 from service.storage.models import runs
@@ -72,7 +72,7 @@ def create_run(
             )
             row = repository.get_run(conn, run_id, with_scenario=False)
             assert row is not None
-            doc = json.dumps(run_document(row, with_scenario=False), allow_nan=False)
+            doc = run_json(row, with_scenario=False)
             headers = {"Location": f"/v1/runs/{run_id}"}
             if scope is not None:
                 state.idempotency.complete(conn, scope, StoredResponse(202, doc, headers))
@@ -97,7 +97,7 @@ def _replays_a_deleted_run(state: AppState, stored: StoredResponse) -> bool:
 
 def list_runs(
     state: AppState, principal: Principal, states: list[str], size: int, token: str | None, sweep_id: str | None = None
-) -> dict[str, Any]:
+) -> RunList:
     """A page of the runs ``principal`` may see, newest first; ``sweep_id``: only that sweep's members."""
     query: dict[str, Any] = {"state": sorted(states)}
     if sweep_id is not None:
@@ -123,10 +123,12 @@ def list_runs(
     more = len(rows) > limit
     rows = rows[:limit]
     next_token = state.tokens.encode("runs", query, {"seq": int(rows[-1]["seq"])}) if more and rows else ""
-    return {"runs": [run_document(r, with_scenario=False) for r in rows], "next_page_token": next_token}
+    return RunList.model_construct(
+        runs=[run_document(r, with_scenario=False) for r in rows], next_page_token=next_token
+    )
 
 
-def cancel_run(state: AppState, principal: Principal, run_id: str) -> tuple[int, dict[str, Any]]:
+def cancel_run(state: AppState, principal: Principal, run_id: str) -> tuple[int, Run]:
     """200 with the cancelled run, 202 while a running run is being cancelled."""
     load_run(state, run_id, principal, with_scenario=False)  # 404 unless it is the caller's (owners never change)
     with state.db.write() as conn:

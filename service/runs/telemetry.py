@@ -7,9 +7,9 @@ service.storage.decimate) and sent in one piece.
 
 from __future__ import annotations
 
-import json
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import sqlalchemy as sa
@@ -17,13 +17,15 @@ from fastapi.responses import Response, StreamingResponse
 from sqlalchemy.engine import Connection
 from starlette.background import BackgroundTask
 
+from engine.encoders import csv_header, csv_rows, json_array_items, json_list
+from schemas.api import TelemetryChannel, TelemetrySeries
 from schemas.telemetry import CHANNELS_BY_NAME
 from service.kit.auth import Principal
 from service.kit.deps import AppState
 from service.kit.problems import ProblemError, validation_problem
+from service.kit.responses import CSVResponse, model_response
 from service.runs.service import results_row
 from service.storage.decimate import minmax_decimate
-from service.storage.formats import csv_header, csv_rows, json_array_items, json_list
 from service.storage.models import telemetry_chunks
 from service.storage.telemetry import TelemetryReader, Window
 
@@ -35,14 +37,6 @@ class TelemetryQuery:
     start_s: float | None
     end_s: float | None
     max_points: int | None
-
-
-def parse_channels(raw: Sequence[str] | None) -> list[str] | None:
-    """``channels=a,b`` and/or ``channels=a&channels=b``; None when not given (or only empty items)."""
-    if not raw:
-        return None
-    names = [name.strip() for item in raw for name in item.split(",") if name.strip()]
-    return list(dict.fromkeys(names)) or None
 
 
 def _channels(requested: list[str] | None, stored: list[str]) -> list[str]:
@@ -106,12 +100,8 @@ def _window_bounds(q: TelemetryQuery, span: tuple[float, float]) -> tuple[float,
     return max(start, first), min(end, last)
 
 
-def _catalog(names: Sequence[str]) -> list[dict[str, str]]:
-    out = []
-    for name in names:
-        ch = CHANNELS_BY_NAME[name]
-        out.append({"name": ch.name, "unit": ch.unit, "column": ch.column, "description": ch.description})
-    return out
+def _catalog(names: Sequence[str]) -> list[TelemetryChannel]:
+    return [TelemetryChannel.of(CHANNELS_BY_NAME[name]) for name in names]
 
 
 def telemetry_response(state: AppState, principal: Principal, run_id: str, q: TelemetryQuery) -> Response:
@@ -128,7 +118,7 @@ def telemetry_response(state: AppState, principal: Principal, run_id: str, q: Te
         start, end = _window_bounds(q, span)
         reader = TelemetryReader(conn, run_id)
         window = reader.window(start, end)
-        meta = {"run_id": run_id, "start_s": start, "end_s": end, "source_points": window.points}
+        meta: dict[str, Any] = {"run_id": run_id, "start_s": start, "end_s": end, "source_points": window.points}
         if q.max_points is not None and window.points > q.max_points:
             return _decimated(reader, window, channels, q, meta)
         handed_over = True
@@ -176,13 +166,14 @@ def _stream_csv(reader: TelemetryReader, window: Window, channels: list[str]) ->
         yield csv_rows([block[n] for n in names])
 
 
-def _stream_json(
-    reader: TelemetryReader, window: Window, channels: list[str], meta: dict[str, object]
-) -> Iterator[str]:
-    head = {**meta, "points": window.points, "decimated": False, "buckets": None, "channels": _catalog(channels)}
-    yield json.dumps(head, allow_nan=False)[:-1] + ', "t": [' + json_array_items(window.t) + '], "data": {'
+def _stream_json(reader: TelemetryReader, window: Window, channels: list[str], meta: dict[str, Any]) -> Iterator[str]:
+    """The TelemetrySeries document, its head from the model, then ``t`` and ``data`` array by array."""
+    head = TelemetrySeries.model_construct(
+        **meta, points=window.points, decimated=False, buckets=None, channels=_catalog(channels)
+    ).model_dump_json(exclude={"t", "data"})
+    yield head[:-1] + ',"t":[' + json_array_items(window.t) + '],"data":{'
     for k, name in enumerate(channels):
-        yield ("" if k == 0 else ", ") + json.dumps(name) + ": ["
+        yield ("" if k == 0 else ",") + f'"{name}":['  # catalog names need no escaping
         first = True
         for block in reader.iter_blocks([name], window):
             items = json_array_items(block[name])
@@ -194,7 +185,7 @@ def _stream_json(
 
 
 def _decimated(
-    reader: TelemetryReader, window: Window, channels: list[str], q: TelemetryQuery, meta: dict[str, object]
+    reader: TelemetryReader, window: Window, channels: list[str], q: TelemetryQuery, meta: dict[str, Any]
 ) -> Response:
     assert q.max_points is not None
     columns = reader.read(channels, window)
@@ -209,14 +200,14 @@ def _decimated(
     if q.format == "csv":
         names = ["t", *channels]
         text = csv_header([CHANNELS_BY_NAME[n].column for n in names]) + csv_rows([t, *picked.values()])
-        return Response(text, media_type=_media_type("csv"), headers=headers)
-    doc = {
+        return CSVResponse(text, media_type=_media_type("csv"), headers=headers)
+    doc = TelemetrySeries.model_construct(
         **meta,
-        "points": int(idx.shape[0]),
-        "decimated": True,
-        "buckets": buckets,
-        "channels": _catalog(channels),
-        "t": json_list(t),
-        "data": {name: json_list(np.asarray(v)) for name, v in picked.items()},
-    }
-    return Response(json.dumps(doc, allow_nan=False), media_type="application/json", headers=headers)
+        points=int(idx.shape[0]),
+        decimated=True,
+        buckets=buckets,
+        channels=_catalog(channels),
+        t=json_list(t),
+        data={name: json_list(np.asarray(v)) for name, v in picked.items()},
+    )
+    return model_response(doc, headers=headers)

@@ -1,8 +1,9 @@
-"""Turn a run request (preset + overrides, or a full scenario) into one validated Scenario.
+"""A run request (preset + overrides, or a full scenario) as one validated Scenario, and the service's limits.
 
-Errors carry the JSON path of the request field to fix: an override that caused an error is
+The resolution itself is engine.presets.resolve, the one scenario resolver (the CLI and sweeps use it
+too); this module only says where in the request each error is. An override that caused an error is
 reported at ``["body", "overrides", "<dotted.path>"]``, a field of an inline scenario at
-``["body", "scenario", ...]``.
+``["body", "scenario", ...]``, an unknown preset at ``["body", "preset"]``.
 """
 
 from __future__ import annotations
@@ -12,9 +13,9 @@ from typing import Any
 
 from pydantic import ValidationError
 
-from engine.presets import get_preset, preset_names
+from engine.presets import get_preset, preset_names, resolve
 from schemas.api import RunCreate
-from schemas.overrides import OverrideError, apply_overrides
+from schemas.overrides import OverrideError
 from schemas.scenario import Scenario
 from service.kit.problems import ProblemError, validation_problem
 from service.kit.settings import Settings
@@ -59,19 +60,22 @@ def preset_scenario(name: str) -> dict[str, Any]:
 
 
 def resolve_run(request: RunCreate) -> ResolvedRun:
-    """Apply overrides to the preset or scenario and validate the result."""
+    """Apply the overrides to the preset or scenario and validate the result (422s name the request field)."""
     if request.scenario is not None:
-        base = request.scenario.model_dump(mode="json")
+        base: dict[str, Any] | None = request.scenario.model_dump(mode="json")
         source: Loc = ("body", "scenario")
     else:
         assert request.preset is not None
-        base = preset_scenario(request.preset)
+        preset_scenario(request.preset)  # 422 at body.preset when unknown
+        base = None
         source = ("body", "preset")
     overrides = dict(request.overrides)
-    data = _apply(base, overrides)
     override_locs = {path: _override_loc(path) for path in overrides}
     try:
-        scenario = Scenario.model_validate(data)
+        scenario = resolve(request.preset if base is None else None, overrides, base)
+    except OverrideError as exc:
+        issue = {"loc": ["body", "overrides", exc.path], "msg": str(exc), "type": "override_invalid"}
+        raise validation_problem([issue]) from None
     except ValidationError as exc:
         issues = issues_from_pydantic(exc, Scenario, prefer=list(override_locs.values()))
         raise validation_problem([_relocate(i, override_locs, source) for i in issues]) from None
@@ -81,28 +85,6 @@ def resolve_run(request: RunCreate) -> ResolvedRun:
         preset=request.preset,
         overrides=overrides or None,
     )
-
-
-def _apply(base: dict[str, Any], overrides: dict[str, Any]) -> dict[str, Any]:
-    """Apply the overrides in order, one path at a time, so a failure names its path.
-
-    Besides OverrideError, apply_overrides can raise TypeError/ValueError/... for paths that index
-    into a scalar or a defaulted tuple (``orbit.altitude_m.0``); those are the client's to fix too.
-    """
-    data = base
-    for path, value in overrides.items():
-        try:
-            data = apply_overrides(data, {path: value}, Scenario)
-        except OverrideError as exc:
-            raise validation_problem(
-                [{"loc": ["body", "overrides", path], "msg": str(exc), "type": "override_invalid"}]
-            ) from None
-        except (TypeError, ValueError, KeyError, IndexError, AttributeError) as exc:
-            msg = f"{path}: cannot be applied to this scenario ({type(exc).__name__}: {exc})"
-            raise validation_problem(
-                [{"loc": ["body", "overrides", path], "msg": msg, "type": "override_invalid"}]
-            ) from None
-    return data
 
 
 def _relocate(issue: dict[str, Any], override_locs: dict[str, Loc], source: Loc) -> dict[str, Any]:

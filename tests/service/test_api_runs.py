@@ -38,8 +38,9 @@ def test_post_run_is_accepted_with_location_and_queued_state(client: Any) -> Non
     detail = Run.model_validate(got.json())
     assert detail.id == run.id and detail.state == "queued"
     # The stored scenario is the resolved one: the preset with the override, every default filled in.
-    expected = Scenario.model_validate({**get_preset("gg-free-spin"), "duration_s": 600.0}).model_dump(mode="json")
+    expected = Scenario.model_validate({**get_preset("gg-free-spin"), "duration_s": 600.0})
     assert detail.scenario == expected
+    assert got.json()["scenario"] == expected.model_dump(mode="json")
 
 
 def test_run_lifecycle_progress_and_timestamps(client: Any, run_inline: Callable[[], str | None]) -> None:
@@ -234,14 +235,14 @@ def test_presets_and_validation(client: Any) -> None:
     r = client.post("/v1/scenarios/validate", json={"preset": "celestial-scan", "overrides": {"duration_s": 3600}})
     assert r.status_code == 200
     result = ScenarioValidation.model_validate(r.json())
-    assert result.valid and result.scenario["duration_s"] == 3600.0 and result.telemetry_samples == 3601
+    assert result.valid and result.scenario.duration_s == 3600.0 and result.telemetry_samples == 3601
     before = client.get("/v1/runs").json()["runs"]
     assert before == []  # validating does not create runs
 
 
 def test_channel_catalog(client: Any) -> None:
     channels = client.get("/v1/telemetry/channels").json()["channels"]
-    assert [(c["name"], c["unit"], c["column"]) for c in channels] == [(c.name, c.unit, c.column) for c in CHANNELS]
+    assert [(c["name"], c["unit"], c["column"]) for c in channels] == [(c.name, c.ucum, c.column) for c in CHANNELS]
 
 
 def test_health_and_readiness_without_workers(client: Any, settings: Any) -> None:
@@ -291,7 +292,7 @@ def test_openapi_documents_the_api(client: Any) -> None:
                  "/v1/scenarios/validate", "/v1/telemetry/channels", "/healthz", "/readyz"):  # fmt: skip
         assert path in paths, path
     post = paths["/v1/runs"]["post"]
-    assert post["operationId"] == "runs-create_run"
+    assert post["operationId"] == "create_run"
     body = post["requestBody"]["content"]["application/json"]
     assert body["schema"] == {"$ref": "#/components/schemas/RunCreate"} and body["examples"]
     assert "Scenario" in doc["components"]["schemas"] and "Problem" in doc["components"]["schemas"]
@@ -316,8 +317,8 @@ def test_the_fast_run_read_matches_the_general_view(
     """GET /v1/runs/{id} (service.runs.fastread) gives exactly run_document's document, in every state."""
     import json
 
+    from service.runs.document import run_document
     from service.runs.fastread import RunReader
-    from service.runs.views import run_document
 
     done = _post(client, SHORT).json()["id"]
     run_inline()
@@ -335,12 +336,13 @@ def test_the_fast_run_read_matches_the_general_view(
         with db.read() as conn:
             row = repository.get_run(conn, run_id)
         assert row is not None
-        expected = run_document(row, with_scenario=True)
+        expected = json.loads(run_document(row, with_scenario=True).model_dump_json(warnings=False))
         assert json.loads(reader.document(run_id) or "null") == expected, run_id
         assert client.get(f"/v1/runs/{run_id}").json() == expected
         Run.model_validate(expected)
         summary = json.loads(reader.document(run_id, with_scenario=False) or "null")
-        assert summary == run_document(row, with_scenario=False)
+        assert summary == json.loads(run_document(row, with_scenario=False).model_dump_json(warnings=False))
+        assert summary["scenario"] is None and expected["scenario"] is not None
     assert reader.document("run_00000000000000000000000000") is None
 
 

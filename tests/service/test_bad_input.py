@@ -323,7 +323,7 @@ CASES: list[tuple[str, str, dict[str, Any], int, str, list[Any] | None]] = [
     ("GET", "/v1/runs?page_size=-1", {}, 422, "validation-error", ["query", "page_size"]),
     ("GET", "/v1/runs?page_size=abc", {}, 422, "validation-error", ["query", "page_size"]),
     ("GET", "/v1/runs?page_size=1e3", {}, 422, "validation-error", ["query", "page_size"]),
-    ("GET", "/v1/runs?state=bogus", {}, 422, "validation-error", ["query", "state"]),
+    ("GET", "/v1/runs?state=bogus", {}, 422, "validation-error", ["query", "state", 0]),
     ("GET", "/v1/runs?page_token=garbage", {}, 400, "invalid-page-token", None),
     ("GET", "/v1/runs?page_token=" + "A" * 1990, {}, 400, "invalid-page-token", None),
     ("GET", "/v1/runs?page_token=" + "A" * 3000, {}, 422, "validation-error", ["query", "page_token"]),
@@ -332,8 +332,8 @@ CASES: list[tuple[str, str, dict[str, Any], int, str, list[Any] | None]] = [
     ("GET", "/v1/runs/{done}/events?start_s=nan", {}, 422, "validation-error", ["query", "start_s"]),
     # telemetry parameters
     ("GET", "/v1/runs/{done}/telemetry?format=xml", {}, 422, "validation-error", ["query", "format"]),
-    ("GET", "/v1/runs/{done}/telemetry?channels=bogus", {}, 422, "validation-error", ["query", "channels"]),
-    ("GET", "/v1/runs/{done}/telemetry?channels=error,,%00", {}, 422, "validation-error", ["query", "channels"]),
+    ("GET", "/v1/runs/{done}/telemetry?channels=bogus", {}, 422, "validation-error", ["query", "channels", 0]),
+    ("GET", "/v1/runs/{done}/telemetry?channels=error,,%00", {}, 422, "validation-error", ["query", "channels", 0]),
     ("GET", "/v1/runs/{done}/telemetry?start_s=abc", {}, 422, "validation-error", ["query", "start_s"]),
     ("GET", "/v1/runs/{done}/telemetry?start_s=nan", {}, 422, "validation-error", ["query", "start_s"]),
     ("GET", "/v1/runs/{done}/telemetry?end_s=inf", {}, 422, "validation-error", ["query", "end_s"]),
@@ -462,9 +462,9 @@ MORE_CASES: list[tuple[str, str, dict[str, Any], int, str, list[Any] | None]] = 
     # Query parameters: channels the run did not record or that do not exist, windows outside the run.
     ("GET", "/v1/runs/{partial}/telemetry?channels=delta_x", {}, 422, "channel-not-recorded", None),
     ("GET", "/v1/runs/{partial}/telemetry?channels=error,delta_x&format=csv", {}, 422, "channel-not-recorded", None),
-    ("GET", "/v1/runs/{done}/telemetry?channels=ERROR", {}, 422, "validation-error", ["query", "channels"]),
+    ("GET", "/v1/runs/{done}/telemetry?channels=ERROR", {}, 422, "validation-error", ["query", "channels", 0]),
     ("GET", "/v1/runs/{done}/telemetry?channels=error&channels=nope", {}, 422, "validation-error",
-     ["query", "channels"]),
+     ["query", "channels", 1]),
     ("GET", "/v1/runs/{done}/telemetry?format=csv&start_s=601", {}, 422, "window-out-of-range", None),
     ("GET", "/v1/runs/{done}/telemetry?start_s=1e300", {}, 422, "window-out-of-range", None),
     ("GET", "/v1/runs/{done}/telemetry?start_s=1e400", {}, 422, "validation-error", ["query", "start_s"]),
@@ -473,7 +473,7 @@ MORE_CASES: list[tuple[str, str, dict[str, Any], int, str, list[Any] | None]] = 
     ("GET", "/v1/runs/{done}/events?end_s=-inf", {}, 422, "validation-error", ["query", "end_s"]),
     ("GET", "/v1/runs/{done}/events?page_size=" + "9" * 5000, {}, 422, "validation-error", ["query", "page_size"]),
     ("GET", "/v1/runs?page_size=" + "9" * 5000, {}, 422, "validation-error", ["query", "page_size"]),
-    ("GET", "/v1/runs?state=queued&state=" + "x" * 3000, {}, 422, "validation-error", ["query", "state"]),
+    ("GET", "/v1/runs?state=queued&state=" + "x" * 3000, {}, 422, "validation-error", ["query", "state", 1]),
 ]  # fmt: skip
 CASES += MORE_CASES
 

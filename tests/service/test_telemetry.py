@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 import sqlalchemy as sa
 
+from engine.encoders import csv_rows, json_array_items
 from engine.presets import get_preset
 from engine.run import simulate
 from schemas.api import TelemetrySeries
@@ -19,7 +20,6 @@ from schemas.scenario import Scenario
 from schemas.telemetry import CHANNELS_BY_NAME
 from service.storage.db import Database
 from service.storage.decimate import minmax_indices
-from service.storage.formats import csv_rows, json_array_items
 from service.storage.models import telemetry_chunks
 from tests.service.conftest import assert_problem
 
@@ -165,7 +165,7 @@ def test_windows_and_channels_are_checked(client: Any, scan_run: Any, run_inline
     assert body["run_start_s"] == 0.0 and body["run_end_s"] == 3000.0
     assert_problem(client.get(url, params={"start_s": 100, "end_s": 50}), 422, "validation-error")
     body = assert_problem(client.get(url, params={"channels": "error,bogus"}), 422, "validation-error")
-    assert body["errors"][0]["loc"] == ["query", "channels"]
+    assert body["errors"][0]["loc"] == ["query", "channels", 0] and "'bogus'" in body["errors"][0]["msg"]
     # A run that recorded only some channels refuses the others, by name.
     only = client.post("/v1/runs", json={"preset": "gg-free-spin", "overrides": {
         "duration_s": 100.0, "telemetry.channels": ["error", "omega_z"]}}).json()["id"]  # fmt: skip
