@@ -8,16 +8,18 @@ from contextlib import asynccontextmanager
 from fastapi import FastAPI
 from fastapi.responses import Response
 
+from schemas.api import ServiceRoot
 from service.api import health, problems
 from service.api import runs as runs_endpoints
 from service.api import scenarios as scenario_endpoints
 from service.api import sweeps as sweep_endpoints
-from service.api.docs import install_openapi, mount_docs, unique_id
+from service.api.docs import DOCS_URL, install_openapi, mount_docs, unique_id
 from service.jobs.queue import JobQueue, NullQueue
 from service.kit.allow import AllowHeaderMiddleware
 from service.kit.auth import AuthMiddleware
 from service.kit.deps import AppState
 from service.kit.problems import install_problem_handlers
+from service.kit.responses import model_response
 from service.kit.settings import Settings
 from service.kit.version import service_version
 from service.runs.fastread import RunReader
@@ -90,11 +92,15 @@ def create_app(
     install_openapi(app)
     mount_docs(app)
 
-    @app.get("/", include_in_schema=False)
-    def root() -> Response:
-        return Response('{"service": "spinaxis", "api": "/v1", "docs": "/v1/docs"}', media_type="application/json")
+    @app.get("/", response_model=ServiceRoot, tags=["service"], summary="Where the API, its docs and the dashboard are")
+    def get_service_root() -> Response:
+        """For API clients; a browser (``Accept: text/html``) gets the dashboard here instead."""
+        root = ServiceRoot(
+            version=app.version, api="/v1", openapi=str(app.openapi_url), docs=DOCS_URL, dashboard=DASHBOARD_URL
+        )
+        return model_response(root)
 
-    from service.dashboard import mount_dashboard
+    from service.dashboard import DASHBOARD_URL, mount_dashboard
 
     mount_dashboard(app)
     return app

@@ -5,6 +5,7 @@
 ==============================  ===================================================================
 ``GET /``                       runs (and sweeps, where the server has them) and a form to launch a
                                 preset; only for clients that accept HTML, API clients keep ``/``
+``GET /dashboard/``             the same page for any client (the link the JSON root gives)
 ``GET /runs/{run_id}``          one run, live while it executes, then the paper's Figs. 4-8
 ``GET /sweeps/{sweep_id}``      a sweep's member metrics (histograms, scatter) and its failures
 ``GET /analysis/secular``       Fig. 9 (normalised secular torque) for a chosen inclination
@@ -30,9 +31,10 @@ from service.dashboard import api, pages
 
 STATIC_DIR = Path(__file__).parent / "static"
 STATIC_PATH = "/dashboard/static"
+DASHBOARD_URL = "/dashboard/"
 _MOUNTED_FLAG = "spinaxis_dashboard_mounted"
 
-__all__ = ["STATIC_DIR", "STATIC_PATH", "mount_dashboard"]
+__all__ = ["DASHBOARD_URL", "STATIC_DIR", "STATIC_PATH", "mount_dashboard"]
 
 
 def _accepts_html(scope: Scope) -> bool:
@@ -74,4 +76,7 @@ def mount_dashboard(app: FastAPI) -> None:
     )
     home = app.router.routes.pop()
     app.router.routes.insert(0, home)
+    for path in (DASHBOARD_URL, DASHBOARD_URL.rstrip("/")):
+        app.router.add_api_route(path, pages.home_page, methods=["GET"], include_in_schema=False,
+                                 name=f"dashboard-home-{len(path)}")  # fmt: skip
     app.mount(STATIC_PATH, StaticFiles(directory=STATIC_DIR), name="dashboard-static")

@@ -37,7 +37,7 @@ _c = api_keys.c
 # and the dashboard's pages and static files (they hold no data; their data calls need the key).
 OPEN_PATHS = frozenset(
     {"/", "/healthz", "/readyz", "/problems", "/v1/openapi.json", "/v1/docs", "/docs/oauth2-redirect",
-     "/analysis/secular"}
+     "/analysis/secular", "/dashboard", "/dashboard/"}
 )  # fmt: skip
 OPEN_PREFIXES = ("/problems/", "/dashboard/static/")
 _PAGE_PREFIXES = ("/runs/", "/sweeps/")  # the dashboard's run and sweep pages: /runs/{id}, /sweeps/{id}
