@@ -1,16 +1,27 @@
 """schemathesis, a tool we did not write, drives a live server over every operation of openapi.json.
 
 Real HTTP to ``spinaxis serve`` (uvicorn on a free 127.0.0.1 port, one local worker, the session's
-SQLite or PostgreSQL), all four phases (examples, coverage, fuzzing, stateful with links inferred
-from ``Location``) and every check except the two that judge how strictly *requests* are validated
-(``positive_data_acceptance``: a fuzzer cannot forge an opaque page token nor know the rules the
-schema cannot state, such as "exactly one of preset or scenario"; ``negative_data_rejection``:
-pydantic's lax coercion of e.g. ``"yes"`` to a boolean). On top: problem+json on every 4xx/5xx
-(schemathesis_hooks.py). Known service bugs are dropped there, each with a strict-xfail test.
+SQLite or PostgreSQL), all four phases (examples, coverage, fuzzing, and stateful sequences that
+follow the OpenAPI links from ``create_run`` and ``create_sweep`` to their reads), with every check
+but ``positive_data_acceptance`` (a fuzzer cannot forge an opaque page token, and rules the schema
+cannot state, such as this service's limits, are documented and answered with a 422 naming the
+field). On top: problem+json on every 4xx/5xx (schemathesis_hooks.py). Generation is deterministic
+(``--generation-deterministic``): the same schema gives the same cases on every run.
 
-Bounded for CI (25 examples per operation, a fixed seed, about 30 s). ``SPINAXIS_CONTRACT_FULL=1``
-runs 300 examples per operation with a random seed; ``SPINAXIS_ST_MAX_EXAMPLES`` and
-``SPINAXIS_ST_SEED`` set either directly.
+The server has an API key, sent on every request: the security the schema declares is enforced
+(schemathesis's ``ignored_auth`` check probes each operation without the key and with a wrong one).
+
+A run passes with no failure, no error (an operation from whose schema no case can be generated),
+and no warning (missing test data, "API validation stricter than documented", ...).
+
+Profiles (``SPINAXIS_CONTRACT_PROFILE``):
+
+- ``quick`` (the default, every CI run): 10 examples per operation, all phases;
+- ``deep``: 200 examples per operation, all phases::
+
+      SPINAXIS_CONTRACT_PROFILE=deep python -m pytest tests/contract/test_schemathesis.py
+
+``SPINAXIS_ST_MAX_EXAMPLES`` overrides the profile's count.
 """
 
 from __future__ import annotations
@@ -18,7 +29,6 @@ from __future__ import annotations
 import importlib.util
 import json
 import os
-import random
 import re
 import subprocess
 import sys
@@ -28,7 +38,6 @@ from pathlib import Path
 
 import pytest
 
-from tests.contract.conftest import FULL
 from tests.contract.openapi_dump import OPENAPI_PATH
 from tests.live import ROOT, LiveServer, start_server
 from tests.service._backends import Databases
@@ -38,13 +47,14 @@ pytestmark = pytest.mark.skipif(
     reason="schemathesis is not installed (pip install schemathesis); the API contract is not fuzzed",
 )
 
-CHECKS_NOT_RUN = "positive_data_acceptance,negative_data_rejection"
-DEFAULT_SEED = 20261214
+CHECKS_NOT_RUN = "positive_data_acceptance"
+PROFILES = {"quick": 10, "deep": 200}
+PROFILE = os.environ.get("SPINAXIS_CONTRACT_PROFILE", "quick").strip() or "quick"
 
 
 @pytest.fixture(scope="module")
-def st_server(tmp_path_factory: pytest.TempPathFactory, databases: Databases) -> Iterator[LiveServer]:
-    """Its own server and database: fuzzing creates, cancels and deletes runs at random."""
+def st_server(tmp_path_factory: pytest.TempPathFactory, databases: Databases) -> Iterator[tuple[LiveServer, str]]:
+    """Its own server, database and API key: fuzzing creates, cancels and deletes runs at random."""
     # Small limits keep fuzzed runs and sweeps cheap (and are part of what is fuzzed: limit-exceeded).
     limits = {
         "SPINAXIS_MAX_DURATION_S": "20000",
@@ -52,70 +62,72 @@ def st_server(tmp_path_factory: pytest.TempPathFactory, databases: Databases) ->
         "SPINAXIS_MAX_SWEEP_MEMBERS": "20",
     }
     directory = tmp_path_factory.mktemp("schemathesis-server")
-    server = start_server(directory, workers=1, env=limits, database_url=databases.new(migrated=False))
+    url = databases.new()
+    made = subprocess.run(
+        [sys.executable, "-m", "service.cli.main", "keys", "create", "--name", "schemathesis", "--database-url", url],
+        cwd=ROOT, capture_output=True, text=True, timeout=120, check=True,
+    )  # fmt: skip
+    key = made.stdout.strip().splitlines()[-1]
+    server = start_server(directory, workers=1, env=limits, database_url=url)
     try:
-        yield server
+        yield server, key
     finally:
         server.stop()
 
 
-def _failures_section(output: str) -> str:
-    start = output.find("FAILURES")
-    end = output.find("SUMMARY")
-    section = output[start:end] if start >= 0 else output
-    return section[-12000:]
+def _section(output: str, title: str) -> str:
+    """The ``=== TITLE ===`` section of the CLI's output ('' when absent)."""
+    match = re.search(rf"=+ {title} =+\n(.*?)(?:\n=+ [A-Z]+ =+\n|\Z)", output, re.S)
+    return match.group(1).strip() if match else ""
 
 
-def test_schemathesis_finds_no_contract_violations(st_server: LiveServer, tmp_path: Path) -> None:
-    examples = int(os.environ.get("SPINAXIS_ST_MAX_EXAMPLES") or (300 if FULL else 25))
-    seed = int(os.environ.get("SPINAXIS_ST_SEED") or (random.randrange(2**32) if FULL else DEFAULT_SEED))
+def schemathesis_command(url: str, key: str, examples: int) -> list[str]:
+    return [
+        sys.executable, "-m", "schemathesis.cli", "run", str(OPENAPI_PATH), "--url", url,
+        "--header", f"Authorization: Bearer {key}",
+        "--checks", "all", "--exclude-checks", CHECKS_NOT_RUN,
+        "--phases", "examples,coverage,fuzzing,stateful",
+        "--max-examples", str(examples), "--generation-deterministic",
+        "--workers", "1", "--request-timeout", "30", "--no-color",
+    ]  # fmt: skip
+
+
+def test_schemathesis_finds_no_contract_violations(st_server: tuple[LiveServer, str], tmp_path: Path) -> None:
+    server, key = st_server
+    if PROFILE not in PROFILES:
+        pytest.fail(f"SPINAXIS_CONTRACT_PROFILE={PROFILE!r}: one of {', '.join(PROFILES)}", pytrace=False)
+    examples = int(os.environ.get("SPINAXIS_ST_MAX_EXAMPLES") or PROFILES[PROFILE])
     known_log = tmp_path / "known-bugs.jsonl"
-    command = [
-        sys.executable,
-        "-m",
-        "schemathesis.cli",
-        "run",
-        str(OPENAPI_PATH),
-        "--url",
-        st_server.url,
-        "--checks",
-        "all",
-        "--exclude-checks",
-        CHECKS_NOT_RUN,
-        "--max-examples",
-        str(examples),
-        "--seed",
-        str(seed),
-        "--workers",
-        "1",
-        "--request-timeout",
-        "30",
-        "--generation-database",
-        "none",
-        "--no-color",
-    ]
     env = {
         **os.environ,
         "SCHEMATHESIS_HOOKS": "tests.contract.schemathesis_hooks",
         "SPINAXIS_ST_KNOWN_BUGS_LOG": str(known_log),
         "PYTHONPATH": os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")]).rstrip(os.pathsep),
     }
-    proc = subprocess.run(command, cwd=ROOT, env=env, capture_output=True, text=True, timeout=1800, check=False)
+    command = schemathesis_command(server.url, key, examples)
+    proc = subprocess.run(command, cwd=ROOT, env=env, capture_output=True, text=True, timeout=3600, check=False)
     output = proc.stdout + proc.stderr
+    (tmp_path / "schemathesis.txt").write_text(output)
     lines = known_log.read_text().splitlines() if known_log.exists() else []
     known = Counter(json.loads(line)["test"] for line in lines)
     if known:
-        print("known service bugs met (see their xfail tests):", dict(known))
-    assert st_server.alive(), f"the server died during the run:\n{st_server.log_tail()}"
+        print("known service bugs met (see their regression tests):", dict(known))
+    cases = re.search(r"(\d+) generated", output)
+    print(f"schemathesis ({PROFILE}, {examples} examples per operation): {cases.group(0) if cases else '?'} cases")
+    assert server.alive(), f"the server died during the run:\n{server.log_tail()}"
     if proc.returncode != 0:
+        failures = _section(output, "FAILURES") or _section(output, "ERRORS") or output[-6000:]
         pytest.fail(
-            f"schemathesis (seed {seed}, {examples} examples per operation) found contract violations; "
-            f"reproduce with SPINAXIS_ST_SEED={seed}:\n{_failures_section(output)}\n"
-            f"(the server's log: {st_server.log_path})",
+            f"schemathesis ({PROFILE}, {examples} examples per operation) found contract violations:\n"
+            f"{failures[-12000:]}\n(the server's log: {server.log_path})",
             pytrace=False,
         )
+    warnings = _section(output, "WARNINGS")
+    assert not warnings, f"schemathesis warned:\n{warnings}"
     spec = json.loads(OPENAPI_PATH.read_text())
     methods = ("get", "post", "put", "delete", "patch")
     operations = sum(1 for item in spec["paths"].values() for m in item if m in methods)
     tested = re.search(r"Tested:\s+(\d+)", output)
     assert tested is not None and int(tested.group(1)) == operations, output[-3000:]
+    for phase in ("Examples", "Coverage", "Fuzzing", "Stateful"):
+        assert re.search(rf"✅ {phase}\b", output), f"the {phase} phase did not pass:\n{output[-3000:]}"
