@@ -68,11 +68,32 @@ def st_server(tmp_path_factory: pytest.TempPathFactory, databases: Databases) ->
         cwd=ROOT, capture_output=True, text=True, timeout=120, check=True,
     )  # fmt: skip
     key = made.stdout.strip().splitlines()[-1]
+    _seed_cancelled_runs(url, key)
     server = start_server(directory, workers=1, env=limits, database_url=url)
     try:
         yield server, key
     finally:
         server.stop()
+
+
+def _seed_cancelled_runs(database_url: str, key: str, count: int = 3) -> None:
+    """Runs cancelled while queued, before the server starts: GET /v1/runs hands them to the fuzzer.
+
+    Its runs finish within milliseconds on the server's worker, so without these every cancel it
+    sends meets a finished run (409) or an unknown id (404), and cancel_run is never seen to succeed.
+    """
+    from fastapi.testclient import TestClient
+
+    from service.api.app import create_app
+    from service.kit.settings import Settings
+
+    app = create_app(Settings(database_url=database_url, workers=0), require_workers=False)
+    headers = {"Authorization": f"Bearer {key}"}
+    with TestClient(app) as http:
+        for _ in range(count):
+            run = http.post("/v1/runs", json={"preset": "gg-free-spin"}, headers=headers).json()
+            assert http.post(f"/v1/runs/{run['id']}/cancel", headers=headers).status_code == 200
+    app.state.spinaxis.db.dispose()
 
 
 def _section(output: str, title: str) -> str:
