@@ -183,6 +183,8 @@ OPEN: dict[tuple[str, str], str] = {
     ("GET", "/runs/{run_id}"): "/runs/run_x",
     ("GET", "/sweeps/{sweep_id}"): "/sweeps/swp_x",
     ("GET", "/analysis/secular"): "/analysis/secular",
+    ("GET", "/dashboard"): "/dashboard",
+    ("GET", "/dashboard/"): "/dashboard/",
 }
 
 

@@ -104,16 +104,24 @@ def test_sweep_submits_to_a_server_and_waits(tmp_path: Path, databases: object) 
 
 
 def test_sweep_that_does_not_succeed_exits_1_after_its_document_and_csv(tmp_path: Path, databases: object) -> None:
-    """A member out of range fails (the schema caps the spin rate at 60 rpm when the member runs):
+    """Every member diverges at once (a body rate above max_rate_deg_s), so the sweep could not run:
     the final document and the CSV are written, then one line says so and the exit status is 1."""
-    done = _sweep_and_wait(tmp_path, databases, {"path": "initial.spin_rate_rpm", "values": [0.1, 100]})
+    done = _sweep_and_wait(tmp_path, databases, {"path": "max_rate_deg_s", "values": [1e-6, 2e-6]})
     assert done.returncode == 1, done.stderr
     doc = json.loads(done.stdout)
-    assert doc["state"] == "failed" and doc["completed"] == 1 and doc["failed"] == 1
+    assert doc["state"] == "failed" and doc["completed"] == 0 and doc["failed"] == 2
+    assert doc["failures"][0]["type"] == "/problems/numerical-divergence" and doc["failures"][0]["members"] == [0, 1]
     rows = (tmp_path / "runs.csv").read_text().splitlines()
     assert len(rows) == 3 and rows[2].split(",")[2] == "failed"
     last = done.stderr.strip().splitlines()[-1]
-    assert last == f"spinaxis: sweep {doc['id']} failed: 1 failed and 0 cancelled of 2 members", done.stderr
+    assert last == f"spinaxis: sweep {doc['id']} failed: 2 failed and 0 cancelled of 2 members", done.stderr
+
+
+def test_sweep_with_a_member_the_schema_refuses_is_refused_in_one_line(tmp_path: Path, databases: object) -> None:
+    """A grid value out of range (the schema caps the spin rate at 60 rpm) is refused at creation."""
+    done = _sweep_and_wait(tmp_path, databases, {"path": "initial.spin_rate_rpm", "values": [0.1, 100]})
+    assert done.returncode == 2 and done.stdout == ""
+    assert "the server refused the sweep (422)" in done.stderr and "member 1: initial.spin_rate_rpm" in done.stderr
 
 
 def test_sweep_sends_its_api_key_and_says_in_one_line_when_refused(tmp_path: Path, databases: object) -> None:
