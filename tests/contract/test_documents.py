@@ -6,9 +6,9 @@ import json
 
 from pydantic import TypeAdapter
 
+from engine.core.layout import EVENT_NAMES
 from engine.presets import resolve
-from engine.sim.layout import EVENT_NAMES
-from engine.sim.run import simulate
+from engine.run import simulate
 from schemas.api import EVENT_TYPES, RunEvent, RunMetrics
 from schemas.metrics import Metrics
 
