@@ -136,7 +136,7 @@ class RunMetrics(OutputModel):
     metrics: Metrics
 
 
-# The event types the engine records (engine/sim/layout.py EVENT_NAMES; a test keeps the two equal).
+# The event types the engine records (engine/core/layout.py EVENT_NAMES; a test keeps the two equal).
 EventTypeName = Literal[
     "mode_change", "armed", "control_start", "control_end", "eclipse_entry", "eclipse_exit", "thruster_pulse",
     "acquisition_complete", "ground_update", "offset_change", "sunrise_detected",

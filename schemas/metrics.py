@@ -1,6 +1,6 @@
 """The summary metrics of a run (GET /v1/runs/{id}/metrics): named fields, each with its unit in its name.
 
-Definitions: engine/sim/metrics.py and docs/paper-notes.md ("Metrics"). ``nm`` in a metric name is
+Definitions: engine/metrics.py and docs/paper-notes.md ("Metrics"). ``nm`` in a metric name is
 N·m and ``nms`` is N·m·s (names predate the UCUM codes of the telemetry catalog; the units are in
 each description). A value the run could not define (no acquisition, no open-loop stretch) is null.
 """

@@ -1,5 +1,5 @@
 // Fig. 9: the normalised secular gravity-gradient torque Ts/(K I) against theta_s, one curve per node
-// angle beta, for the inclination in the form (GET /dashboard/api/secular, engine.secular).
+// angle beta, for the inclination in the form (GET /dashboard/api/secular, engine.analysis.secular).
 import { describeError, getJSON } from "./api.js";
 import { PALETTE, lineChart } from "./charts.js";
 import { $, clear, facts, h, show } from "./dom.js";
