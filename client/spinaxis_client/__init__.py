@@ -10,10 +10,10 @@
     df = run.telemetry(["delta_x", "delta_y"], as_="dataframe")
 """
 
-from spinaxis_client._base import NOT_GIVEN, NotGiven
-from spinaxis_client._client import AsyncClient, Client
-from spinaxis_client._constants import DEFAULT_MAX_RETRIES, DEFAULT_TIMEOUT
-from spinaxis_client._exceptions import (
+from ._base import NOT_GIVEN, NotGiven
+from ._client import AsyncClient, Client
+from ._constants import DEFAULT_MAX_RETRIES, DEFAULT_TIMEOUT
+from ._exceptions import (
     APIConnectionError,
     APIError,
     APIResponseValidationError,
@@ -39,7 +39,7 @@ from spinaxis_client._exceptions import (
     ValidationError,
     WaitTimeoutError,
 )
-from spinaxis_client._models import (
+from ._models import (
     AsyncRun,
     Health,
     Preset,
@@ -54,9 +54,9 @@ from spinaxis_client._models import (
     TelemetrySeries,
     ValidationIssue,
 )
-from spinaxis_client._sweep_models import AsyncSweep, Sweep, SweepFields
-from spinaxis_client._version import __version__
-from spinaxis_client.pagination import AsyncPage, AsyncPaginator, SyncPage
+from ._sweep_models import AsyncSweep, Sweep, SweepFields
+from ._version import __version__
+from .pagination import AsyncPage, AsyncPaginator, SyncPage
 
 __all__ = [
     "DEFAULT_MAX_RETRIES",

@@ -25,7 +25,7 @@ from typing import TYPE_CHECKING, Any, Self, TypeVar
 import httpx
 import pydantic
 
-from spinaxis_client._constants import (
+from ._constants import (
     API_KEY_ENV,
     BASE_URL_ENV,
     DEFAULT_BASE_URL,
@@ -39,7 +39,7 @@ from spinaxis_client._constants import (
     RETRY_COUNT_HEADER,
     SHOULD_RETRY_HEADER,
 )
-from spinaxis_client._exceptions import (
+from ._exceptions import (
     APIConnectionError,
     APIResponseValidationError,
     APITimeoutError,
@@ -47,10 +47,10 @@ from spinaxis_client._exceptions import (
     parse_body,
     parse_problem,
 )
-from spinaxis_client._version import __version__
+from ._version import __version__
 
 if TYPE_CHECKING:
-    from spinaxis_client._client import AsyncClient, Client
+    from ._client import AsyncClient, Client
 
 M = TypeVar("M", bound=pydantic.BaseModel)
 

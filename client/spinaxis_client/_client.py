@@ -7,15 +7,15 @@ from functools import cached_property
 
 import httpx
 
-from spinaxis_client._base import NOT_GIVEN, AsyncAPIClient, NotGiven, RequestOptions, SyncAPIClient, TimeoutTypes
-from spinaxis_client._constants import DEFAULT_MAX_RETRIES
-from spinaxis_client._exceptions import ServiceUnavailableError
-from spinaxis_client._models import Health
-from spinaxis_client.resources.channels import AsyncChannels, Channels
-from spinaxis_client.resources.presets import AsyncPresets, Presets
-from spinaxis_client.resources.runs import AsyncRuns, Runs
-from spinaxis_client.resources.scenarios import AsyncScenarios, Scenarios
-from spinaxis_client.resources.sweeps import AsyncSweeps, Sweeps
+from ._base import NOT_GIVEN, AsyncAPIClient, NotGiven, RequestOptions, SyncAPIClient, TimeoutTypes
+from ._constants import DEFAULT_MAX_RETRIES
+from ._exceptions import ServiceUnavailableError
+from ._models import Health
+from .resources.channels import AsyncChannels, Channels
+from .resources.presets import AsyncPresets, Presets
+from .resources.runs import AsyncRuns, Runs
+from .resources.scenarios import AsyncScenarios, Scenarios
+from .resources.sweeps import AsyncSweeps, Sweeps
 
 __all__ = ["AsyncClient", "Client"]
 

@@ -36,11 +36,11 @@ from typing import TYPE_CHECKING
 import httpx
 from pydantic import ValidationError as _PydanticValidationError
 
-from spinaxis_client._models import Problem, ValidationIssue
+from ._models import Problem, ValidationIssue
 
 if TYPE_CHECKING:
-    from spinaxis_client._models import RunFields
-    from spinaxis_client._sweep_models import SweepFields
+    from ._models import RunFields
+    from ._sweep_models import SweepFields
 
 __all__ = [
     "APIConnectionError",
@@ -126,7 +126,7 @@ class APIStatusError(APIError):
     @property
     def retry_after(self) -> float | None:
         """Seconds the service asked to wait before trying again (``Retry-After``), if it said."""
-        from spinaxis_client._base import parse_retry_after
+        from ._base import parse_retry_after
 
         return parse_retry_after(self.response.headers)
 

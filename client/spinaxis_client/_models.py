@@ -11,13 +11,13 @@ from typing import TYPE_CHECKING, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, PrivateAttr
 
-from spinaxis_client._constants import TERMINAL_RUN_STATES
+from ._constants import TERMINAL_RUN_STATES
 
 if TYPE_CHECKING:
     import pandas as pd
 
-    from spinaxis_client.pagination import AsyncPaginator, SyncPage
-    from spinaxis_client.resources.runs import AsyncRuns, Runs, TelemetryFormat
+    from .pagination import AsyncPaginator, SyncPage
+    from .resources.runs import AsyncRuns, Runs, TelemetryFormat
 
 __all__ = [
     "AsyncRun",

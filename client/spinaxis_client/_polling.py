@@ -6,9 +6,9 @@ import time
 from collections.abc import Awaitable, Callable
 from typing import Any, Protocol, TypeVar
 
-from spinaxis_client._constants import DEFAULT_POLL_INTERVAL
-from spinaxis_client._exceptions import WaitTimeoutError
-from spinaxis_client._progress import make_progress
+from ._constants import DEFAULT_POLL_INTERVAL
+from ._exceptions import WaitTimeoutError
+from ._progress import make_progress
 
 __all__ = ["poll", "poll_async"]
 

@@ -9,11 +9,11 @@ from typing import TYPE_CHECKING, Any
 
 from pydantic import Field, PrivateAttr
 
-from spinaxis_client._constants import TERMINAL_RUN_STATES
-from spinaxis_client._models import SpinaxisModel
+from ._constants import TERMINAL_RUN_STATES
+from ._models import SpinaxisModel
 
 if TYPE_CHECKING:
-    from spinaxis_client.resources.sweeps import AsyncSweeps, MembersFormat, Sweeps
+    from .resources.sweeps import AsyncSweeps, MembersFormat, Sweeps
 
 __all__ = ["AsyncSweep", "Sweep", "SweepFields", "SweepLinks", "SweepList"]
 

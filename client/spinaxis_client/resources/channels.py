@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from spinaxis_client._base import AsyncAPIResource, SyncAPIResource
-from spinaxis_client._models import ChannelCatalog, TelemetryChannel
+from .._base import AsyncAPIResource, SyncAPIResource
+from .._models import ChannelCatalog, TelemetryChannel
 
 __all__ = ["AsyncChannels", "Channels"]
 

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import urllib.parse
 
-from spinaxis_client._base import AsyncAPIResource, SyncAPIResource
-from spinaxis_client._models import Preset, PresetList, PresetSummary
+from .._base import AsyncAPIResource, SyncAPIResource
+from .._models import Preset, PresetList, PresetSummary
 
 __all__ = ["AsyncPresets", "Presets"]
 

@@ -8,9 +8,9 @@ from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Literal, overload
 
-from spinaxis_client._base import AsyncAPIResource, RequestOptions, SyncAPIResource
-from spinaxis_client._exceptions import RunCancelledError, RunFailedError
-from spinaxis_client._models import (
+from .._base import AsyncAPIResource, RequestOptions, SyncAPIResource
+from .._exceptions import RunCancelledError, RunFailedError
+from .._models import (
     AsyncRun,
     Run,
     RunEvent,
@@ -20,9 +20,9 @@ from spinaxis_client._models import (
     SpinaxisModel,
     TelemetrySeries,
 )
-from spinaxis_client._polling import poll, poll_async
-from spinaxis_client._sweep_models import SweepFields
-from spinaxis_client.pagination import AsyncPage, AsyncPaginator, SyncPage
+from .._polling import poll, poll_async
+from .._sweep_models import SweepFields
+from ..pagination import AsyncPage, AsyncPaginator, SyncPage
 
 if TYPE_CHECKING:
     import pandas as pd

@@ -5,9 +5,9 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-from spinaxis_client._base import AsyncAPIResource, SyncAPIResource
-from spinaxis_client._models import ScenarioValidation
-from spinaxis_client.resources.runs import run_body
+from .._base import AsyncAPIResource, SyncAPIResource
+from .._models import ScenarioValidation
+from ..resources.runs import run_body
 
 __all__ = ["AsyncScenarios", "Scenarios"]
 

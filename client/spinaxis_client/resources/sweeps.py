@@ -11,12 +11,12 @@ from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any, Literal
 
-from spinaxis_client._base import AsyncAPIResource, RequestOptions, SyncAPIResource
-from spinaxis_client._models import SpinaxisModel, _require_pandas
-from spinaxis_client._polling import poll, poll_async
-from spinaxis_client._sweep_models import AsyncSweep, Sweep, SweepFields
-from spinaxis_client.pagination import AsyncPage, AsyncPaginator, SyncPage
-from spinaxis_client.resources.runs import _scenario_json
+from .._base import AsyncAPIResource, RequestOptions, SyncAPIResource
+from .._models import SpinaxisModel, _require_pandas
+from .._polling import poll, poll_async
+from .._sweep_models import AsyncSweep, Sweep, SweepFields
+from ..pagination import AsyncPage, AsyncPaginator, SyncPage
+from ..resources.runs import _scenario_json
 
 __all__ = ["AsyncSweeps", "MembersFormat", "Sweeps", "member_records", "sweep_body"]
 
