@@ -10,7 +10,8 @@ import argparse
 import sys
 from typing import Any
 
-from service.cli.errors import CLIError
+from engine.cli.errors import CLIError
+from engine.cli.output import add_json_flag, print_json
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -33,10 +34,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="only if the service has no key yet (a first deployment's bootstrap); else print nothing",
     )
     create.add_argument("--database-url", default=None, help="SQLAlchemy URL (default SPINAXIS_DATABASE_URL)")
+    add_json_flag(create, "the key with its id, name and admin flag (null with --if-none when none was made)")
     create.set_defaults(func=run_create)
 
     listing = actions.add_parser("list", help="the keys: id, name, created, admin, revoked (never the key)")
     listing.add_argument("--database-url", default=None, help="SQLAlchemy URL (default SPINAXIS_DATABASE_URL)")
+    add_json_flag(listing, "the keys (a list, empty when the API is open)")
     listing.set_defaults(func=run_list)
 
     revoke = actions.add_parser("revoke", help="revoke a key at once (its runs and sweeps stay)")
@@ -63,12 +66,17 @@ def run_create(args: argparse.Namespace) -> int:
     db = _database(args)
     try:
         if args.if_none and count_keys(db) > 0:
+            if args.json:
+                print_json(None)
             print("spinaxis: the service has keys already; none created", file=sys.stderr)
             return 0
         info, key = create_key(db, name, admin=args.admin)
     finally:
         db.dispose()
-    print(key)
+    if args.json:
+        print_json({"id": info.id, "name": info.name, "admin": info.admin, "key": key})
+    else:
+        print(key)
     kind = "admin key" if info.admin else "key"
     print(
         f"spinaxis: {kind} {info.id} ({info.name}) created; store it now, it cannot be shown again",
@@ -85,18 +93,30 @@ def run_list(args: argparse.Namespace) -> int:
         keys = list_keys(db)
     finally:
         db.dispose()
+    if args.json:
+        print_json([_key_document(k) for k in keys])
+        return 0
     if not keys:
         print("no API keys: the API is open (create one with `spinaxis keys create --name NAME`)", file=sys.stderr)
         return 0
     rows = [("ID", "NAME", "CREATED", "ADMIN", "REVOKED")]
     for k in keys:
-        revoked = k.revoked_at.strftime("%Y-%m-%dT%H:%M:%SZ") if k.revoked_at is not None else "-"
-        created = k.created_at.strftime("%Y-%m-%dT%H:%M:%SZ")
-        rows.append((k.id, k.name, created, "yes" if k.admin else "no", revoked))
+        rows.append(
+            (k.id, k.name, _stamp(k.created_at) or "-", "yes" if k.admin else "no", _stamp(k.revoked_at) or "-")
+        )
     widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
     for r in rows:
         print("  ".join(cell.ljust(w) for cell, w in zip(r, widths, strict=True)).rstrip())
     return 0
+
+
+def _stamp(when: Any) -> str | None:
+    return when.strftime("%Y-%m-%dT%H:%M:%SZ") if when is not None else None
+
+
+def _key_document(k: Any) -> dict[str, Any]:
+    return {"id": k.id, "name": k.name, "created_at": _stamp(k.created_at), "admin": k.admin,
+            "revoked_at": _stamp(k.revoked_at)}  # fmt: skip
 
 
 def run_revoke(args: argparse.Namespace) -> int:

@@ -1,8 +1,9 @@
 """Entry point of the ``spinaxis`` command: one sub-command module per job.
 
 Each sub-command module exposes ``register(subparsers)``; it adds its parser and sets
-``func(args) -> int`` as the handler. Errors a user can fix are raised as :class:`CLIError` and
-printed as one line on stderr with exit status 2.
+``func(args) -> int`` as the handler. The engine's commands (run, analyze, validate, engine) live
+in engine/cli/, the service's (serve, db, worker, sweep, keys) here. Errors a user can fix are
+raised as :class:`CLIError` and printed one line per problem on stderr, with exit status 2.
 """
 
 from __future__ import annotations
@@ -13,15 +14,16 @@ import os
 import sys
 from collections.abc import Sequence
 
-from service.cli.errors import CLIError
+from engine.cli.errors import CLIError
+from service.version import service_version
 
 # Imported lazily so that `spinaxis run` does not pay for the web stack, and vice versa.
 _COMMAND_MODULES = (
-    "service.cli.analyze",
-    "service.cli.run",
+    "engine.cli.analyze",
+    "engine.cli.run",
     "service.cli.serve",
-    "service.cli.validate",
-    "service.cli.engine_cmd",
+    "engine.cli.validate",
+    "engine.cli.compile",
     "service.cli.worker",
     "service.cli.sweep",
     "service.cli.keys",
@@ -34,6 +36,7 @@ _AOT_COMMANDS = {"run", "validate"}
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="spinaxis", description="Periodic attitude control simulation.")
+    parser.add_argument("--version", action="version", version=f"spinaxis {service_version()}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
     for name in _COMMAND_MODULES:
@@ -67,7 +70,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return int(args.func(args) or 0)
     except CLIError as exc:
-        print(f"spinaxis: error: {exc}", file=sys.stderr)
+        for line in exc.lines:
+            print(f"spinaxis: error: {line}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("spinaxis: interrupted", file=sys.stderr)

@@ -9,7 +9,7 @@ import socket
 import sys
 from typing import Any
 
-from service.cli.errors import CLIError, validation_line
+from engine.cli.errors import CLIError, validation_lines
 
 log = logging.getLogger("spinaxis.serve")
 
@@ -72,8 +72,8 @@ def _settings(args: argparse.Namespace) -> Any:
     try:
         return Settings(**overrides)
     except ValidationError as exc:
-        where = validation_line(exc, "settings")
-        raise CLIError(f"invalid setting {where} (check the SPINAXIS_* environment)") from None
+        lines = validation_lines(exc, "settings")
+        raise CLIError(*(f"invalid setting {line} (check the SPINAXIS_* environment)" for line in lines)) from None
 
 
 def _upgrade(url: str, revision: str = "head") -> None:

@@ -6,7 +6,7 @@ import argparse
 import os
 import sys
 
-from service.cli.errors import CLIError
+from engine.cli.errors import CLIError
 
 BROKER_MODULE = "service.jobs.dramatiq_worker"
 

@@ -50,8 +50,9 @@ def sweep_body(
     grid: GridArg | None,
     monte_carlo: Mapping[str, Any] | None,
     name: str | None,
+    extra_body: Mapping[str, Any] | None = None,
 ) -> dict[str, Any]:
-    """The body of ``POST /v1/sweeps``.
+    """The body of ``POST /v1/sweeps``; ``extra_body`` adds members this client has no argument for.
 
     ``grid``: ``{"dotted.path": [values, ...]}`` (every combination is a member) or the API's list
     of ``{"path": ..., "values": [...]}``. ``monte_carlo``: ``{"count": N, "seed": S,
@@ -74,6 +75,7 @@ def sweep_body(
     else:
         assert monte_carlo is not None
         body["monte_carlo"] = dict(monte_carlo)
+    body.update(extra_body or {})
     return body
 
 
@@ -131,14 +133,16 @@ class Sweeps(SyncAPIResource):
         monte_carlo: Mapping[str, Any] | None = None,
         name: str | None = None,
         idempotency_key: str | None = None,
+        extra_body: Mapping[str, Any] | None = None,
     ) -> Sweep:
         """Queue every member of a sweep over a base ``scenario`` or ``preset`` (with ``overrides``).
 
         Exactly one of ``grid`` and ``monte_carlo`` (see :func:`sweep_body`). Each member is a run
         with its own fully resolved scenario and seed. A retried request reuses one
         ``Idempotency-Key`` (yours, or one made for this call), so it never creates two sweeps.
+        ``extra_body``: more members of the request, sent as given (a newer service's options).
         """
-        body = sweep_body(scenario, preset, overrides, grid, monte_carlo, name)
+        body = sweep_body(scenario, preset, overrides, grid, monte_carlo, name, extra_body)
         return self._bind(self._client.post("/v1/sweeps", Sweep, body=body, idempotency_key=idempotency_key))
 
     def create_and_wait(
@@ -240,9 +244,10 @@ class AsyncSweeps(AsyncAPIResource):
         monte_carlo: Mapping[str, Any] | None = None,
         name: str | None = None,
         idempotency_key: str | None = None,
+        extra_body: Mapping[str, Any] | None = None,
     ) -> AsyncSweep:
         """Queue a sweep (see :meth:`Sweeps.create`)."""
-        body = sweep_body(scenario, preset, overrides, grid, monte_carlo, name)
+        body = sweep_body(scenario, preset, overrides, grid, monte_carlo, name, extra_body)
         sweep = await self._client.post("/v1/sweeps", AsyncSweep, body=body, idempotency_key=idempotency_key)
         return self._bind(sweep)
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from service.cli.errors import CLIError
+from engine.cli.errors import CLIError
 
 
 def register(sub: argparse._SubParsersAction) -> None:

@@ -10,14 +10,14 @@ from __future__ import annotations
 import argparse
 import csv
 import io
-import json
 import math
 from collections.abc import Callable
 from typing import Any
 
 from engine.analysis.secular import SecularReport, secular_report
+from engine.cli.errors import CLIError
+from engine.cli.output import print_json
 from schemas.units import kg_m2_to_slug_ft2, nmi_to_m, rpm_to_rad_s, slug_ft2_to_kg_m2
-from service.cli.errors import CLIError
 
 DEFAULT_INCLINATION_DEG = 28.5  # [deg] the paper's orbit
 DEFAULT_ALTITUDE_M = nmi_to_m(200.0)  # [m] 200 naut mi = 370400 m
@@ -62,6 +62,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--theta-step-deg", metavar="DEG", default=None, help="theta_s step of the Fig. 9 table (default 5)")
     p.add_argument("--format", choices=("table", "csv", "json"), default="table", help="output format")
+    p.add_argument("--json", action="store_const", const="json", dest="format", help="the same as --format json")
     p.set_defaults(func=run_secular)
 
 
@@ -128,7 +129,7 @@ def run_secular(args: argparse.Namespace) -> int:
         spin_rate_rad_s=rpm_to_rad_s(spin_rpm),
     )
     if args.format == "json":
-        print(json.dumps(report.to_dict(), indent=2))
+        print_json(report.to_dict())
     elif args.format == "csv":
         print(_fig9_csv(report.fig9), end="")
     else:
