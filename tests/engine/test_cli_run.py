@@ -160,3 +160,71 @@ def test_missing_out_is_an_input_error(capsys: pytest.CaptureFixture[str]) -> No
     assert main(["run", "--preset", "gg-free-spin"]) == 2
     lines = capsys.readouterr().err.splitlines()
     assert len(lines) == 1 and lines[0].startswith("spinaxis: error:") and "--out" in lines[0]
+
+
+# --- the CSV encoding, --json, --version and every invalid field of a file ------------------------------
+
+
+def test_telemetry_csv_reads_back_bit_identical_to_the_simulated_arrays(free_spin_run: Path) -> None:
+    """The CLI's telemetry.csv holds the exact float64 values of a fresh simulation of the same scenario
+    (the shared encoder writes shortest round-trip text; 10 significant digits would not)."""
+    from engine.sim.run import simulate
+
+    scenario = Scenario.model_validate(json.loads((free_spin_run / "scenario.json").read_text()))
+    telemetry = simulate(scenario).telemetry
+    with (free_spin_run / "telemetry.csv").open() as fh:
+        rows = list(csv.reader(fh))
+    by_column = {c.column: c.name for c in CHANNELS}
+    for j, column in enumerate(rows[0]):
+        read = np.array([float(r[j]) for r in rows[1:]])
+        expected = np.asarray(telemetry[by_column[column]], dtype=np.float64)
+        assert np.array_equal(read.view(np.int64), expected.view(np.int64)), column
+
+
+def test_run_json_prints_the_outcome_that_the_files_hold(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "json-run"
+    argv = ["run", "--preset", "gg-free-spin", "--set", "duration_s=60", "--out", str(out), "--no-plots", "--json"]
+    assert main(argv) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["status"] == "succeeded" and doc["error"] is None and doc["scenario"] == "gg-free-spin"
+    assert doc["out"] == str(out) and sorted(doc["files"]) == sorted(p.name for p in out.iterdir())
+    written = json.loads((out / "metrics.json").read_text())
+    assert {"status": doc["status"], "error": doc["error"], **doc["metrics"]} == written
+
+
+def test_list_presets_json(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["run", "--list-presets", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert [p["name"] for p in doc] == preset_names() and all(p["description"] for p in doc)
+
+
+def test_version_prints_the_installed_version_and_exits_0() -> None:
+    import subprocess
+    import sys
+    from importlib.metadata import version
+
+    done = subprocess.run([sys.executable, "-m", "service.cli.main", "--version"], capture_output=True, text=True,
+                          timeout=120)  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert done.stdout == f"spinaxis {version('spinaxis')}\n"
+
+
+def test_a_misspelled_key_is_named_beside_the_missing_one(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A file with 'durration_s' for 'duration_s': one line for the unknown key, one for the missing one,
+    and a third for a bad value elsewhere; exit 2, nothing run."""
+    from engine.presets import resolve
+
+    scenario = resolve("gg-free-spin").model_dump(mode="json")
+    scenario["durration_s"] = scenario.pop("duration_s")
+    scenario["orbit"]["altitude_m"] = -1.0
+    path = tmp_path / "typo.json"
+    path.write_text(json.dumps(scenario))
+    out = tmp_path / "out"
+    assert main(["run", str(path), "--out", str(out)]) == 2
+    captured = capsys.readouterr()
+    lines = captured.err.splitlines()
+    assert captured.out == "" and not out.exists()
+    assert len(lines) == 3, captured.err
+    assert all(line.startswith(f"spinaxis: error: {path}: ") for line in lines)
+    fields = sorted(line.removeprefix(f"spinaxis: error: {path}: ").split(":")[0] for line in lines)
+    assert fields == ["duration_s", "durration_s", "orbit.altitude_m"]
