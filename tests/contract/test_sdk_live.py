@@ -308,3 +308,48 @@ def test_an_async_sweep(sdk_server: LiveServer) -> None:
             assert (await client.sweeps.get(sweep.id)).aggregates == sweep.aggregates
 
     asyncio.run(go())
+
+
+def _spinaxis(args: list[str], env: dict[str, str], cwd: Path) -> Any:
+    import os
+    import subprocess
+    import sys
+
+    base = {k: v for k, v in os.environ.items() if k not in ("SPINAXIS_URL", "SPINAXIS_API_KEY")}
+    return subprocess.run([sys.executable, "-m", "service.cli.main", *args], capture_output=True, text=True,
+                          timeout=180, cwd=cwd, env={**base, **env})  # fmt: skip
+
+
+def test_the_cli_sweep_finds_the_server_from_spinaxis_url(
+    sdk_server: LiveServer, sdk_client: Client, tmp_path: Path
+) -> None:
+    """No --server: SPINAXIS_URL names the service; --json prints the final document that the API serves."""
+    import json
+
+    path = tmp_path / "sweep.json"
+    path.write_text(json.dumps({"preset": "gg-free-spin", "overrides": {"duration_s": 100.0},
+                                "grid": [{"path": "orbit.altitude_m", "values": [3.6e5, 3.7e5]}]}))  # fmt: skip
+    done = _spinaxis(["sweep", str(path), "--wait", "--poll-s", "0.1", "--json", "--csv", "m.csv"],
+                     {"SPINAXIS_URL": sdk_server.url}, tmp_path)  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    doc = json.loads(done.stdout)
+    served = sdk_client.sweeps.get(doc["id"])
+    assert doc["state"] == served.state == "succeeded" and doc["completed"] == 2
+    assert doc["aggregates"] == served.aggregates
+    assert (tmp_path / "m.csv").read_text() == sdk_client.sweeps.members(doc["id"], as_="csv")
+
+
+def test_the_cli_sweep_says_every_invalid_field_and_sends_nothing(sdk_client: Client, tmp_path: Path) -> None:
+    import json
+
+    before = [s.id for s in sdk_client.sweeps.list(page_size=5)]
+    path = tmp_path / "bad.json"
+    path.write_text(json.dumps({"preset": "gg-free-spin", "overides": {"duration_s": 100.0},
+                                "grid": [{"path": "orbit.altitude_m", "values": []}]}))  # fmt: skip
+    done = _spinaxis(["sweep", str(path)], {"SPINAXIS_URL": str(sdk_client.base_url)}, tmp_path)
+    assert done.returncode == 2 and done.stdout == ""
+    lines = done.stderr.splitlines()
+    assert len(lines) == 2, done.stderr
+    assert all(line.startswith(f"spinaxis: error: {path}: not a valid sweep: ") for line in lines)
+    assert any("overides" in line for line in lines) and any("grid.0.values" in line for line in lines)
+    assert [s.id for s in sdk_client.sweeps.list(page_size=5)] == before
