@@ -39,3 +39,8 @@ NON_RETRYABLE_PROBLEM_TYPES = frozenset(
 
 RUN_STATES = ("queued", "running", "succeeded", "failed", "cancelled")
 TERMINAL_RUN_STATES = frozenset({"succeeded", "failed", "cancelled"})
+
+
+def install_hint(extra: str) -> str:
+    """How to add an extra to the client installed as client/README.md says (from the checkout)."""
+    return f"pip install './client[{extra}]' (in the spinaxis checkout), or pip install {extra}"

@@ -1,17 +1,21 @@
-"""Response models. Every model keeps fields it does not know (``extra="allow"``), so an older client
-keeps working against a newer server; nothing is validated more strictly than needed to read it.
+"""The SDK's models: those of _generated.py (from openapi.json), with the methods and properties that
+make them convenient, and forward compatibility where the contract's enums would refuse a newer value.
+
+Every response model keeps fields it does not know (``extra="allow"``), so an older client keeps
+working against a newer server; a state it does not know is kept as text.
 """
 
 from __future__ import annotations
 
-import datetime as dt
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Literal
+from typing import TYPE_CHECKING, Any
 
-from pydantic import BaseModel, ConfigDict, Field, PrivateAttr
+from pydantic import Field, PrivateAttr
 
-from ._constants import TERMINAL_RUN_STATES
+from . import _generated as gen
+from ._base_model import SpinaxisModel
+from ._constants import TERMINAL_RUN_STATES, install_hint
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -42,28 +46,25 @@ __all__ = [
     "ValidationIssue",
 ]
 
-
-class SpinaxisModel(BaseModel):
-    """Base of every response model: unknown fields are kept (``model.model_extra``), never refused."""
-
-    model_config = ConfigDict(extra="allow", populate_by_name=True, protected_namespaces=())
-
-    def _assign(self, other: SpinaxisModel) -> None:
-        """Take every value of ``other`` (a fresher copy of the same run or sweep), in place."""
-        self.__dict__.update(other.__dict__)
-        object.__setattr__(self, "__pydantic_extra__", dict(other.__pydantic_extra__ or {}))
-        object.__setattr__(self, "__pydantic_fields_set__", set(other.__pydantic_fields_set__))
+# Taken as generated: plain documents.
+RunTelemetryInfo = gen.RunTelemetryInfo
+RunLinks = gen.RunLinks
+RunList = gen.RunList
+RunEvent = gen.RunEvent
+RunEvents = gen.RunEvents
+TelemetryChannel = gen.TelemetryChannel
+ChannelCatalog = gen.ChannelCatalog
+PresetSummary = gen.PresetSummary
+PresetList = gen.PresetList
+Preset = gen.Preset
+ScenarioValidation = gen.ScenarioValidation
 
 
 # --- problems (RFC 9457) -------------------------------------------------------------------------
 
 
-class ValidationIssue(SpinaxisModel):
+class ValidationIssue(gen.ValidationIssue):
     """One bad field: ``loc`` is its JSON path in the request, e.g. ``["body", "scenario", "duration_s"]``."""
-
-    loc: list[str | int] = Field(default_factory=list)
-    msg: str = ""
-    type: str = ""
 
     @property
     def location(self) -> str | None:
@@ -82,18 +83,17 @@ class ValidationIssue(SpinaxisModel):
         return out
 
 
-class Problem(SpinaxisModel):
+class Problem(gen.Problem):
     """An RFC 9457 problem: ``type`` is stable per kind of error; ``title`` and ``detail`` are for people.
 
-    Extension members (``state``, ``t_s``, ``run_start_s``, ...) are in ``model_extra``.
+    Extension members (``state``, ``t_s``, ``run_start_s``, ...) are in ``model_extra``. A body
+    without ``type`` means ``about:blank`` (RFC 9457, 3.1), so neither member is required here.
     """
 
     type: str = "about:blank"
     title: str = ""
-    status: int | None = None
-    detail: str | None = None
-    instance: str | None = None
-    errors: list[ValidationIssue] | None = None
+    # The issues with their path helpers (a list of the subclass: mypy's list invariance objects).
+    errors: list[ValidationIssue] | None = None  # type: ignore[assignment]
 
     @property
     def slug(self) -> str:
@@ -104,44 +104,15 @@ class Problem(SpinaxisModel):
 # --- runs ----------------------------------------------------------------------------------------
 
 
-class RunTelemetryInfo(SpinaxisModel):
-    samples: int = 0
-    channels: list[str] = Field(default_factory=list)
+class RunFields(gen.Run):
+    """A run's data: queued -> running -> succeeded | failed | cancelled (see :class:`Run` for methods).
 
+    ``telemetry_info`` is the API's ``telemetry`` member (samples and channels stored).
+    """
 
-class RunLinks(SpinaxisModel):
-    self: str | None = None
-    cancel: str | None = None
-    telemetry: str | None = None
-    metrics: str | None = None
-    events: str | None = None
-
-
-class RunFields(SpinaxisModel):
-    """A run's data: queued -> running -> succeeded | failed | cancelled (see :class:`Run` for methods)."""
-
-    id: str
-    state: str = Field(description="queued | running | succeeded | failed | cancelled")
-    created_at: dt.datetime
-    updated_at: dt.datetime
-    started_at: dt.datetime | None = None
-    finished_at: dt.datetime | None = None
-    progress: float = Field(default=0.0, description="simulated-time fraction done, 0..1")
-    sim_time_s: float = 0.0
-    duration_s: float = 0.0
-    scenario_name: str = ""
-    preset: str | None = None
-    overrides: dict[str, Any] | None = None
-    sweep_id: str | None = Field(default=None, description="the sweep this run is a member of, if any")
-    member_index: int | None = Field(default=None, description="its index in that sweep")
-    attempt: int = 0
-    cancel_requested: bool = False
-    error: Problem | None = None
-    telemetry_info: RunTelemetryInfo | None = Field(
-        default=None, alias="telemetry", description="samples and channels stored (the API's `telemetry`)"
-    )
-    scenario: dict[str, Any] | None = None
-    links: RunLinks | None = None
+    # Open to states a newer service adds (the contract's enum would refuse them).
+    state: str = Field(description="queued | running | succeeded | failed | cancelled")  # type: ignore[assignment]
+    error: Problem | None = Field(default=None, description="why the run failed (a problem object)")
 
     @property
     def done(self) -> bool:
@@ -346,73 +317,30 @@ class AsyncRun(RunFields):
         )
 
 
-class RunList(SpinaxisModel):
-    runs: list[dict[str, Any]] = Field(default_factory=list)
-    next_page_token: str = ""
-
-
-class RunMetrics(SpinaxisModel):
+class RunMetrics(gen.RunMetrics):
     """Summary metrics of a finished run (``metrics`` is keyed by metric name)."""
-
-    run_id: str
-    metrics: dict[str, Any] = Field(default_factory=dict)
 
     def __getitem__(self, name: str) -> Any:
         return self.metrics[name]
 
 
-class RunEvent(SpinaxisModel):
-    """An event: always ``t_s`` and ``type``; the other fields depend on the type (``model_extra``)."""
-
-    t_s: float
-    type: str
-
-
-class RunEvents(SpinaxisModel):
-    run_id: str
-    events: list[RunEvent] = Field(default_factory=list)
-    next_page_token: str = ""
-
-
 # --- telemetry -----------------------------------------------------------------------------------
-
-
-class TelemetryChannel(SpinaxisModel):
-    name: str
-    unit: str = ""
-    column: str = ""
-    description: str = ""
-
-
-class ChannelCatalog(SpinaxisModel):
-    channels: list[TelemetryChannel] = Field(default_factory=list)
 
 
 def _require_pandas() -> Any:
     try:
         import pandas
     except ImportError:  # pragma: no cover - depends on the environment
-        raise ImportError("telemetry as a DataFrame needs pandas: pip install 'spinaxis-client[pandas]'") from None
+        raise ImportError(f"a DataFrame needs pandas: {install_hint('pandas')}") from None
     return pandas
 
 
-class TelemetrySeries(SpinaxisModel):
+class TelemetrySeries(gen.TelemetrySeries):
     """Columnar telemetry: ``t`` [s] and one array per channel, all the same length, in time order.
 
     Non-finite samples are ``None``. With ``max_points`` the service keeps, per bucket, the minimum
     and maximum samples of every channel (``decimated`` is then true).
     """
-
-    run_id: str
-    channels: list[TelemetryChannel] = Field(default_factory=list)
-    start_s: float | None = None
-    end_s: float | None = None
-    points: int = 0
-    source_points: int = 0
-    decimated: bool = False
-    buckets: int | None = None
-    t: list[float | None] = Field(default_factory=list)
-    data: dict[str, list[float | None]] = Field(default_factory=dict)
 
     @property
     def units(self) -> dict[str, str]:
@@ -436,34 +364,12 @@ class TelemetrySeries(SpinaxisModel):
         return frame
 
 
-# --- presets, scenarios, health ------------------------------------------------------------------
+# --- health -------------------------------------------------------------------------------------
 
 
-class PresetSummary(SpinaxisModel):
-    name: str
-    scenario_name: str = ""
-    description: str = ""
-    duration_s: float = 0.0
-
-
-class PresetList(SpinaxisModel):
-    presets: list[PresetSummary] = Field(default_factory=list)
-
-
-class Preset(SpinaxisModel):
-    name: str
-    scenario: dict[str, Any] = Field(default_factory=dict)
-
-
-class ScenarioValidation(SpinaxisModel):
-    valid: bool = True
-    scenario: dict[str, Any] = Field(default_factory=dict)
-    telemetry_samples: int = 0
-
-
-class Health(SpinaxisModel):
-    status: Literal["ok", "unavailable"] | str = "ok"
-    checks: dict[str, Any] = Field(default_factory=dict)
+class Health(gen.Health):
+    # Open to statuses a newer service adds.
+    status: str = "ok"  # type: ignore[assignment]
 
     @property
     def ok(self) -> bool:

@@ -9,8 +9,8 @@ from typing import TYPE_CHECKING, Any
 
 from pydantic import Field, PrivateAttr
 
+from ._base_model import SpinaxisModel
 from ._constants import TERMINAL_RUN_STATES
-from ._models import SpinaxisModel
 
 if TYPE_CHECKING:
     from .resources.sweeps import AsyncSweeps, MembersFormat, Sweeps

@@ -1,0 +1,99 @@
+"""The SDK's models come from the committed openapi.json: _generated.py records the spec it was made
+from, regenerating gives the same file, and the models not yet generated (no schema in the spec)
+match the spec's schema as soon as it has one."""
+
+from __future__ import annotations
+
+import hashlib
+import importlib.util
+import json
+import re
+import subprocess
+import sys
+from importlib import metadata
+from pathlib import Path
+from typing import Any
+
+import pytest
+from pydantic import BaseModel
+from spinaxis_client import _generated
+from spinaxis_client._sweep_models import SweepFields, SweepLinks, SweepList
+
+CLIENT = Path(__file__).resolve().parents[1]
+OPENAPI = CLIENT.parent / "openapi.json"
+SCRIPT = CLIENT / "scripts" / "generate_models.py"
+REGENERATE = "python client/scripts/generate_models.py"
+
+# Hand-written until openapi.json has their schemas (the sweep responses' schemas are empty today).
+HAND_WRITTEN: dict[type[BaseModel], str] = {SweepFields: "Sweep", SweepList: "SweepList", SweepLinks: "SweepLinks"}
+
+
+def _schemas() -> dict[str, Any]:
+    return json.loads(OPENAPI.read_text(encoding="utf-8"))["components"]["schemas"]
+
+
+def test_the_models_were_generated_from_the_committed_openapi_json() -> None:
+    recorded = re.search(r"^# openapi\.json sha256: ([0-9a-f]{64})$", Path(_generated.__file__).read_text(), re.M)
+    assert recorded, "_generated.py has no openapi.json hash: regenerate it"
+    digest = hashlib.sha256(OPENAPI.read_bytes()).hexdigest()
+    assert recorded.group(1) == digest, f"openapi.json changed since the models were generated: run {REGENERATE}"
+
+
+def test_every_component_schema_with_properties_is_a_generated_model() -> None:
+    missing = [
+        name for name, schema in _schemas().items() if schema.get("properties") and not hasattr(_generated, name)
+    ]
+    assert missing == [], f"not generated: {missing}; run {REGENERATE}"
+
+
+def _pinned() -> str:
+    import tomllib
+
+    extra = tomllib.loads((CLIENT / "pyproject.toml").read_text())["project"]["optional-dependencies"]["codegen"]
+    return extra[0].split("==")[1]
+
+
+@pytest.mark.skipif(importlib.util.find_spec("datamodel_code_generator") is None,
+                    reason="the pinned generator is not installed (pip install './client[codegen]')")  # fmt: skip
+def test_regenerating_gives_the_committed_file() -> None:
+    if metadata.version("datamodel-code-generator") != _pinned():
+        pytest.skip(f"datamodel-code-generator {metadata.version('datamodel-code-generator')} is not the pinned one")
+    done = subprocess.run([sys.executable, str(SCRIPT), "--check"], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-2000:]
+
+
+def _fields(model: type[BaseModel]) -> dict[str, Any]:
+    return {(info.alias or name): info for name, info in model.model_fields.items()}
+
+
+def drift(model: type[BaseModel], schema: dict[str, Any]) -> list[str]:
+    """Where ``model`` and the JSON schema disagree: property names and required members."""
+    fields = _fields(model)
+    properties = schema.get("properties", {})
+    found = [f"{name}: in the spec, not in the model" for name in properties if name not in fields]
+    found += [f"{name}: in the model, not in the spec" for name in fields if name not in properties]
+    for name in schema.get("required", []):
+        if name in fields and not fields[name].is_required():
+            found.append(f"{name}: required by the spec, optional in the model")
+    return found
+
+
+@pytest.mark.parametrize("model", list(HAND_WRITTEN), ids=lambda m: m.__name__)
+def test_a_hand_written_model_matches_its_schema_once_the_spec_has_one(model: type[BaseModel]) -> None:
+    schema = _schemas().get(HAND_WRITTEN[model])
+    if schema is None:
+        pytest.skip(f"openapi.json has no {HAND_WRITTEN[model]} schema yet")
+    assert drift(model, schema) == [], f"derive {model.__name__} from _generated.{HAND_WRITTEN[model]} instead"
+
+
+def test_the_drift_check_sees_a_missing_and_an_extra_field() -> None:
+    class Shape(BaseModel):
+        a: int
+        b: int = 0
+
+    schema = {"properties": {"a": {}, "b": {}, "c": {}}, "required": ["a", "b"]}
+    assert drift(Shape, schema) == [
+        "c: in the spec, not in the model",
+        "b: required by the spec, optional in the model",
+    ]
+    assert drift(_generated.Run, _schemas()["Run"]) == []
