@@ -54,9 +54,11 @@ from ._models import (
     TelemetrySeries,
     ValidationIssue,
 )
+from ._response import APIResponse
 from ._sweep_models import AsyncSweep, Sweep, SweepFields
 from ._version import __version__
 from .pagination import AsyncPage, AsyncPaginator, SyncPage
+from .scenario import Scenario
 
 __all__ = [
     "DEFAULT_MAX_RETRIES",
@@ -64,6 +66,7 @@ __all__ = [
     "NOT_GIVEN",
     "APIConnectionError",
     "APIError",
+    "APIResponse",
     "APIResponseValidationError",
     "APIStatusError",
     "APITimeoutError",
@@ -95,6 +98,7 @@ __all__ = [
     "RunFields",
     "RunMetrics",
     "RunNotFinishedError",
+    "Scenario",
     "ScenarioValidation",
     "ServiceUnavailableError",
     "SpinaxisError",

@@ -20,6 +20,7 @@ import time
 import uuid
 from collections.abc import Mapping
 from dataclasses import dataclass
+from functools import cached_property
 from typing import TYPE_CHECKING, Any, Self, TypeVar
 
 import httpx
@@ -47,6 +48,7 @@ from ._exceptions import (
     parse_body,
     parse_problem,
 )
+from ._response import RawResponseResource, record_response
 from ._version import __version__
 
 if TYPE_CHECKING:
@@ -307,6 +309,7 @@ class SyncAPIClient(BaseClient):
                     continue
                 raise APIConnectionError(request, message=f"connection error: {exc}") from exc
             if not response.is_error:
+                record_response(response)
                 return response
             response.read()
             response.close()
@@ -387,6 +390,7 @@ class AsyncAPIClient(BaseClient):
                     continue
                 raise APIConnectionError(request, message=f"connection error: {exc}") from exc
             if not response.is_error:
+                record_response(response)
                 return response
             await response.aread()
             await response.aclose()
@@ -422,9 +426,19 @@ class SyncAPIResource:
     def __init__(self, client: Client) -> None:
         self._client = client
 
+    @cached_property
+    def with_raw_response(self) -> RawResponseResource:
+        """The same methods, returning an :class:`APIResponse` (status, headers, and ``.parse()``)."""
+        return RawResponseResource(self)
+
 
 class AsyncAPIResource:
     """A group of endpoints of the async client."""
 
     def __init__(self, client: AsyncClient) -> None:
         self._client = client
+
+    @cached_property
+    def with_raw_response(self) -> RawResponseResource:
+        """The same methods as coroutines returning an :class:`APIResponse`."""
+        return RawResponseResource(self)

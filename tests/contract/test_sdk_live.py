@@ -353,3 +353,23 @@ def test_the_cli_sweep_says_every_invalid_field_and_sends_nothing(sdk_client: Cl
     assert all(line.startswith(f"spinaxis: error: {path}: not a valid sweep: ") for line in lines)
     assert any("overides" in line for line in lines) and any("grid.0.values" in line for line in lines)
     assert [s.id for s in sdk_client.sweeps.list(page_size=5)] == before
+
+
+def test_a_typed_scenario_from_a_preset_runs_and_the_raw_response_shows_the_202(sdk_client: Client) -> None:
+    from spinaxis_client import APIResponse
+    from spinaxis_client.scenario import Scenario
+
+    scenario = sdk_client.presets.scenario("gg-free-spin")
+    assert isinstance(scenario, Scenario)
+    scenario.duration_s = 120.0
+    raw = sdk_client.runs.with_raw_response.create(scenario)
+    assert isinstance(raw, APIResponse) and raw.status_code == 202
+    run = raw.parse()
+    assert raw.headers["location"] == f"/v1/runs/{run.id}"
+    assert run.wait(**WAIT).succeeded and run.duration_s == 120.0
+    assert run.scenario is not None and run.scenario["spacecraft"] == scenario.model_dump(mode="json")["spacecraft"]
+
+    scenario.duration_s = 120.3  # within the bounds, but off the 0.5 s step grid: the service's rule
+    with pytest.raises(ValidationError) as info:
+        sdk_client.runs.create(scenario)
+    assert info.value.fields and all(f.startswith("scenario") for f in info.value.fields)

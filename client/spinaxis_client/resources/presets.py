@@ -5,6 +5,7 @@ from __future__ import annotations
 import urllib.parse
 
 from .._base import AsyncAPIResource, SyncAPIResource
+from .._generated import Scenario
 from .._models import Preset, PresetList, PresetSummary
 
 __all__ = ["AsyncPresets", "Presets"]
@@ -25,6 +26,10 @@ class Presets(SyncAPIResource):
         """The preset's fully resolved scenario (every default filled in)."""
         return self._client.get(_path(name), Preset)
 
+    def scenario(self, name: str) -> Scenario:
+        """The preset's scenario as a typed :class:`~spinaxis_client.scenario.Scenario`, to change and run."""
+        return Scenario.model_validate(self.get(name).scenario)
+
 
 class AsyncPresets(AsyncAPIResource):
     async def list(self) -> list[PresetSummary]:
@@ -32,3 +37,6 @@ class AsyncPresets(AsyncAPIResource):
 
     async def get(self, name: str) -> Preset:
         return await self._client.get(_path(name), Preset)
+
+    async def scenario(self, name: str) -> Scenario:
+        return Scenario.model_validate((await self.get(name)).scenario)

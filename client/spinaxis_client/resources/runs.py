@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any, Literal, overload
 
 from .._base import AsyncAPIResource, RequestOptions, SyncAPIResource
+from .._base_model import request_json
 from .._exceptions import RunCancelledError, RunFailedError
 from .._models import (
     AsyncRun,
@@ -53,6 +54,10 @@ def _run_path(run: RunRef, suffix: str = "") -> str:
 
 
 def _scenario_json(scenario: object) -> Any:
+    """A scenario as JSON: a :class:`spinaxis_client.Scenario` validated and with the fields it was given
+    (``pydantic.ValidationError`` before sending), another pydantic model dumped whole, a dict as is."""
+    if isinstance(scenario, SpinaxisModel):
+        return request_json(scenario)
     dump = getattr(scenario, "model_dump", None)
     if callable(dump):
         return dump(mode="json")

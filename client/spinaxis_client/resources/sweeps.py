@@ -12,6 +12,8 @@ from pathlib import Path
 from typing import Any, Literal
 
 from .._base import AsyncAPIResource, RequestOptions, SyncAPIResource
+from .._base_model import request_json
+from .._generated import GridAxis, MonteCarlo
 from .._models import SpinaxisModel, _require_pandas
 from .._polling import poll, poll_async
 from .._sweep_models import AsyncSweep, Sweep, SweepFields
@@ -22,7 +24,8 @@ __all__ = ["AsyncSweeps", "MembersFormat", "Sweeps", "member_records", "sweep_bo
 
 MembersFormat = Literal["records", "dataframe", "csv"]
 SweepRef = str | SweepFields
-GridArg = Mapping[str, Sequence[Any]] | Sequence[Mapping[str, Any]]
+GridArg = Mapping[str, Sequence[Any]] | Sequence[Mapping[str, Any] | GridAxis]
+MonteCarloArg = Mapping[str, Any] | MonteCarlo
 ProgressArg = bool | Callable[[SweepFields], Any]
 
 
@@ -43,12 +46,17 @@ def _sweep_path(sweep: SweepRef, suffix: str = "") -> str:
     return f"/v1/sweeps/{urllib.parse.quote(sweep_id, safe='')}{suffix}"
 
 
+def _member_json(value: Mapping[str, Any] | SpinaxisModel) -> Any:
+    """A typed request part (GridAxis, MonteCarlo: validated) or a dict, as JSON."""
+    return request_json(value) if isinstance(value, SpinaxisModel) else dict(value)
+
+
 def sweep_body(
     scenario: object | None,
     preset: str | None,
     overrides: Mapping[str, Any] | None,
     grid: GridArg | None,
-    monte_carlo: Mapping[str, Any] | None,
+    monte_carlo: MonteCarloArg | None,
     name: str | None,
     extra_body: Mapping[str, Any] | None = None,
 ) -> dict[str, Any]:
@@ -71,10 +79,10 @@ def sweep_body(
         if isinstance(grid, Mapping):
             body["grid"] = [{"path": str(path), "values": builtins.list(values)} for path, values in grid.items()]
         else:
-            body["grid"] = [dict(axis) for axis in grid]
+            body["grid"] = [_member_json(axis) for axis in grid]
     else:
         assert monte_carlo is not None
-        body["monte_carlo"] = dict(monte_carlo)
+        body["monte_carlo"] = _member_json(monte_carlo)
     body.update(extra_body or {})
     return body
 
@@ -130,7 +138,7 @@ class Sweeps(SyncAPIResource):
         preset: str | None = None,
         overrides: Mapping[str, Any] | None = None,
         grid: GridArg | None = None,
-        monte_carlo: Mapping[str, Any] | None = None,
+        monte_carlo: MonteCarloArg | None = None,
         name: str | None = None,
         idempotency_key: str | None = None,
         extra_body: Mapping[str, Any] | None = None,
@@ -152,7 +160,7 @@ class Sweeps(SyncAPIResource):
         preset: str | None = None,
         overrides: Mapping[str, Any] | None = None,
         grid: GridArg | None = None,
-        monte_carlo: Mapping[str, Any] | None = None,
+        monte_carlo: MonteCarloArg | None = None,
         name: str | None = None,
         idempotency_key: str | None = None,
         timeout: float | None = None,
@@ -241,7 +249,7 @@ class AsyncSweeps(AsyncAPIResource):
         preset: str | None = None,
         overrides: Mapping[str, Any] | None = None,
         grid: GridArg | None = None,
-        monte_carlo: Mapping[str, Any] | None = None,
+        monte_carlo: MonteCarloArg | None = None,
         name: str | None = None,
         idempotency_key: str | None = None,
         extra_body: Mapping[str, Any] | None = None,
@@ -258,7 +266,7 @@ class AsyncSweeps(AsyncAPIResource):
         preset: str | None = None,
         overrides: Mapping[str, Any] | None = None,
         grid: GridArg | None = None,
-        monte_carlo: Mapping[str, Any] | None = None,
+        monte_carlo: MonteCarloArg | None = None,
         name: str | None = None,
         idempotency_key: str | None = None,
         timeout: float | None = None,
