@@ -1,7 +1,8 @@
 """A client generated from openapi.json by openapi-python-client builds and talks to a live server.
 
 The proof that the spec is usable by tools we did not write: generate (failing on any generator
-warning), build a wheel, install it, and call ``GET /v1/presets`` and ``POST /v1/runs`` with it.
+warning), build a wheel, install it, and with it call ``GET /v1/presets`` and ``POST /v1/runs``, then
+create a sweep, wait for it and read its members, every answer a typed model of the generated client.
 
 The generator pins ``httpx<0.29``, so it lives in its own virtual environment (cached under
 ``~/.cache/spinaxis/test-tools``, or ``$SPINAXIS_TEST_TOOLS_DIR``) rather than next to the
@@ -39,36 +40,98 @@ project_name_override: spinaxis-generated-client
 package_name_override: {PACKAGE}
 """
 
-SCRIPT = textwrap.dedent(
+# Operations and models are looked up in the committed spec by method and path, as a user of the
+# generated client would find them: the test follows a renamed operationId or schema.
+PRELUDE = textwrap.dedent(
     """
-    import json, sys, uuid
+    import importlib, json, re, sys, time, uuid
+    import spinaxis_generated.models as models
     from spinaxis_generated import Client
-    from spinaxis_generated.api.runs import runs_create_run, runs_get_run
-    from spinaxis_generated.api.scenarios import scenarios_list_presets
-    from spinaxis_generated.models import PresetList, Problem, Run, RunCreate, RunCreateOverrides
+
+    SPEC = json.loads(open(sys.argv[2], encoding="utf-8").read())
+
+    def snake(text):
+        return re.sub(r"[^0-9a-zA-Z]+", "_", re.sub(r"(?<=[a-z0-9])(?=[A-Z])", "_", text)).strip("_").lower()
+
+    def operation(method, path):
+        spec = SPEC["paths"][path][method]
+        return importlib.import_module(f"spinaxis_generated.api.{snake(spec['tags'][0])}.{snake(spec['operationId'])}")
+
+    def model(method, path, status, where="responses"):
+        spec = SPEC["paths"][path][method]
+        body = spec["requestBody"] if where == "requestBody" else spec["responses"][status]
+        schema = body["content"]["application/json"]["schema"]
+        assert "$ref" in schema, f"{method.upper()} {path} {status}: no schema to generate a model from: {schema}"
+        return getattr(models, schema["$ref"].rsplit("/", 1)[-1])
+
+    def value(x):
+        return getattr(x, "value", x)
 
     client = Client(base_url=sys.argv[1], raise_on_unexpected_status=True)
-    presets = scenarios_list_presets.sync(client=client)
-    assert isinstance(presets, PresetList), presets
-    body = RunCreate(preset="gg-free-spin", overrides=RunCreateOverrides.from_dict({"duration_s": 600}))
+    """
+)
+
+SCRIPT = PRELUDE + textwrap.dedent(
+    """
+    presets = operation("get", "/v1/presets").sync(client=client)
+    assert isinstance(presets, model("get", "/v1/presets", "200")), presets
+    create_run = operation("post", "/v1/runs")
+    body = model("post", "/v1/runs", None, "requestBody").from_dict(
+        {"preset": "gg-free-spin", "overrides": {"duration_s": 600}}
+    )
     key = str(uuid.uuid4())
-    created = runs_create_run.sync_detailed(client=client, body=body, idempotency_key=key)
-    assert isinstance(created.parsed, Run), created.content
-    replay = runs_create_run.sync_detailed(client=client, body=body, idempotency_key=key)
-    fetched = runs_get_run.sync(client=client, run_id=created.parsed.id)
-    bad = runs_create_run.sync_detailed(client=client, body=RunCreate(preset="no-such-preset"))
-    assert isinstance(bad.parsed, Problem), bad.content
+    created = create_run.sync_detailed(client=client, body=body, idempotency_key=key)
+    assert isinstance(created.parsed, model("post", "/v1/runs", "202")), created.content
+    replay = create_run.sync_detailed(client=client, body=body, idempotency_key=key)
+    fetched = operation("get", "/v1/runs/{run_id}").sync(client=client, run_id=created.parsed.id)
+    bad_body = model("post", "/v1/runs", None, "requestBody").from_dict({"preset": "no-such-preset"})
+    bad = create_run.sync_detailed(client=client, body=bad_body)
+    assert isinstance(bad.parsed, models.Problem), bad.content
     print(json.dumps({
         "presets": [p.name for p in presets.presets],
         "status": int(created.status_code),
         "location": created.headers.get("location"),
         "id": created.parsed.id,
-        "state": created.parsed.state.value,
+        "state": value(created.parsed.state),
         "replay_id": replay.parsed.id,
         "replayed": replay.headers.get("idempotent-replayed"),
         "fetched_id": fetched.id,
         "bad_status": int(bad.status_code),
         "bad_type": bad.parsed.type_,
+    }))
+    """
+)
+
+# A grid sweep of two members: created, waited for and its members read, all with typed models.
+SWEEP_SCRIPT = PRELUDE + textwrap.dedent(
+    """
+    body = model("post", "/v1/sweeps", None, "requestBody").from_dict({
+        "preset": "gg-free-spin",
+        "overrides": {"duration_s": 100.0},
+        "grid": [{"path": "orbit.altitude_m", "values": [360000.0, 380000.0]}],
+    })
+    created = operation("post", "/v1/sweeps").sync_detailed(client=client, body=body, idempotency_key=str(uuid.uuid4()))
+    sweep_type = model("post", "/v1/sweeps", "202")
+    assert isinstance(created.parsed, sweep_type), created.content
+    get_sweep = operation("get", "/v1/sweeps/{sweep_id}")
+    read_type = model("get", "/v1/sweeps/{sweep_id}", "200")
+    sweep, deadline = created.parsed, time.monotonic() + 120
+    while value(sweep.state) in ("queued", "running"):
+        assert time.monotonic() < deadline, "the sweep did not finish in 120 s"
+        time.sleep(0.2)
+        sweep = get_sweep.sync(client=client, sweep_id=created.parsed.id)
+        assert isinstance(sweep, read_type), sweep
+    page = operation("get", "/v1/runs").sync(client=client, sweep_id=sweep.id)
+    assert isinstance(page, model("get", "/v1/runs", "200")), page
+    run_type = model("get", "/v1/runs/{run_id}", "200")
+    assert all(isinstance(r, run_type) for r in page.runs), page.runs
+    print(json.dumps({
+        "id": sweep.id,
+        "state": value(sweep.state),
+        "count": sweep.count,
+        "completed": sweep.completed,
+        "location": created.headers.get("location"),
+        "members": sorted([r.member_index, r.id, value(r.state), r.sweep_id] for r in page.runs),
     }))
     """
 )
@@ -134,7 +197,7 @@ def generated_site(tmp_path_factory: pytest.TempPathFactory) -> Path:
     ]
     generated = _run(generate, cwd=work)
     assert generated.returncode == 0, f"openapi-python-client could not generate from openapi.json:\n{_tail(generated)}"
-    assert (out / PACKAGE / "api" / "runs" / "runs_create_run.py").exists()
+    assert (out / PACKAGE / "api").is_dir() and (out / PACKAGE / "models").is_dir()
     wheel = _run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", str(work / "dist"), str(out)])
     assert wheel.returncode == 0, f"the generated client does not build:\n{_tail(wheel)}"
     (built,) = (work / "dist").glob("spinaxis_generated_client-*.whl")
@@ -151,7 +214,7 @@ def test_generated_client_lists_presets_and_submits_a_run(
     script = tmp_path / "use_generated_client.py"
     script.write_text(SCRIPT)
     env = {**os.environ, "PYTHONPATH": str(generated_site)}
-    proc = _run([sys.executable, str(script), sdk_server.url], env=env, timeout=120)
+    proc = _run([sys.executable, str(script), sdk_server.url, str(OPENAPI_PATH)], env=env, timeout=120)
     assert proc.returncode == 0, f"the generated client failed against the live server:\n{_tail(proc, 40)}"
     result = json.loads(proc.stdout.strip().splitlines()[-1])
     assert {"gg-free-spin", "celestial-scan"} <= set(result["presets"])
@@ -161,3 +224,31 @@ def test_generated_client_lists_presets_and_submits_a_run(
     assert (result["bad_status"], result["bad_type"]) == (422, "/problems/validation-error")
     # The run it made is a real one, and there is only one for its key.
     assert sdk_client.runs.get(result["id"]).wait(timeout=60, poll_interval=0.1).succeeded
+
+
+def _sweep_responses_have_schemas() -> bool:
+    spec = json.loads(OPENAPI_PATH.read_text(encoding="utf-8"))["paths"]
+    answers = [spec["/v1/sweeps"]["post"]["responses"]["202"], spec["/v1/sweeps/{sweep_id}"]["get"]["responses"]["200"]]
+    return all(a.get("content", {}).get("application/json", {}).get("schema") for a in answers)
+
+
+@pytest.mark.xfail(
+    not _sweep_responses_have_schemas(),
+    reason="openapi.json gives the sweep operations no response schema: nothing typed to generate",
+    strict=True,
+)
+def test_generated_client_creates_a_sweep_waits_and_reads_its_members(
+    generated_site: Path, sdk_server: LiveServer, sdk_client: Client, tmp_path: Path
+) -> None:
+    """Needs response schemas for the sweep operations in openapi.json (the script says which is missing)."""
+    script = tmp_path / "sweep_with_generated_client.py"
+    script.write_text(SWEEP_SCRIPT)
+    env = {**os.environ, "PYTHONPATH": str(generated_site)}
+    proc = _run([sys.executable, str(script), sdk_server.url, str(OPENAPI_PATH)], env=env, timeout=180)
+    assert proc.returncode == 0, f"the generated client failed on a sweep:\n{_tail(proc, 40)}"
+    result = json.loads(proc.stdout.strip().splitlines()[-1])
+    assert (result["state"], result["count"], result["completed"]) == ("succeeded", 2, 2)
+    assert result["location"] == f"/v1/sweeps/{result['id']}"
+    # The members it read are the sweep's runs as the SDK sees them.
+    expected = sorted([r.member_index, r.id, r.state, result["id"]] for r in sdk_client.runs.list(sweep=result["id"]))
+    assert result["members"] == expected and [m[0] for m in expected] == [0, 1]
