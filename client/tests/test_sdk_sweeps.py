@@ -246,3 +246,13 @@ def client_requests(routes: dict[tuple[str, str], Any]) -> list[httpx.Request]:
     script = routes[("POST", "/v1/sweeps")]
     assert isinstance(script, Script)
     return script.requests
+
+
+def test_extra_body_sends_request_members_the_client_has_no_argument_for() -> None:
+    from sdk_helpers import Script, ok, sync_client
+
+    script = Script(ok({"id": "swp_1", "state": "queued", "created_at": "2026-01-01T00:00:00Z"}, 202))
+    client, _ = sync_client(script)
+    client.sweeps.create(preset="gg-free-spin", grid={"orbit.altitude_m": [3.5e5]}, extra_body={"on_invalid": "skip"})
+    assert script.bodies() == [{"preset": "gg-free-spin", "grid": [{"path": "orbit.altitude_m", "values": [3.5e5]}],
+                                "on_invalid": "skip"}]  # fmt: skip

@@ -198,3 +198,31 @@ def test_a_keyed_live_server_runs_the_sdk_of_its_key_owner(keyed_server: tuple[A
             nobody.runs.get(run.id)
         assert caught.value.response.headers["www-authenticate"].startswith("Bearer")
         assert nobody.health().status == "ok"
+
+
+def test_keys_json_gives_the_key_once_and_lists_it_without(databases: Databases) -> None:
+    """``keys create --json`` prints the key with its id; ``keys list --json`` lists that id, never a key."""
+    import json
+    import os
+    import subprocess
+    import sys
+
+    from tests.contract.live import ROOT
+
+    url = databases.new(migrated=False)
+    env = {k: v for k, v in os.environ.items() if not k.startswith("SPINAXIS_")}
+
+    def spinaxis(*args: str) -> Any:
+        done = subprocess.run([sys.executable, "-m", "service.cli.main", "keys", *args, "--database-url", url],
+                              cwd=ROOT, env=env, capture_output=True, text=True, timeout=120)  # fmt: skip
+        assert done.returncode == 0, done.stderr
+        return json.loads(done.stdout)
+
+    assert spinaxis("list", "--json") == []
+    made = spinaxis("create", "--name", "ci", "--admin", "--json")
+    assert made["name"] == "ci" and made["admin"] is True and made["key"].startswith("sk_")
+    assert made["id"].startswith("key_")
+    assert spinaxis("create", "--name", "again", "--if-none", "--json") is None
+    (listed,) = spinaxis("list", "--json")
+    assert listed["id"] == made["id"] and listed["revoked_at"] is None and "key" not in listed
+    assert listed["created_at"].endswith("Z")

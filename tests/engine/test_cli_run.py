@@ -228,3 +228,10 @@ def test_a_misspelled_key_is_named_beside_the_missing_one(tmp_path: Path, capsys
     assert all(line.startswith(f"spinaxis: error: {path}: ") for line in lines)
     fields = sorted(line.removeprefix(f"spinaxis: error: {path}: ").split(":")[0] for line in lines)
     assert fields == ["duration_s", "durration_s", "orbit.altitude_m"]
+
+
+def test_analyze_json_is_the_json_format(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["analyze", "secular", "--format", "json"]) == 0
+    as_format = json.loads(capsys.readouterr().out)
+    assert main(["analyze", "secular", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out) == as_format and as_format
