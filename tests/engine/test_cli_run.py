@@ -235,3 +235,11 @@ def test_analyze_json_is_the_json_format(capsys: pytest.CaptureFixture[str]) -> 
     as_format = json.loads(capsys.readouterr().out)
     assert main(["analyze", "secular", "--json"]) == 0
     assert json.loads(capsys.readouterr().out) == as_format and as_format
+
+
+def test_validate_json_says_where_the_report_went(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "report.md"
+    assert main(["validate", "--out", str(out), "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["report"] == str(out) and doc["characters"] == len(out.read_text()) > 0
+    assert doc["steps"] and all(isinstance(step, str) for step in doc["steps"])
