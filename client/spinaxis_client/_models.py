@@ -318,10 +318,14 @@ class AsyncRun(RunFields):
 
 
 class RunMetrics(gen.RunMetrics):
-    """Summary metrics of a finished run (``metrics`` is keyed by metric name)."""
+    """Summary metrics of a finished run: ``run_metrics["duration_s"]`` is one metric by name."""
 
     def __getitem__(self, name: str) -> Any:
-        return self.metrics[name]
+        # By name whether the contract types the metrics (a model) or not (a dict).
+        metrics: Any = self.metrics
+        if isinstance(metrics, SpinaxisModel):
+            return metrics.model_dump(by_alias=True)[name]
+        return metrics[name]
 
 
 # --- telemetry -----------------------------------------------------------------------------------

@@ -97,3 +97,15 @@ def test_the_drift_check_sees_a_missing_and_an_extra_field() -> None:
         "b: required by the spec, optional in the model",
     ]
     assert drift(_generated.Run, _schemas()["Run"]) == []
+
+
+def test_a_metric_is_read_by_name_from_a_dict_or_from_typed_metrics() -> None:
+    """RunMetrics['name'] keeps working when the contract types the metrics (a model, not a dict)."""
+    from spinaxis_client import RunMetrics
+    from spinaxis_client._base_model import SpinaxisModel
+
+    class Metrics(SpinaxisModel):
+        duration_s: float
+
+    assert RunMetrics(run_id="r", metrics={"duration_s": 600.0})["duration_s"] == 600.0
+    assert RunMetrics.model_construct(run_id="r", metrics=Metrics(duration_s=600.0))["duration_s"] == 600.0
