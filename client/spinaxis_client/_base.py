@@ -26,6 +26,7 @@ from typing import TYPE_CHECKING, Any, Self, TypeVar
 import httpx
 import pydantic
 
+from ._base_model import RESPONSE_CONTEXT
 from ._constants import (
     API_KEY_ENV,
     BASE_URL_ENV,
@@ -249,7 +250,7 @@ class BaseClient:
         except ValueError:
             raise APIResponseValidationError(response, response.text, message="the response is not JSON") from None
         try:
-            return model.model_validate(data)
+            return model.model_validate(data, context=RESPONSE_CONTEXT)
         except pydantic.ValidationError as exc:
             raise APIResponseValidationError(
                 response, data, message=f"the response is not a valid {model.__name__}: {exc}"

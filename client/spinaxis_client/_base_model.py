@@ -5,7 +5,10 @@ from __future__ import annotations
 from functools import cache
 from typing import Any, Literal, get_args, get_origin
 
-from pydantic import BaseModel, ConfigDict
+from pydantic import BaseModel, ConfigDict, ValidationInfo, ValidatorFunctionWrapHandler, model_validator
+
+# Validation context of a response body (see SpinaxisModel._open_in_responses).
+RESPONSE_CONTEXT = {"response": True}
 
 
 @cache
@@ -25,6 +28,20 @@ class SpinaxisModel(BaseModel):
     field validates the value at once."""
 
     model_config = ConfigDict(extra="allow", populate_by_name=True, protected_namespaces=(), validate_assignment=True)
+
+    @model_validator(mode="wrap")
+    @classmethod
+    def _open_in_responses(cls, data: Any, handler: ValidatorFunctionWrapHandler, info: ValidationInfo) -> Any:
+        # A closed model (Scenario) inside a response drops members it does not know instead of refusing
+        # the whole document: a newer service may add a scenario field. Requests stay closed.
+        if (
+            cls.model_config.get("extra") == "forbid"
+            and isinstance(data, dict)
+            and (info.context or {}).get("response")
+        ):
+            known = set(cls.model_fields) | {f.alias for f in cls.model_fields.values() if f.alias}
+            data = {key: value for key, value in data.items() if key in known}
+        return handler(data)
 
     def model_post_init(self, context: Any, /) -> None:
         # A tag is sent even when left at its default: the service needs it to pick the union member.

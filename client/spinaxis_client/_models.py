@@ -50,14 +50,27 @@ __all__ = [
 RunTelemetryInfo = gen.RunTelemetryInfo
 RunLinks = gen.RunLinks
 RunList = gen.RunList
-RunEvent = gen.RunEvent
-RunEvents = gen.RunEvents
 TelemetryChannel = gen.TelemetryChannel
 ChannelCatalog = gen.ChannelCatalog
 PresetSummary = gen.PresetSummary
 PresetList = gen.PresetList
 Preset = gen.Preset
 ScenarioValidation = gen.ScenarioValidation
+
+
+class RunEvent(SpinaxisModel):
+    """An event: always ``t_s`` [s] and ``type``; the other fields depend on the type (``model_extra``).
+
+    Open on purpose: every event of the contract has these two members, and a type this client does
+    not know yet (a newer service's) is kept, not refused as a closed union of types would.
+    """
+
+    t_s: float
+    type: str
+
+
+class RunEvents(gen.RunEvents):
+    events: list[RunEvent]  # type: ignore[assignment]
 
 
 # --- problems (RFC 9457) -------------------------------------------------------------------------

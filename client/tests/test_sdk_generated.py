@@ -109,3 +109,32 @@ def test_a_metric_is_read_by_name_from_a_dict_or_from_typed_metrics() -> None:
 
     assert RunMetrics(run_id="r", metrics={"duration_s": 600.0})["duration_s"] == 600.0
     assert RunMetrics.model_construct(run_id="r", metrics=Metrics(duration_s=600.0))["duration_s"] == 600.0
+
+
+def test_a_closed_model_refuses_an_unknown_field_in_a_request_and_drops_it_in_a_response() -> None:
+    """Scenario is closed (a misspelling fails when built) but a newer service's scenario field in a
+    response is dropped, not a reason to refuse the whole document."""
+    import pydantic
+    from spinaxis_client._base_model import RESPONSE_CONTEXT
+    from spinaxis_client.scenario import Scenario
+
+    doc = {"duration_s": 600.0, "spacecraft": {"inertia_kg_m2": [1.0, 1.0, 1.5], "new_part": 1}, "new_field": "x"}
+    with pytest.raises(pydantic.ValidationError) as info:
+        Scenario.model_validate(doc)
+    assert {e["loc"] for e in info.value.errors()} == {("new_field",), ("spacecraft", "new_part")}
+    read = Scenario.model_validate(doc, context=RESPONSE_CONTEXT)
+    assert read.duration_s == 600.0 and read.model_dump(exclude_unset=True) == {
+        "duration_s": 600.0, "spacecraft": {"inertia_kg_m2": (1.0, 1.0, 1.5)}
+    }  # fmt: skip
+
+
+def test_an_event_of_a_type_this_client_does_not_know_is_kept() -> None:
+    from sdk_helpers import RUN_ID, Script, ok, sync_client
+
+    page = {"run_id": RUN_ID, "next_page_token": "", "events": [
+        {"t_s": 0.0, "type": "mode_change", "mode": "free"}, {"t_s": 5.0, "type": "new_kind", "level": 3},
+    ]}  # fmt: skip
+    client, _ = sync_client(Script(ok(page)))
+    events = list(client.runs.events(RUN_ID))
+    assert [(e.t_s, e.type) for e in events] == [(0.0, "mode_change"), (5.0, "new_kind")]
+    assert events[1].model_extra == {"level": 3}

@@ -5,6 +5,7 @@ from __future__ import annotations
 import urllib.parse
 
 from .._base import AsyncAPIResource, SyncAPIResource
+from .._base_model import RESPONSE_CONTEXT
 from .._generated import Scenario
 from .._models import Preset, PresetList, PresetSummary
 
@@ -28,7 +29,7 @@ class Presets(SyncAPIResource):
 
     def scenario(self, name: str) -> Scenario:
         """The preset's scenario as a typed :class:`~spinaxis_client.scenario.Scenario`, to change and run."""
-        return Scenario.model_validate(self.get(name).scenario)
+        return Scenario.model_validate(self.get(name).scenario, context=RESPONSE_CONTEXT)
 
 
 class AsyncPresets(AsyncAPIResource):
@@ -39,4 +40,4 @@ class AsyncPresets(AsyncAPIResource):
         return await self._client.get(_path(name), Preset)
 
     async def scenario(self, name: str) -> Scenario:
-        return Scenario.model_validate((await self.get(name)).scenario)
+        return Scenario.model_validate((await self.get(name)).scenario, context=RESPONSE_CONTEXT)
