@@ -47,6 +47,21 @@ def run_doc(run_id: str = RUN_ID, state: str = "queued", progress: float = 0.0, 
     return doc
 
 
+def metrics_doc(**changes: Any) -> dict[str, Any]:
+    """A run's summary metrics with every member the service sends (a 600 s free spin: no control)."""
+    doc: dict[str, Any] = {
+        "duration_s": 600.0, "samples": 601, "acquisition_time_s": None, "final_pointing_error_deg": 1.5,
+        "max_pointing_error_deg": 1.5, "final_sun_error_deg": 1.5, "spin_rate_mean_rpm": 0.109,
+        "spin_rate_reference_rpm": 0.109, "spin_rate_variation_pct": 0.0, "precession_rate_deg_per_hr": 0.0,
+        "predicted_precession_rate_deg_per_hr": 0.0, "secular_torque_nm": 0.0, "propellant_kg": 0.0,
+        "total_impulse_nms": 0.0, "pulses": {"x": 0, "y": 0, "z": 0}, "impulse_nms": {"x": 0.0, "y": 0.0, "z": 0.0},
+        "eclipse_fraction": 0.0, "control_intervals": [], "control_interval_count": 0,
+        "max_error_after_interval_deg": None, "min_efficiency": None,
+    }  # fmt: skip
+    doc.update(changes)
+    return doc
+
+
 def problem(
     status: int, slug: str, detail: str | None = None, headers: dict[str, str] | None = None, **ext: Any
 ) -> httpx.Response:

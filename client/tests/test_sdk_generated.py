@@ -107,7 +107,7 @@ def test_a_metric_is_read_by_name_from_a_dict_or_from_typed_metrics() -> None:
     class Metrics(SpinaxisModel):
         duration_s: float
 
-    assert RunMetrics(run_id="r", metrics={"duration_s": 600.0})["duration_s"] == 600.0
+    assert RunMetrics.model_construct(run_id="r", metrics={"duration_s": 600.0})["duration_s"] == 600.0
     assert RunMetrics.model_construct(run_id="r", metrics=Metrics(duration_s=600.0))["duration_s"] == 600.0
 
 

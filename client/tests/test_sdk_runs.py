@@ -11,7 +11,19 @@ import httpx
 import pydantic
 import pytest
 import spinaxis_client._polling as polling
-from sdk_helpers import RUN_ID, Router, Script, async_client, ok, problem, run_async, run_doc, series_doc, sync_client
+from sdk_helpers import (
+    RUN_ID,
+    Router,
+    Script,
+    async_client,
+    metrics_doc,
+    ok,
+    problem,
+    run_async,
+    run_doc,
+    series_doc,
+    sync_client,
+)
 from spinaxis_client import (
     AsyncRun,
     NotFoundError,
@@ -76,7 +88,7 @@ def test_get_cancel_delete_metrics_paths() -> None:
             ("GET", RUN): lambda r: ok(run_doc(state="running", progress=0.25)),
             ("POST", f"{RUN}/cancel"): lambda r: ok(run_doc(state="running", cancel_requested=True), status=202),
             ("DELETE", RUN): lambda r: httpx.Response(204),
-            ("GET", f"{RUN}/metrics"): lambda r: ok({"run_id": RUN_ID, "metrics": {"peak_error_deg": 1.5}}),
+            ("GET", f"{RUN}/metrics"): lambda r: ok({"run_id": RUN_ID, "metrics": metrics_doc()}),
         }
     )
     client, _ = sync_client(router)
@@ -84,7 +96,7 @@ def test_get_cancel_delete_metrics_paths() -> None:
     assert run.progress == 0.25 and run.sim_time_s == 150.0
     run.cancel()
     assert run.cancel_requested  # updated in place
-    assert client.runs.metrics(run)["peak_error_deg"] == 1.5
+    assert client.runs.metrics(run)["final_pointing_error_deg"] == 1.5
     client.runs.delete(RUN_ID)
     assert [(r.method, r.url.path) for r in router.requests] == [
         ("GET", RUN),
