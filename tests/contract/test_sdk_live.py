@@ -38,6 +38,12 @@ from tests.service._backends import expected_dialect, stored_run_state
 WAIT: dict[str, Any] = {"timeout": 120.0, "poll_interval": 0.1}
 
 
+def _doc(value: Any) -> Any:
+    """A scenario as JSON, whether the SDK gives it as a dict (untyped in the spec) or a typed model."""
+    dump = getattr(value, "model_dump", None)
+    return dump(mode="json") if callable(dump) else value
+
+
 def _wait_until_running(run: Run, timeout_s: float = 60.0) -> None:
     deadline = time.monotonic() + timeout_s
     while run.refresh().state == "queued":
@@ -57,7 +63,7 @@ def test_a_run_from_create_to_delete(sdk_client: Client, tmp_path: Path, capsys:
     assert run.id in err and "100%" in err
     assert run.state == "succeeded" and run.progress == 1.0 and run.finished_at is not None
     assert run.telemetry_info is not None and run.telemetry_info.samples == 601
-    assert run.scenario is not None and run.scenario["duration_s"] == 600.0
+    assert run.scenario is not None and _doc(run.scenario)["duration_s"] == 600.0
 
     metrics = run.metrics()
     assert metrics.run_id == run.id and metrics["duration_s"] == 600.0 and metrics["samples"] == 601
@@ -170,7 +176,7 @@ def test_presets_scenarios_and_channels(sdk_client: Client) -> None:
     assert {"gg-free-spin", "celestial-scan"} <= set(presets)
     assert presets["celestial-scan"].duration_s == 12000.0
     scan = sdk_client.presets.get("celestial-scan")
-    assert scan.scenario["duration_s"] == 12000.0
+    assert _doc(scan.scenario)["duration_s"] == 12000.0
     with pytest.raises(NotFoundError):
         sdk_client.presets.get("no-such-preset")
     checked = sdk_client.scenarios.validate(scan.scenario, overrides={"duration_s": 100})
@@ -262,7 +268,7 @@ def test_a_sweep_from_create_to_its_members(sdk_client: Client, tmp_path: Path) 
     member = sdk_client.runs.get(rows[3]["run_id"])
     assert (member.sweep_id, member.member_index, member.state) == (sweep.id, 3, "succeeded")
     assert member.scenario is not None
-    assert member.scenario["orbit"]["altitude_m"] == rows[3]["orbit.altitude_m"]
+    assert _doc(member.scenario)["orbit"]["altitude_m"] == rows[3]["orbit.altitude_m"]
     assert member.metrics()["precession_rate_deg_per_hr"] == rows[3]["precession_rate_deg_per_hr"]
     # The aggregates are those of the members' own metrics.
     assert sweep.aggregates is not None
@@ -367,7 +373,7 @@ def test_a_typed_scenario_from_a_preset_runs_and_the_raw_response_shows_the_202(
     run = raw.parse()
     assert raw.headers["location"] == f"/v1/runs/{run.id}"
     assert run.wait(**WAIT).succeeded and run.duration_s == 120.0
-    assert run.scenario is not None and run.scenario["spacecraft"] == scenario.model_dump(mode="json")["spacecraft"]
+    assert run.scenario is not None and _doc(run.scenario)["spacecraft"] == _doc(scenario)["spacecraft"]
 
     scenario.duration_s = 120.3  # within the bounds, but off the 0.5 s step grid: the service's rule
     with pytest.raises(ValidationError) as info:
