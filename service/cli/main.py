@@ -15,7 +15,7 @@ import sys
 from collections.abc import Sequence
 
 from engine.cli.errors import CLIError
-from service.version import service_version
+from service.kit.version import service_version
 
 # Imported lazily so that `spinaxis run` does not pay for the web stack, and vice versa.
 _COMMAND_MODULES = (

@@ -207,7 +207,7 @@ def test_keys_json_gives_the_key_once_and_lists_it_without(databases: Databases)
     import subprocess
     import sys
 
-    from tests.contract.live import ROOT
+    from tests.live import ROOT
 
     url = databases.new(migrated=False)
     env = {k: v for k, v in os.environ.items() if not k.startswith("SPINAXIS_")}
