@@ -6,10 +6,15 @@ directory to a nested package next to ``packages.find``). Under that name it nev
 the ``spinaxis_client`` that ``pip install ./client`` installs: both can live in one environment.
 """
 
+from pathlib import Path
+
 from setuptools import find_packages, setup
 
 SDK_PACKAGE = "service.cli.sdk"
 SDK_SOURCE = "client/spinaxis_client"
+
+if not (Path(__file__).resolve().parent / SDK_SOURCE / "__init__.py").exists():
+    raise SystemExit(f"{SDK_SOURCE} is missing: the spinaxis distribution ships the SDK (copy it with the sources)")
 
 setup(
     packages=[
