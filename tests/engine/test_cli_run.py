@@ -168,7 +168,7 @@ def test_missing_out_is_an_input_error(capsys: pytest.CaptureFixture[str]) -> No
 def test_telemetry_csv_reads_back_bit_identical_to_the_simulated_arrays(free_spin_run: Path) -> None:
     """The CLI's telemetry.csv holds the exact float64 values of a fresh simulation of the same scenario
     (the shared encoder writes shortest round-trip text; 10 significant digits would not)."""
-    from engine.sim.run import simulate
+    from engine.run import simulate
 
     scenario = Scenario.model_validate(json.loads((free_spin_run / "scenario.json").read_text()))
     telemetry = simulate(scenario).telemetry
