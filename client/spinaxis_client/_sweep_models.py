@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-import datetime as dt
 from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from pydantic import Field, PrivateAttr
 
-from ._base_model import SpinaxisModel
+from . import _generated as gen
 from ._constants import TERMINAL_RUN_STATES
 
 if TYPE_CHECKING:
@@ -18,37 +17,19 @@ if TYPE_CHECKING:
 __all__ = ["AsyncSweep", "Sweep", "SweepFields", "SweepLinks", "SweepList"]
 
 
-class SweepLinks(SpinaxisModel):
-    self: str | None = None
-    runs_csv: str | None = None
-    cancel: str | None = None
+SweepLinks = gen.SweepLinks
 
 
-class SweepFields(SpinaxisModel):
+class SweepFields(gen.Sweep):
     """A sweep's data (see :class:`Sweep` for methods).
 
-    ``state``: queued | running while members are unfinished; then succeeded, failed (any member
-    failed or was cancelled) or cancelled (the sweep was). ``aggregates``: per summary metric of the
-    members that succeeded, ``count``, ``min``, ``p5``, ``p50``, ``p90``, ``p95``, ``max`` and
-    ``mean`` (``GET /v1/sweeps/{id}``; a list of sweeps leaves them out: None).
+    ``state``: queued | running while members are unfinished; then succeeded, failed or cancelled.
+    ``aggregates``: per summary metric of the members that succeeded, its statistics
+    (``GET /v1/sweeps/{id}``; a list of sweeps leaves them out: None).
     """
 
-    id: str
-    name: str = ""
-    kind: str = Field(default="", description="grid | monte_carlo")
-    seed: int | None = Field(default=None, description="the Monte Carlo seed (None for a grid)")
-    state: str = Field(description="queued | running | succeeded | failed | cancelled")
-    count: int = Field(default=0, description="members")
-    completed: int = Field(default=0, description="members succeeded")
-    failed: int = 0
-    cancelled: int = 0
-    queued: int = 0
-    running: int = 0
-    progress: float = Field(default=0.0, description="fraction of the members finished, 0..1")
-    created_at: dt.datetime
-    cancel_requested: bool = False
-    aggregates: dict[str, dict[str, float]] | None = None
-    links: SweepLinks | None = None
+    # Open to states a newer service adds (the contract's enum would refuse them).
+    state: str = Field(description="queued | running | succeeded | failed | cancelled")  # type: ignore[assignment]
 
     @property
     def done(self) -> bool:
@@ -63,11 +44,10 @@ class SweepFields(SpinaxisModel):
         return [(k, v) for k, v in super().__repr_args__() if k in keep]
 
 
-class SweepList(SpinaxisModel):
+class SweepList(gen.SweepList):
     """A page of ``GET /v1/sweeps`` (``next_page_token`` is empty on the last page)."""
 
-    sweeps: list[SweepFields]
-    next_page_token: str = ""
+    sweeps: list[SweepFields]  # type: ignore[assignment]
 
 
 def _unbound() -> RuntimeError:

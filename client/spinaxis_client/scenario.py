@@ -24,10 +24,10 @@ from ._generated import (
     AxisLaw,
     CoarseSunSensor,
     Control,
-    Dispersion,
+    Dispersion1,
+    Dispersion2,
     FineSunSensor,
     GainCommand,
-    GridAxis,
     GroundUpdateCommand,
     InitialState,
     ModeCommand,
@@ -45,6 +45,11 @@ from ._generated import (
     Thrusters,
 )
 
+# The spec's Dispersion is one of two shapes; the generator numbers them (tests check which is which).
+UniformDispersion = Dispersion1  # kind "uniform": low, high
+NormalDispersion = Dispersion2  # kind "normal": sigma, mean
+Dispersion = UniformDispersion | NormalDispersion
+
 __all__ = [
     "AcquisitionParams",
     "AxisLaw",
@@ -53,11 +58,11 @@ __all__ = [
     "Dispersion",
     "FineSunSensor",
     "GainCommand",
-    "GridAxis",
     "GroundUpdateCommand",
     "InitialState",
     "ModeCommand",
     "MonteCarlo",
+    "NormalDispersion",
     "OffsetCommand",
     "OffsetParams",
     "Orbit",
@@ -69,4 +74,5 @@ __all__ = [
     "Spacecraft",
     "TelemetrySettings",
     "Thrusters",
+    "UniformDispersion",
 ]

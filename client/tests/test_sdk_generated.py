@@ -41,7 +41,9 @@ def test_the_models_were_generated_from_the_committed_openapi_json() -> None:
 
 def test_every_component_schema_with_properties_is_a_generated_model() -> None:
     missing = [
-        name for name, schema in _schemas().items() if schema.get("properties") and not hasattr(_generated, name)
+        name  # a schema of several shapes (oneOf) is generated as numbered models: Dispersion1, Dispersion2
+        for name, schema in _schemas().items()
+        if schema.get("properties") and not (hasattr(_generated, name) or hasattr(_generated, f"{name}1"))
     ]
     assert missing == [], f"not generated: {missing}; run {REGENERATE}"
 

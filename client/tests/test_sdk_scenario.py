@@ -4,11 +4,19 @@ from __future__ import annotations
 
 import sys
 from pathlib import Path
+from typing import Literal
 
 import pydantic
 import pytest
 from sdk_helpers import Script, ok, run_doc, sync_client
-from spinaxis_client.scenario import Dispersion, GridAxis, ModeCommand, MonteCarlo, Scenario, Schedule, Spacecraft
+from spinaxis_client.scenario import (
+    ModeCommand,
+    MonteCarlo,
+    Scenario,
+    Schedule,
+    Spacecraft,
+    UniformDispersion,
+)
 
 PAPER_INERTIA = (6209.6, 72807.4, 75519.1)  # [kg·m²]
 
@@ -80,17 +88,17 @@ def test_a_preset_comes_back_as_a_typed_scenario_to_change_and_run() -> None:
 
 
 def test_typed_sweep_parts_are_sent_as_json() -> None:
-    script = Script(ok({"id": "swp_1", "state": "queued", "created_at": "2026-01-01T00:00:00Z"}, 202))
+    from test_sdk_sweeps import sweep_doc
+
+    script = Script(ok(sweep_doc(), 202))
     client, _ = sync_client(script)
     mc = MonteCarlo(
-        count=10, seed=3, dispersions=[Dispersion(path="orbit.altitude_m", kind="uniform", low=3e5, high=4e5)]
+        count=10, seed=3, dispersions=[UniformDispersion(path="orbit.altitude_m", kind="uniform", low=3e5, high=4e5)]
     )
     client.sweeps.create(preset="gg-free-spin", monte_carlo=mc)
-    client.sweeps.create(preset="gg-free-spin", grid=[GridAxis(path="orbit.altitude_m", values=[3.5e5, 4e5])])
-    first, second = script.bodies()
+    (first,) = script.bodies()
     dispersion = {"path": "orbit.altitude_m", "kind": "uniform", "low": 3e5, "high": 4e5}
     assert first["monte_carlo"] == {"count": 10, "seed": 3, "dispersions": [dispersion]}
-    assert second["grid"] == [{"path": "orbit.altitude_m", "values": [3.5e5, 4e5]}]
 
 
 def test_the_pandas_hint_names_the_readme_s_install(monkeypatch: pytest.MonkeyPatch) -> None:
@@ -104,3 +112,10 @@ def test_the_pandas_hint_names_the_readme_s_install(monkeypatch: pytest.MonkeyPa
     readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
     assert "pip install './client[pandas]'" in str(info.value)
     assert "pip install ./client " in readme and "'./client[pandas" in readme
+
+
+def test_the_two_dispersion_shapes_are_named_by_their_kind() -> None:
+    from spinaxis_client.scenario import NormalDispersion
+
+    assert UniformDispersion.model_fields["kind"].annotation == Literal["uniform"]
+    assert NormalDispersion.model_fields["kind"].annotation == Literal["normal"]

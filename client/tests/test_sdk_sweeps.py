@@ -32,12 +32,20 @@ def sweep_doc(state: str = "queued", done: int = 0, count: int = 4, **extra: Any
         "progress": done / count,
         "created_at": "2026-01-01T00:00:00Z",
         "cancel_requested": False,
-        "links": {"self": SWEEP, "runs_csv": f"{SWEEP}/runs.csv", "cancel": f"{SWEEP}/cancel"},
+        "links": {
+            "self": SWEEP,
+            "runs": f"/v1/runs?sweep_id={SWEEP_ID}",
+            "runs_csv": f"{SWEEP}/runs.csv",
+            "cancel": f"{SWEEP}/cancel",
+        },  # fmt: skip
         "aggregates": {},
     }
     doc.update(extra)
     return doc
 
+
+# One metric's statistics over the members that succeeded (one member: every figure is its value).
+STATS = {"count": 1, "min": 3.0, "max": 3.0, "mean": 3.0, "p5": 3.0, "p50": 3.0, "p90": 3.0, "p95": 3.0}
 
 CSV = (
     "index,run_id,state,initial.spin_rate_rpm,orbit.altitude_m,spacecraft.inertia_kg_m2,pulses_total,final_error_deg\r\n"
@@ -168,14 +176,14 @@ def test_wait_shows_a_text_progress_line(capsys: pytest.CaptureFixture[str], mon
 
 def test_get_list_and_cancel_paths() -> None:
     routes = {
-        ("GET", SWEEP): Script(ok(sweep_doc("running", 1, aggregates={"pulses_total": {"count": 1.0, "min": 3.0}}))),
+        ("GET", SWEEP): Script(ok(sweep_doc("running", 1, aggregates={"pulses_total": STATS}))),
         ("GET", "/v1/sweeps"): Script(ok({"sweeps": [{k: v for k, v in sweep_doc().items() if k != "aggregates"}]})),
         ("POST", f"{SWEEP}/cancel"): Script(ok(sweep_doc("cancelled", 1, cancelled=3, cancel_requested=True))),
     }
     router = Router(routes)
     client, _ = sync_client(router)
     sweep = client.sweeps.get(SWEEP_ID)
-    assert sweep.aggregates == {"pulses_total": {"count": 1.0, "min": 3.0}}
+    assert sweep.aggregates is not None and sweep.aggregates["pulses_total"].model_dump() == STATS
     listed = client.sweeps.list(page_size=10)
     assert [s.id for s in listed] == [SWEEP_ID] and listed.items[0].aggregates is None
     assert router.requests[-1].url.params["page_size"] == "10" and not listed.has_next_page()
@@ -251,7 +259,7 @@ def client_requests(routes: dict[tuple[str, str], Any]) -> list[httpx.Request]:
 def test_extra_body_sends_request_members_the_client_has_no_argument_for() -> None:
     from sdk_helpers import Script, ok, sync_client
 
-    script = Script(ok({"id": "swp_1", "state": "queued", "created_at": "2026-01-01T00:00:00Z"}, 202))
+    script = Script(ok(sweep_doc(), 202))
     client, _ = sync_client(script)
     client.sweeps.create(preset="gg-free-spin", grid={"orbit.altitude_m": [3.5e5]}, extra_body={"on_invalid": "skip"})
     assert script.bodies() == [{"preset": "gg-free-spin", "grid": [{"path": "orbit.altitude_m", "values": [3.5e5]}],

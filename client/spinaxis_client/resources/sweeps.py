@@ -13,7 +13,7 @@ from typing import Any, Literal
 
 from .._base import AsyncAPIResource, RequestOptions, SyncAPIResource
 from .._base_model import request_json
-from .._generated import GridAxis, MonteCarlo
+from .._generated import MonteCarlo
 from .._models import SpinaxisModel, _require_pandas
 from .._polling import poll, poll_async
 from .._sweep_models import AsyncSweep, Sweep, SweepFields
@@ -24,7 +24,7 @@ __all__ = ["AsyncSweeps", "MembersFormat", "Sweeps", "member_records", "sweep_bo
 
 MembersFormat = Literal["records", "dataframe", "csv"]
 SweepRef = str | SweepFields
-GridArg = Mapping[str, Sequence[Any]] | Sequence[Mapping[str, Any] | GridAxis]
+GridArg = Mapping[str, Sequence[Any]] | Sequence[Mapping[str, Any]]
 MonteCarloArg = Mapping[str, Any] | MonteCarlo
 ProgressArg = bool | Callable[[SweepFields], Any]
 
@@ -47,7 +47,7 @@ def _sweep_path(sweep: SweepRef, suffix: str = "") -> str:
 
 
 def _member_json(value: Mapping[str, Any] | SpinaxisModel) -> Any:
-    """A typed request part (GridAxis, MonteCarlo: validated) or a dict, as JSON."""
+    """A typed request part (MonteCarlo: validated) or a dict, as JSON."""
     return request_json(value) if isinstance(value, SpinaxisModel) else dict(value)
 
 
