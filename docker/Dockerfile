@@ -15,6 +15,9 @@ COPY engine ./engine
 COPY schemas ./schemas
 COPY service ./service
 COPY migrations ./migrations
+# setup.py ships the SDK inside the package as service.cli.sdk (spinaxis sweep uses it).
+COPY setup.py ./
+COPY client/spinaxis_client ./client/spinaxis_client
 RUN pip install . "psycopg[binary]>=3.1" "dramatiq[redis]>=1.16" \
     && mkdir -p /var/cache/numba \
     && useradd --create-home --uid 10001 spinaxis \
