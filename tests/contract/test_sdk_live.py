@@ -275,8 +275,8 @@ def test_a_sweep_from_create_to_its_members(sdk_client: Client, tmp_path: Path) 
     for name in ("precession_rate_deg_per_hr", "spin_rate_mean_rpm"):
         values = [r[name] for r in rows]
         stats = sweep.aggregates[name]
-        assert (stats["count"], stats["min"], stats["max"]) == (4.0, min(values), max(values))
-    assert sweep.aggregates["duration_s"]["min"] == sweep.aggregates["duration_s"]["max"] == 600.0
+        assert (stats.count, stats.min, stats.max) == (4.0, min(values), max(values))
+    assert sweep.aggregates["duration_s"].min == sweep.aggregates["duration_s"].max == 600.0
 
     text = sweep.members(as_="csv")
     assert sweep.download_members(tmp_path / "members.csv").read_bytes() == text.encode()
@@ -341,7 +341,8 @@ def test_the_cli_sweep_finds_the_server_from_spinaxis_url(
     doc = json.loads(done.stdout)
     served = sdk_client.sweeps.get(doc["id"])
     assert doc["state"] == served.state == "succeeded" and doc["completed"] == 2
-    assert doc["aggregates"] == served.aggregates
+    assert served.aggregates is not None
+    assert doc["aggregates"] == {name: stats.model_dump(mode="json") for name, stats in served.aggregates.items()}
     assert (tmp_path / "m.csv").read_text() == sdk_client.sweeps.members(doc["id"], as_="csv")
 
 
