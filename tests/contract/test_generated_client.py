@@ -67,6 +67,13 @@ PRELUDE = textwrap.dedent(
     def value(x):
         return getattr(x, "value", x)
 
+    def variant(name, field):
+        # the generated class of the oneOf `name` that has `field` (RunCreateType0, RunCreateType1, ...)
+        found = [cls for i in range(8) if (cls := getattr(models, f"{name}Type{i}", None)) is not None
+                 and field in {a.name for a in cls.__attrs_attrs__}]
+        assert len(found) == 1, f"{name}: {len(found)} generated variants with {field!r}"
+        return found[0]
+
     client = Client(base_url=sys.argv[1], raise_on_unexpected_status=True)
     """
 )
@@ -76,15 +83,13 @@ SCRIPT = PRELUDE + textwrap.dedent(
     presets = operation("get", "/v1/presets").sync(client=client)
     assert isinstance(presets, model("get", "/v1/presets", "200")), presets
     create_run = operation("post", "/v1/runs")
-    body = model("post", "/v1/runs", None, "requestBody").from_dict(
-        {"preset": "gg-free-spin", "overrides": {"duration_s": 600}}
-    )
+    body = variant("RunCreate", "preset").from_dict({"preset": "gg-free-spin", "overrides": {"duration_s": 600}})
     key = str(uuid.uuid4())
     created = create_run.sync_detailed(client=client, body=body, idempotency_key=key)
     assert isinstance(created.parsed, model("post", "/v1/runs", "202")), created.content
     replay = create_run.sync_detailed(client=client, body=body, idempotency_key=key)
     fetched = operation("get", "/v1/runs/{run_id}").sync(client=client, run_id=created.parsed.id)
-    bad_body = model("post", "/v1/runs", None, "requestBody").from_dict({"preset": "no-such-preset"})
+    bad_body = variant("RunCreate", "preset").from_dict({"preset": "no-such-preset"})
     bad = create_run.sync_detailed(client=client, body=bad_body)
     assert isinstance(bad.parsed, models.Problem), bad.content
     print(json.dumps({
@@ -215,14 +220,6 @@ def _request_bodies_are_one_of(names: tuple[str, ...] = ("RunCreate", "SweepCrea
     return any("oneOf" in schemas.get(name, {}) for name in names)
 
 
-ONE_OF_BODIES = pytest.mark.xfail(
-    _request_bodies_are_one_of(("RunCreate",)),
-    reason="RunCreate is oneOf: the generated client has no model of that name to build a body",
-    strict=True,
-)
-
-
-@ONE_OF_BODIES
 def test_generated_client_lists_presets_and_submits_a_run(
     generated_site: Path, sdk_server: LiveServer, sdk_client: Client, tmp_path: Path
 ) -> None:

@@ -103,20 +103,12 @@ COVERED: list[tuple[type[BaseModel], str]] = [
     (_sweep_models.SweepLinks, "SweepLinks"),
     (_sweep_models.SweepList, "SweepList"),
 ]
-# The SDK's hand-written models behind the contract (invalid_members, skipped, failures): its models
-# are regenerated from this openapi.json. Strict: the marker goes when they catch up.
-SDK_BEHIND = {"Sweep", "SweepLinks"}
 # Documents the SDK does not read (it calls none of their operations).
 NOT_READ_BY_THE_SDK = {"ProblemTypeInfo", "ProblemTypeList", "ServiceRoot", "ModeChangeEvent", "ThrusterPulseEvent",
                        "OffsetChangeEvent"}  # fmt: skip
 
 
-def _covered() -> list[Any]:
-    marks = pytest.mark.xfail(strict=True, reason="the SDK's models lag the contract (regenerated on the sdk branch)")
-    return [pytest.param(m, c, id=c, marks=marks if c in SDK_BEHIND else ()) for m, c in COVERED]
-
-
-@pytest.mark.parametrize(("model", "component"), _covered())
+@pytest.mark.parametrize(("model", "component"), [pytest.param(m, c, id=c) for m, c in COVERED])
 def test_sdk_models_cover_the_schema(committed: dict[str, Any], model: type[BaseModel], component: str) -> None:
     """Every field the API documents is a field of the SDK model, and the SDK requires no field the API may omit."""
     schema = committed["components"]["schemas"][component]
