@@ -68,10 +68,11 @@ PRELUDE = textwrap.dedent(
         return getattr(x, "value", x)
 
     def variant(name, field):
-        # the generated class of the oneOf `name` that has `field` (RunCreateType0, RunCreateType1, ...)
+        # the generated class of the oneOf `name` that requires `field` (RunCreateType0, RunCreateType1, ...)
+        import attrs
         found = [cls for i in range(8) if (cls := getattr(models, f"{name}Type{i}", None)) is not None
-                 and field in {a.name for a in cls.__attrs_attrs__}]
-        assert len(found) == 1, f"{name}: {len(found)} generated variants with {field!r}"
+                 and field in {a.name for a in cls.__attrs_attrs__ if a.default is attrs.NOTHING}]
+        assert len(found) == 1, f"{name}: {len(found)} generated variants require {field!r}"
         return found[0]
 
     client = Client(base_url=sys.argv[1], raise_on_unexpected_status=True)
