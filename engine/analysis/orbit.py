@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from engine.constants import J2_EARTH, MU_EARTH_M3_S2, OBLIQUITY_PAPER_RAD, R_EARTH_M, SUN_RATE_RAD_S
+from engine.core.environment import shadow_distances
 from engine.core.jit import kernel
 
 
@@ -201,9 +202,8 @@ class CircularOrbit:
         r = np.stack([ca * sb + sa * cx * cb, sa * sx, ca * cb - sa * cx * sb], axis=-1)
         cg, sg = math.cos(self.gamma_rad), math.sin(self.gamma_rad)
         sun = np.stack([np.sin(th) * cg, -np.sin(th) * sg, np.cos(th)], axis=-1)
-        d = np.sum(r * sun, axis=-1)
-        perp = self.radius_m * np.sqrt(np.clip(1.0 - d * d, 0.0, None))
-        return np.where(d >= 0.0, self.radius_m - self.r_body_m + self.radius_m * d, perp - self.r_body_m)
+        d = np.ascontiguousarray(np.sum(r * sun, axis=-1), dtype=np.float64)
+        return shadow_distances(d.reshape(-1), float(self.radius_m), float(self.r_body_m)).reshape(d.shape)
 
     def shadow_crossings(self, t0_s: float, t1_s: float, step_s: float = 10.0) -> list[tuple[float, str]]:
         """Sunset/sunrise times in ``[t0, t1]`` as ``(t_s, "sunset" | "sunrise")``, to 1 ms.

@@ -86,7 +86,8 @@ def sun_I(ct: float, st: float, cos_g: float, sin_g: float) -> tuple[float, floa
 def shadow_distance(d: float, radius_m: float, r_body_m: float) -> float:
     """Signed distance [m] to the cylindrical Earth shadow (< 0 in shadow), d = r_hat . sun_hat.
 
-    The one shadow test: the loop, the truth rows and engine.analysis.orbit all take it.
+    The one shadow test: the loop (:func:`shadow`), the truth rows and, through
+    :func:`shadow_distances`, engine.analysis.orbit's shadow crossings and the eclipse check.
     """
     if d >= 0.0:
         return radius_m - r_body_m + radius_m * d
