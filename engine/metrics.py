@@ -28,9 +28,9 @@ from engine.analysis.secular import normalized_secular_torque
 from engine.core import jit
 from engine.core import layout as L
 from engine.core.jit import kernel
-from engine.core.layout import A_IMP_AXIS, A_IMPULSE, A_PROP, A_PULSES
+from engine.core.layout import A_IMP_AXIS, A_IMPULSE, A_PROP, A_PULSES, AXES, MODE_ACQ
 from engine.core.truth import NO_ROW, TRUTH_ROW_NAMES, truth_rows
-from engine.telemetry import AXES, sun_I_batch
+from engine.telemetry import sun_I_batch
 from schemas.units import DEG
 
 if TYPE_CHECKING:
@@ -62,10 +62,10 @@ def uncontrolled_mask(tel: dict[str, np.ndarray], IV: np.ndarray) -> np.ndarray:
     the interval that spins the vehicle up.
     """
     t, mode = tel["t"], tel["mode"]
-    open_loop = (tel["control_active"] < 0.5) & (mode != 1)
+    open_loop = (tel["control_active"] < 0.5) & (mode != L.MODE_ACQ)
     changed = np.nonzero(mode != mode[0])[0] if len(mode) else np.array([], dtype=int)
     t_first_change = float(t[changed[0]]) if changed.size else math.inf
-    initial_ok = (t < t_first_change) & (mode[0] != 1) if len(mode) else open_loop
+    initial_ok = (t < t_first_change) & (mode[0] != L.MODE_ACQ) if len(mode) else open_loop
     ends = IV[:, L.IV_END] if len(IV) else np.array([])
     ends = ends[np.isfinite(ends)]
     after_interval = t >= float(ends[0]) if ends.size else np.zeros_like(open_loop)
@@ -74,7 +74,7 @@ def uncontrolled_mask(tel: dict[str, np.ndarray], IV: np.ndarray) -> np.ndarray:
 
 def acquisition_time(t: np.ndarray, err_deg: np.ndarray, mode: np.ndarray) -> float | None:
     """Time from which the error stays below 1 deg until acquisition ends (None without Mode 1)."""
-    in_acq = np.nonzero(mode == 1)[0]
+    in_acq = np.nonzero(mode == L.MODE_ACQ)[0]
     if in_acq.size == 0:
         return None
     last = in_acq[-1] + 1 if in_acq[-1] + 1 < len(t) else in_acq[-1]
@@ -128,7 +128,7 @@ def open_loop_statistics(
     k = 0
     start = -1
     for r in range(n):
-        on = active[r] < 0.5 and mode[r] != 1.0 and ((t[r] < t_change and m0 != 1.0) or t[r] >= first_end_s)
+        on = active[r] < 0.5 and mode[r] != MODE_ACQ and ((t[r] < t_change and m0 != MODE_ACQ) or t[r] >= first_end_s)
         keep[r] = on
         if on:
             count += 1
@@ -184,7 +184,7 @@ def sun_error_deg(run: RunArrays, tel: dict[str, np.ndarray], rec: np.ndarray) -
 
     Its telemetry channel when the run kept it, else computed from the record's columns.
     """
-    in_acq = np.nonzero(tel["mode"] == 1)[0]
+    in_acq = np.nonzero(tel["mode"] == L.MODE_ACQ)[0]
     end = in_acq[-1] + 2 if in_acq.size else 0
     if "error" in tel:
         err = tel["error"]

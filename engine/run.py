@@ -116,7 +116,7 @@ def collect(run: RunArrays, status: int, wall0: float, loop_s: float) -> SimResu
         t_fail = int(run.C[C_K]) * run.tick_s
         if status == STATUS_NONFINITE:
             error = {
-                "type": "non-finite-state",
+                "type": L.STATUS_NAMES[status],
                 "title": "The state became NaN or infinite",
                 "detail": f"the attitude state became non-finite at t = {t_fail:.3f} s",
                 "t_s": t_fail,
@@ -124,7 +124,7 @@ def collect(run: RunArrays, status: int, wall0: float, loop_s: float) -> SimResu
         else:
             assert status == STATUS_DIVERGED
             error = {
-                "type": "numerical-divergence",
+                "type": L.STATUS_NAMES[status],
                 "title": "The simulation diverged",
                 "detail": (
                     f"a body rate exceeded max_rate_deg_s = {run.scenario.max_rate_deg_s:g} deg/s at t = {t_fail:.3f} s"

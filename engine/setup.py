@@ -272,7 +272,7 @@ def laws(scenario: Scenario) -> np.ndarray:
     """LAW: the rate-plus-position laws of Tables 1 (acquisition) and 2 (scan), per axis."""
     acq, scan = scenario.control.acquisition, scenario.control.scan
     LAW = np.zeros((2, 3, L.LAW_FIELDS))
-    for j, name in enumerate(("roll", "pitch", "yaw")):
+    for j, name in enumerate(L.LAW_AXES):
         LAW[L.LAW_ACQ, j] = _law_row(getattr(acq, name))
         LAW[L.LAW_SCAN, j] = _law_row(getattr(scan, name))
 
@@ -343,7 +343,7 @@ def command_table(scenario: Scenario, tick_s: float) -> np.ndarray:
         elif isinstance(cmd, GainCommand):
             row[L.CMD_TYPE] = L.CMD_GAINS
             row[L.CMD_A] = L.LAW_ACQ if cmd.mode == "acquisition" else L.LAW_SCAN
-            row[L.CMD_A + 1] = ("roll", "pitch", "yaw").index(cmd.axis)
+            row[L.CMD_A + 1] = L.LAW_AXES.index(cmd.axis)
             row[L.CMD_A + 2 : L.CMD_A + 7] = _law_row(cmd.law)
         elif isinstance(cmd, GroundUpdateCommand):
             row[L.CMD_TYPE] = L.CMD_GROUND

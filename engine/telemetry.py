@@ -16,6 +16,7 @@ from engine.core import layout as L
 from engine.core.environment import shadow_distances
 from engine.core.frames import dcm_BI
 from engine.core.layout import (
+    AXES,
     ORB_ALPHA0,
     ORB_BETA0,
     ORB_BETA_RATE,
@@ -35,8 +36,6 @@ from schemas.units import DEG
 
 if TYPE_CHECKING:
     from engine.setup import RunArrays
-
-AXES = ("x", "y", "z")
 
 # SI value -> catalog unit
 _SCALE = {"deg": 1.0 / DEG, "deg_s": 1.0 / DEG, "pct": 100.0}

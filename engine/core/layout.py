@@ -133,6 +133,10 @@ MODE_OFFSET = _MODES.code("offset_scan")
 MODE_NAMES = tuple(_MODES.names.values())  # by code
 MODE_CODES = {name: code for code, name in _MODES.names.items()}
 
+# --- Axis names ----------------------------------------------------------------------------------
+AXES = ("x", "y", "z")  # the components of a vector field (width 3), channels name_x, _y, _z
+LAW_AXES = ("roll", "pitch", "yaw")  # the control law's axes, about x, y, z
+
 # --- S: truth state (only the loop touches it) -------------------------------------------------
 _S = Block("S")
 S_X = _S.field(7)  # q_BI (scalar first), omega_BI_B [rad/s]
@@ -164,6 +168,7 @@ _STATUS = Codes(0)
 STATUS_OK = _STATUS.code("ok")
 STATUS_NONFINITE = _STATUS.code("non-finite-state")
 STATUS_DIVERGED = _STATUS.code("numerical-divergence")
+STATUS_NAMES = tuple(_STATUS.names.values())  # by code: a failed run's error type
 
 # --- F: flight-software memory (only the flight software touches it) ---------------------------
 _F = Block("F")

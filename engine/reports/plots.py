@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from engine.core.layout import AXES, MODE_ACQ
 from engine.reports.claims import DEADZONE_DEG
 
 Telemetry = Mapping[str, np.ndarray]
@@ -34,14 +35,14 @@ def fig4_acquisition(plt: Any, tel: Telemetry) -> Any:
     modes = tel["mode"]
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
     t_s = tel["t"]
-    mask = t_s <= max(600.0, float(t_s[np.nonzero(modes == 1)[0][-1]]) + 60.0)
+    mask = t_s <= max(600.0, float(t_s[np.nonzero(modes == MODE_ACQ)[0][-1]]) + 60.0)
     a1.plot(t_s[mask], tel["delta_x"][mask], label="δx")
     a1.plot(t_s[mask], tel["delta_y"][mask], label="δy")
     a1.plot(t_s[mask], tel["error"][mask], label="total", color="k", lw=0.8)
     a1.set_ylabel("sun-pointing error [deg]")
     a1.legend(loc="upper right")
     a1.set_title("Sun acquisition (Fig. 4)")
-    for axis in ("x", "y", "z"):
+    for axis in AXES:
         a2.plot(t_s[mask], tel[f"omega_{axis}"][mask], label=f"ω{axis}")
     a2.set_ylabel("body rate [deg/s]")
     a2.set_xlabel("time [s]")
@@ -68,7 +69,7 @@ def fig6_rates(plt: Any, tel: Telemetry, intervals: Intervals) -> Any:
     """The body rates over the run (Fig. 6)."""
     t_min = tel["t"] / 60.0
     fig, axes = plt.subplots(3, 1, figsize=(9, 6), sharex=True)
-    for a, axis in zip(axes, ("x", "y", "z"), strict=True):
+    for a, axis in zip(axes, AXES, strict=True):
         a.plot(t_min, tel[f"omega_{axis}"], lw=0.8)
         a.set_ylabel(f"ω{axis} [deg/s]")
         _shade_intervals(a, intervals)
@@ -88,11 +89,11 @@ def fig7_interval(plt: Any, tel: Telemetry, iv: Mapping[str, Any]) -> Any:
     a1.set_ylabel("[deg]")
     a1.legend(loc="upper right")
     a1.set_title(f"Control interval at t = {iv['start_s']:.0f} s (Fig. 7)")
-    for k, axis in enumerate(("x", "y", "z")):
+    for k, axis in enumerate(AXES):
         a2.step(
             tel["t"][m] - iv["start_s"], tel[f"thr_{axis}"][m] + 2.5 * (1 - k), where="post", label=f"thruster {axis}"
         )
-    a2.set_yticks([2.5, 0.0, -2.5], ["x", "y", "z"])
+    a2.set_yticks([2.5, 0.0, -2.5], list(AXES))
     a2.set_xlabel("time from interval start [s]")
     return fig
 
@@ -114,7 +115,7 @@ def write_plots(out_dir: Path, tel: Telemetry, metrics: Mapping[str, Any]) -> li
     intervals = metrics.get("control_intervals") or []
     complete = [iv for iv in intervals if iv.get("end_s") is not None]
     figures = []
-    if np.any(tel["mode"] == 1):
+    if np.any(tel["mode"] == MODE_ACQ):
         figures.append((fig4_acquisition(plt, tel), "fig4_acquisition.png"))
     figures.append((fig5_errors(plt, tel, intervals), "fig5_errors.png"))
     figures.append((fig6_rates(plt, tel, intervals), "fig6_rates.png"))

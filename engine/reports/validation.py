@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 
+from engine.core.layout import AXES
 from engine.reports import claims as paper
 
 AGREES = "agrees"
@@ -204,7 +205,7 @@ def sensitivity_rows(periods: tuple[float, ...] = (0.1, 0.05, 0.02)) -> list[str
     ]
     for period in periods:
         ivs = complete_intervals(_run("celestial-scan", {"control.control_period_s": period}))
-        pulses = ["/".join(str(iv["pulses"][axis]) for iv in ivs) for axis in "xyz"]
+        pulses = ["/".join(str(iv["pulses"][axis]) for iv in ivs) for axis in AXES]
         effs = "/".join(f"{iv['efficiency_transverse']:.2f}" for iv in ivs)
         rows.append(
             f"| {period} | {len(ivs)} | {max(iv['error_end_deg'] for iv in ivs):.3f} | {' | '.join(pulses)} | {effs} |"

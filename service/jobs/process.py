@@ -22,6 +22,7 @@ import numpy as np
 import sqlalchemy.exc
 from pydantic import TypeAdapter, ValidationError
 
+from engine.core.layout import STATUS_NAMES
 from schemas.api import RunEvent
 from schemas.metrics import Metrics
 from schemas.scenario import Scenario
@@ -78,7 +79,7 @@ def checked_telemetry(telemetry: Mapping[str, Any]) -> dict[str, np.ndarray]:
 def _engine_error_problem(error: Mapping[str, Any] | None) -> dict[str, Any]:
     error = dict(error or {})
     kind = str(error.pop("type", "simulation-failed"))
-    slug = kind if kind in ("numerical-divergence", "non-finite-state") else "simulation-failed"
+    slug = kind if kind in STATUS_NAMES[1:] else "simulation-failed"  # [0] is "ok"
     detail = str(error.pop("detail", error.get("title", "the simulation failed")))
     error.pop("title", None)
     extra = {k: v for k, v in error.items() if isinstance(v, str | int | float | bool) or v is None}
