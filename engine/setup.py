@@ -9,6 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from engine.analysis.orbit import CircularOrbit, dcm_iI
+from engine.constants import G0_M_S2
 from engine.core import layout as L
 from engine.core.actuators import set_misalignment
 from engine.core.dynamics import inertia9
@@ -44,8 +45,6 @@ from engine.metrics import computed_channels
 from engine.telemetry import record_mask
 from schemas.scenario import AxisLaw, GainCommand, GroundUpdateCommand, ModeCommand, OffsetCommand, Scenario
 from schemas.units import DEG, RPM_RAD_S
-
-G0_M_S2 = 9.80665  # [m/s²] standard gravity (specific impulse)
 
 
 @dataclass

@@ -28,7 +28,6 @@ from schemas.units import n_m_to_ft_lb
 
 MAX_CONDITION_SINE = math.cos(math.pi / 4.0)  # [-] right side of Eq. A19: |s| at the secular-torque maximum
 PEAK_NORMALIZED_TORQUE = 0.25  # [-] max of Ts/(K I) = 1/2 |s| sqrt(1 - s²) at |s| = cos 45°
-PAPER_MAXIMA_COUNT = 160  # [-] the paper's "computer search" result (xi = 28.5°, 1° grid, ±0.1 %)
 
 
 def orbit_normal_i(

@@ -2,12 +2,10 @@
 
 from __future__ import annotations
 
-from engine.analysis.secular import PAPER_MAXIMA_COUNT
-
 K_RAD_S2 = 3.90e-6  # [rad/s²] K = 3 g0 / S_M at 200 nmi (Appendix)
 I_EXCESS_SLUG_FT2 = 2.66e4  # [slug·ft²] I = Izz - (Ixx + Iyy) / 2 of the scan vehicle
 PEAK_SECULAR_TORQUE_FT_LB = 2.60e-2  # [ft·lb] K I / 4
-MAXIMA_COUNT = PAPER_MAXIMA_COUNT  # maxima of the secular torque, 28.5 deg, 1 deg grid, ±0.1 %
+MAXIMA_COUNT = 160  # maxima of the secular torque, 28.5 deg, 1 deg grid, ±0.1 % (the "computer search")
 HALF_ORBIT_MIN = 46.0  # [min]
 INTERVAL_ORBIT_ANGLE_DEG = 13.1  # [deg] a 200 s control interval in orbit angle
 ACQUISITION_TIME_S = 250.0  # [s] sun acquisition from 180 deg with 1 deg/s about each axis, within

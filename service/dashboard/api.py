@@ -17,13 +17,13 @@ from starlette.routing import Match
 
 from engine.analysis.secular import (
     MAX_CONDITION_SINE,
-    PAPER_MAXIMA_COUNT,
     PEAK_NORMALIZED_TORQUE,
     computer_search,
     fig9_table,
     zero_condition_theta_s,
 )
 from engine.constants import OBLIQUITY_PAPER_RAD
+from engine.reports.claims import MAXIMA_COUNT as PAPER_MAXIMA_COUNT
 
 router = APIRouter(prefix="/dashboard/api", include_in_schema=False)
 

@@ -31,13 +31,12 @@ import time
 import numpy as np
 import pytest
 
+from engine.constants import G0_M_S2
 from engine.core import layout
 from engine.core.layout import C_N_REC
 from engine.presets import resolve
 from engine.run import SimResult, advance, collect
 from engine.setup import RunArrays, build
-
-G0 = 9.80665  # [m/s^2] standard gravity (definition of specific impulse)
 
 CASES = {
     "celestial-scan preset": {},
@@ -142,6 +141,6 @@ def test_propellant_is_flow_times_on_time(accounted: tuple[RunArrays, SimResult]
     for j, axis in enumerate("xyz"):
         tau = thr.torque_nm[j] * (1.0 + thr.torque_scale_error[j])
         width = sum(p["width_s"] for p in pulses if p["axis"] == axis)
-        expected += 2.0 * tau * width / (thr.moment_arm_m[j] * thr.isp_s * G0)
+        expected += 2.0 * tau * width / (thr.moment_arm_m[j] * thr.isp_s * G0_M_S2)
     assert abs(res.telemetry["propellant"][-1] - expected) <= 1e-9 * expected
     assert abs(res.metrics["propellant_kg"] - expected) <= 5e-10  # [kg] the metric is rounded to 1e-9 kg

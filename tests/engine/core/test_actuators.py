@@ -25,6 +25,7 @@ import math
 import numpy as np
 import pytest
 
+from engine.constants import G0_M_S2
 from engine.core import layout
 from engine.core.actuators import couple_torque_B, set_misalignment, valve_axis, valve_update
 from engine.core.layout import (
@@ -46,7 +47,6 @@ from engine.run import advance, collect
 from engine.setup import build
 from schemas.units import DEG
 
-G0 = 9.80665  # [m/s^2] standard gravity, as in the definition of Isp
 TAU = (10.0, 30.0, 25.0)  # [N·m] couple torques of the unit tests
 MDOT = (0.004, 0.008, 0.006)  # [kg/s]
 EXACT_TIME = 1e-12  # [s] sums of a few binary-ish times
@@ -336,7 +336,7 @@ def test_single_pulse_impulse_is_exact(axis: int, period_s: float, min_pulse_s: 
     # The loop's own accounting of the same pulse (telemetry channels: not rounded like the metrics).
     assert abs(res.telemetry["impulse"][-1] - tau * width_s) <= 1e-9 * tau * width_s
     thr = sc.spacecraft.thrusters
-    prop = 2.0 * tau * width_s / (thr.moment_arm_m[axis] * thr.isp_s * G0)
+    prop = 2.0 * tau * width_s / (thr.moment_arm_m[axis] * thr.isp_s * G0_M_S2)
     assert abs(res.telemetry["propellant"][-1] - prop) <= 1e-9 * prop
 
 
@@ -351,7 +351,7 @@ def test_propellant_formula_uses_couple_arm_and_isp() -> None:
     for j in range(3):
         tau = thr.torque_nm[j] * (1.0 + thr.torque_scale_error[j])
         assert abs(run.P[layout.P_TAU_X + j] - tau) <= 1e-12 * tau
-        mdot = 2.0 * tau / (thr.moment_arm_m[j] * thr.isp_s * G0)
+        mdot = 2.0 * tau / (thr.moment_arm_m[j] * thr.isp_s * G0_M_S2)
         assert abs(run.P[layout.P_MDOT_X + j] - mdot) <= 1e-12 * mdot
 
 

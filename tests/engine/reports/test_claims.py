@@ -10,20 +10,18 @@ import math
 
 import pytest
 
+from engine.constants import MU_EARTH_M3_S2, R_EARTH_M
 from engine.core.layout import ORB_K, ORB_N
 from engine.presets import resolve
 from engine.reports import claims as paper
 from engine.setup import build
-
-NMI_M = 1852.0  # [m] international nautical mile
-MU_M3_S2 = 3.986004418e14  # [m³/s²]
-R_EARTH_M = 6378137.0  # [m]
+from schemas.units import NMI_M
 
 
 def test_gravity_gradient_constant_at_200_nmi() -> None:
     """K = 3 mu / r³ = 3.8907e-6 rad/s² at 200 nmi (paper: 3.90e-6, i.e. within 0.3 %); the run uses it (1e-12)."""
     r = R_EARTH_M + 200.0 * NMI_M
-    K = 3.0 * MU_M3_S2 / r**3
+    K = 3.0 * MU_EARTH_M3_S2 / r**3
     assert K == pytest.approx(3.89e-6, abs=0.005e-6)
     assert K == pytest.approx(paper.K_RAD_S2, rel=3e-3)
     run = build(resolve("celestial-scan", {"duration_s": 1.0}))
@@ -33,7 +31,7 @@ def test_gravity_gradient_constant_at_200_nmi() -> None:
 def test_celestial_scan_spin_is_ten_revolutions_per_orbit() -> None:
     """The celestial-scan preset spins at 10 revs per orbit = 0.10875 rpm (text: 0.109 rpm), period 5517 s."""
     r = R_EARTH_M + 200.0 * NMI_M
-    period_s = 2.0 * math.pi * math.sqrt(r**3 / MU_M3_S2)
+    period_s = 2.0 * math.pi * math.sqrt(r**3 / MU_EARTH_M3_S2)
     assert period_s == pytest.approx(5517.3, abs=0.1)
     rpm = 10.0 * 60.0 / period_s
     assert rpm == pytest.approx(0.1087, abs=1e-4)
