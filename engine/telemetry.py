@@ -14,7 +14,7 @@ import numpy as np
 from engine.core import jit
 from engine.core import layout as L
 from engine.core.environment import shadow_distances
-from engine.core.frames import dcm_BI
+from engine.core.frames import dcm_BI, frame_i_rows
 from engine.core.layout import (
     AXES,
     ORB_ALPHA0,
@@ -142,18 +142,9 @@ def dcm_from_quat_batch(q: np.ndarray) -> np.ndarray:
 
 def dcm_iI_batch(theta_s: np.ndarray, gamma: float) -> np.ndarray:
     """``[n, 3, 3]``: rows x_i, y_i, z_i in frame I (see engine.analysis.orbit.dcm_iI)."""
-    ct, st = np.cos(theta_s), np.sin(theta_s)
-    cg, sg = np.cos(gamma), np.sin(gamma)
-    C = np.zeros((theta_s.shape[0], 3, 3))
-    C[:, 0, 0] = -sg
-    C[:, 0, 1] = -cg
-    C[:, 1, 0] = ct * cg
-    C[:, 1, 1] = -ct * sg
-    C[:, 1, 2] = -st
-    C[:, 2, 0] = st * cg
-    C[:, 2, 1] = -st * sg
-    C[:, 2, 2] = ct
-    return C
+    rows: Any = getattr(frame_i_rows, "py_func", frame_i_rows)  # the Python source takes arrays too
+    C = rows(np.cos(theta_s), np.sin(theta_s), np.cos(gamma), np.sin(gamma))
+    return np.stack(np.broadcast_arrays(*C), axis=-1).reshape(theta_s.shape[0], 3, 3)
 
 
 def nadir_I_batch(t: np.ndarray, orb: np.ndarray) -> np.ndarray:

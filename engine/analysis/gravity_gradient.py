@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 
+from engine.core.dynamics import inertia9
 from engine.core.environment import gg_torque
 from engine.core.jit import kernel
 
@@ -15,7 +16,7 @@ from engine.core.jit import kernel
 def gg_torque_B(K: float, I_B: np.ndarray, nadir_B: np.ndarray) -> np.ndarray:
     """Gravity-gradient torque [N·m] in body axes for a full inertia tensor ``I_B`` [kg·m²] (Eq. A1,
     :func:`gg_torque`): T = (3 g0 / S_M³) S_M x (I . S_M) = K s x (I s)."""
-    I9 = (I_B[0, 0], I_B[0, 1], I_B[0, 2], I_B[1, 0], I_B[1, 1], I_B[1, 2], I_B[2, 0], I_B[2, 1], I_B[2, 2])
+    I9 = inertia9(I_B)
     t0, t1, t2 = gg_torque(K, I9, nadir_B[0], nadir_B[1], nadir_B[2])
     out = np.empty(3)
     out[0] = t0

@@ -24,6 +24,7 @@ import numpy as np
 
 from engine.constants import J2_EARTH, MU_EARTH_M3_S2, OBLIQUITY_PAPER_RAD, R_EARTH_M, SUN_RATE_RAD_S
 from engine.core.environment import shadow_distances
+from engine.core.frames import frame_i_rows
 from engine.core.jit import kernel
 
 
@@ -70,18 +71,10 @@ def rhat_I(alpha: float, beta: float, xi: float) -> np.ndarray:
 @kernel
 def dcm_iI(theta_s: float, gamma: float) -> np.ndarray:
     """Rows x_i, y_i, z_i written in frame I [-]; z_i is the Sun direction."""
-    ct, st = math.cos(theta_s), math.sin(theta_s)
-    cg, sg = math.cos(gamma), math.sin(gamma)
+    rows = frame_i_rows(math.cos(theta_s), math.sin(theta_s), math.cos(gamma), math.sin(gamma))
     C = np.empty((3, 3))
-    C[0, 0] = -sg
-    C[0, 1] = -cg
-    C[0, 2] = 0.0
-    C[1, 0] = ct * cg
-    C[1, 1] = -ct * sg
-    C[1, 2] = -st
-    C[2, 0] = st * cg
-    C[2, 1] = -st * sg
-    C[2, 2] = ct
+    for j in range(9):
+        C[j // 3, j % 3] = rows[j]
     return C
 
 

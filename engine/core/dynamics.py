@@ -13,11 +13,10 @@ from engine.core.frames import Inertia9, dcm_BI
 from engine.core.jit import inline_kernel
 
 
+@inline_kernel
 def inertia9(M: np.ndarray) -> Inertia9:
-    """Row-major 9-tuple of a 3x3 matrix, the form the compiled loop takes [same unit as M]."""
-    m = np.asarray(M, dtype=float).reshape(9)
-    return (float(m[0]), float(m[1]), float(m[2]), float(m[3]), float(m[4]), float(m[5]),
-            float(m[6]), float(m[7]), float(m[8]))  # fmt: skip
+    """Row-major 9-tuple of a 3x3 float array, the form the compiled loop takes [same unit as M]."""
+    return M[0, 0], M[0, 1], M[0, 2], M[1, 0], M[1, 1], M[1, 2], M[2, 0], M[2, 1], M[2, 2]
 
 
 @inline_kernel

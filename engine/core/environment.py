@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from engine.core.frames import Inertia9
+from engine.core.frames import Inertia9, frame_i_rows
 from engine.core.jit import inline_kernel, kernel
 from engine.core.layout import (
     ORB_ALPHA0,
@@ -79,7 +79,8 @@ def rotate(c: float, s: float, cd: float, sd: float) -> tuple[float, float]:
 @inline_kernel
 def sun_I(ct: float, st: float, cos_g: float, sin_g: float) -> tuple[float, float, float]:
     """The Sun direction z_i in frame I from cos/sin of its ecliptic angle theta_s and the obliquity."""
-    return st * cos_g, -st * sin_g, ct
+    _, _, _, _, _, _, z0, z1, z2 = frame_i_rows(ct, st, cos_g, sin_g)
+    return z0, z1, z2
 
 
 @inline_kernel

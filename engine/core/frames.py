@@ -40,6 +40,13 @@ def dcm_BI(q0: float, q1: float, q2: float, q3: float) -> Matrix9:
     )
 
 
+@inline_kernel
+def frame_i_rows(ct: float, st: float, cg: float, sg: float) -> Matrix9:
+    """Rows x_i, y_i, z_i of frame i written in frame I [-] (Fig. 1), from cos/sin of the Sun's
+    ecliptic angle theta_s and of the obliquity gamma; z_i is the Sun direction."""
+    return -sg, -cg, 0.0, ct * cg, -ct * sg, -st, st * cg, -st * sg, ct
+
+
 @kernel
 def dcm_from_quat(q: np.ndarray) -> np.ndarray:
     """DCM ``[3,3]`` from a unit scalar-first quaternion ``[4]`` (maps N to B components)."""

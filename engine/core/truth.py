@@ -6,8 +6,9 @@ import math
 
 import numpy as np
 
+from engine.core.dynamics import inertia9
 from engine.core.environment import gg_torque, nadir_from_trig, shadow_distance
-from engine.core.frames import Matrix9, dcm_BI
+from engine.core.frames import Matrix9, dcm_BI, frame_i_rows
 from engine.core.jit import inline_kernel, kernel
 from engine.core.layout import (
     ORB_ALPHA0,
@@ -84,7 +85,7 @@ def truth_rows(
     fill = ref_err.shape[0] > 0
     momentum = want[10] or want[11] or want[12]
     nadir = want[7] or want[8] or want[9] or want[13]
-    I9 = (I_B[0, 0], I_B[0, 1], I_B[0, 2], I_B[1, 0], I_B[1, 1], I_B[1, 2], I_B[2, 0], I_B[2, 1], I_B[2, 2])
+    I9 = inertia9(I_B)
     fast = sun or want[6] or momentum or fill
     redo = np.ones(n, dtype=np.uint8)
     if fast:
@@ -156,9 +157,7 @@ def _polynomial_rows(
         cd, sinc_d = cos_sinc_series(d * d)
         sd = d * sinc_d
         ct, st = c_th0 * cd - s_th0 * sd, s_th0 * cd + c_th0 * sd
-        x0, x1 = -sg, -cg
-        y0, y1, y2 = ct * cg, -ct * sg, -st
-        z0, z1, z2 = st * cg, -st * sg, ct
+        x0, x1, _, y0, y1, y2, z0, z1, z2 = frame_i_rows(ct, st, cg, sg)
         b02 = c00 * z0 + c01 * z1 + c02 * z2
         b12 = c10 * z0 + c11 * z1 + c12 * z2
         b20 = c20 * x0 + c21 * x1
@@ -225,10 +224,7 @@ def _general_rows(
             cd, sinc_d = cos_sinc_sq(d * d)
             sd = d * sinc_d
             ct, st = c_th0 * cd - s_th0 * sd, s_th0 * cd + c_th0 * sd
-            # rows x_i, y_i, z_i of frame i in I (dcm_iI_batch)
-            x0, x1, x2 = -sg, -cg, 0.0
-            y0, y1, y2 = ct * cg, -ct * sg, -st
-            z0, z1, z2 = st * cg, -st * sg, ct
+            x0, x1, x2, y0, y1, y2, z0, z1, z2 = frame_i_rows(ct, st, cg, sg)
             if frame_i:
                 # [b_jk] = C_BI C_iI^T (Eq. 1): row j of C_BI against row k of C_iI
                 b01 = c00 * y0 + c01 * y1 + c02 * y2

@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from engine.core.frames import dcm_BI
+from engine.core.frames import dcm_BI, frame_i_rows
 from engine.core.jit import inline_kernel
 from engine.core.layout import (
     EPH_COS_GAMMA,
@@ -75,9 +75,7 @@ def body_from_inertial(F: np.ndarray, v0: float, v1: float, v2: float) -> tuple[
 def ephemeris_frame(t: float, eph: np.ndarray) -> tuple[float, float, float, float, float, float, float, float, float]:
     """Rows x_i, y_i, z_i of the quasi-inertial frame in frame I, from the onboard Sun ephemeris."""
     th = eph[EPH_THETA0] + eph[EPH_THETA_RATE] * t
-    ct, st = math.cos(th), math.sin(th)
-    cg, sg = eph[EPH_COS_GAMMA], eph[EPH_SIN_GAMMA]
-    return -sg, -cg, 0.0, ct * cg, -ct * sg, -st, st * cg, -st * sg, ct
+    return frame_i_rows(math.cos(th), math.sin(th), eph[EPH_COS_GAMMA], eph[EPH_SIN_GAMMA])
 
 
 @inline_kernel
