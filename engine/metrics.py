@@ -19,12 +19,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Collection
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 from engine.analysis.gravity_gradient import spin_axis_inertia_excess
 from engine.analysis.secular import normalized_secular_torque
+from engine.arrays import RunArrays
 from engine.core import jit
 from engine.core import layout as L
 from engine.core.jit import kernel
@@ -32,9 +33,6 @@ from engine.core.layout import A_IMP_AXIS, A_IMPULSE, A_PROP, A_PULSES, AXES, MO
 from engine.core.truth import NO_ROW, TRUTH_ROW_NAMES, truth_rows
 from engine.telemetry import sun_I_batch
 from schemas.units import DEG
-
-if TYPE_CHECKING:
-    from engine.setup import RunArrays
 
 ACQUIRED_DEG = 1.0  # [deg]
 MIN_STRETCH_S = 600.0  # [s]

@@ -9,12 +9,13 @@ from typing import Any, Literal
 
 import numpy as np
 
+from engine.arrays import RunArrays
 from engine.core import jit
 from engine.core import layout as L
 from engine.core.layout import C_EV_DROPPED, C_K, C_N_EV, C_N_IV, C_N_REC, STATUS_DIVERGED, STATUS_NONFINITE, STATUS_OK
 from engine.core.loop import run_chunk
 from engine.metrics import computed_channels, summary_metrics
-from engine.setup import RunArrays, build
+from engine.setup import build
 from engine.telemetry import channels_from_record, events_from_record
 from schemas.scenario import Scenario
 

@@ -4,16 +4,16 @@ from __future__ import annotations
 
 import functools
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
 from engine.analysis.orbit import CircularOrbit, dcm_iI
+from engine.arrays import RunArrays
 from engine.constants import G0_M_S2
 from engine.core import layout as L
 from engine.core.actuators import set_misalignment
 from engine.core.dynamics import inertia9
-from engine.core.frames import Inertia9, dcm_from_euler_pry, quat_from_dcm
+from engine.core.frames import dcm_from_euler_pry, quat_from_dcm
 from engine.core.fsw.modes import enter_mode
 from engine.core.layout import (
     A_SIZE,
@@ -45,35 +45,6 @@ from engine.metrics import computed_channels
 from engine.telemetry import record_mask
 from schemas.scenario import AxisLaw, GainCommand, GroundUpdateCommand, ModeCommand, OffsetCommand, Scenario
 from schemas.units import DEG, RPM_RAD_S
-
-
-@dataclass
-class RunArrays:
-    """Everything the loop reads and writes for one run."""
-
-    scenario: Scenario
-    orbit: CircularOrbit
-    I_B: np.ndarray
-    I9: Inertia9
-    Iinv9: Inertia9
-    orb: np.ndarray
-    eph: np.ndarray
-    P: np.ndarray
-    PI: np.ndarray
-    LAW: np.ndarray
-    CMD: np.ndarray
-    S: np.ndarray
-    F: np.ndarray
-    A: np.ndarray
-    C: np.ndarray
-    REC: np.ndarray
-    EV: np.ndarray
-    IV: np.ndarray
-    NK: np.ndarray  # uint64 round keys of the sensor noise (engine.core.noise)
-    Z: np.ndarray  # the unit normals of the tick being processed (zeros when noise-free)
-    tick_s: float
-    k_total: int
-    spin_ref_rad_s: float
 
 
 def ticks(value_s: float, tick_s: float) -> int:

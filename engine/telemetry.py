@@ -7,10 +7,11 @@ engine.core.truth.truth_rows is tested against.
 from __future__ import annotations
 
 from collections.abc import Collection
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
+from engine.arrays import RunArrays
 from engine.core import jit
 from engine.core import layout as L
 from engine.core.environment import shadow_distances
@@ -33,9 +34,6 @@ from engine.core.layout import (
 from engine.core.truth import NO_ROW, TRUTH_ROW_NAMES, truth_rows
 from schemas.telemetry import CHANNELS
 from schemas.units import DEG
-
-if TYPE_CHECKING:
-    from engine.setup import RunArrays
 
 # SI value -> catalog unit
 _SCALE = {"deg": 1.0 / DEG, "deg_s": 1.0 / DEG, "pct": 100.0}

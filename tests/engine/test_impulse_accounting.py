@@ -31,12 +31,13 @@ import time
 import numpy as np
 import pytest
 
+from engine.arrays import RunArrays
 from engine.constants import G0_M_S2
 from engine.core import layout
 from engine.core.layout import C_N_REC
 from engine.presets import resolve
 from engine.run import SimResult, advance, collect
-from engine.setup import RunArrays, build
+from engine.setup import build
 
 CASES = {
     "celestial-scan preset": {},
