@@ -1,7 +1,7 @@
 """Ahead-of-time build of the simulation loop (numba.pycc), for processes that run one scenario.
 
 ``compile_aot()`` exports :func:`engine.core.loop.run_chunk`, :func:`engine.telemetry.truth_rows` and
-:func:`engine.metrics.open_loop_statistics`, each with its one signature, into a plain extension
+:func:`engine.core.open_loop.open_loop_statistics`, each with its one signature, into a plain extension
 module under the engine cache (named after the hash of the engine sources, so a changed engine is
 never served by an old build). engine/core/jit.py loads it when ``SPINAXIS_ENGINE=aot``.
 """
@@ -27,7 +27,7 @@ except ImportError as exc:
     sys.exit({no_pycc})
 from engine.core.loop import run_chunk
 from engine.core.truth import truth_rows
-from engine.metrics import open_loop_statistics
+from engine.core.open_loop import open_loop_statistics
 f1, f2, f3, i1 = types.float64[:], types.float64[:, :], types.float64[:, :, :], types.int64[:]
 t9 = types.UniTuple(types.float64, 9)
 cc = CC({module!r})

@@ -11,7 +11,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from engine.core import layout
-from engine.metrics import MIN_STRETCH_S, open_loop_statistics, open_stretches, uncontrolled_mask
+from engine.core.open_loop import open_loop_statistics
+from engine.metrics import MIN_STRETCH_S, open_stretches, uncontrolled_mask
 
 
 def _scan(t: np.ndarray, open_mask: np.ndarray) -> list[tuple[int, int]]:
