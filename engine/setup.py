@@ -11,7 +11,6 @@ from engine.analysis.orbit import CircularOrbit, dcm_iI
 from engine.arrays import RunArrays
 from engine.constants import G0_M_S2
 from engine.core import layout as L
-from engine.core.actuators import set_misalignment
 from engine.core.dynamics import inertia9
 from engine.core.frames import dcm_from_euler_pry, quat_from_dcm
 from engine.core.fsw.modes import enter_mode
@@ -164,6 +163,13 @@ def build(scenario: Scenario, spare: dict[str, np.ndarray] | None = None) -> Run
         S=truth_state(x0, P), F=F, A=np.zeros(A_SIZE), C=C, REC=REC, EV=EV, IV=IV, NK=round_keys(scenario.seed),
         Z=np.zeros(L.NZ_WIDTH), tick_s=tick_s, k_total=k_total, spin_ref_rad_s=spin_ref,
     )  # fmt: skip
+
+
+def set_misalignment(P: np.ndarray, j: int, angle_rad: float) -> None:
+    """Tilt couple j by angle_rad [rad] (x toward y, y toward z, z toward x), with its cos and sin."""
+    P[L.P_MIS_X + j] = angle_rad
+    P[L.P_MIS_COS_X + j] = math.cos(angle_rad)
+    P[L.P_MIS_SIN_X + j] = math.sin(angle_rad)
 
 
 def parameters(scenario: Scenario, orbit: CircularOrbit, tick_s: float, spin_ref: float) -> np.ndarray:

@@ -28,7 +28,6 @@ from engine.core.layout import (
     P_MIN_PULSE,
     P_MIS_COS_X,
     P_MIS_SIN_X,
-    P_MIS_X,
     P_TAU_X,
 )
 
@@ -85,17 +84,10 @@ def valve_update(
     return s0, s1, s2, d0, d1, d2
 
 
-def set_misalignment(P: np.ndarray, j: int, angle_rad: float) -> None:
-    """Tilt couple j by angle_rad [rad] (x toward y, y toward z, z toward x), with its cos and sin."""
-    P[P_MIS_X + j] = angle_rad
-    P[P_MIS_COS_X + j] = math.cos(angle_rad)
-    P[P_MIS_SIN_X + j] = math.sin(angle_rad)
-
-
 @inline_kernel
 def couple_torque_B(signs: tuple[float, float, float], P: np.ndarray) -> tuple[float, float, float]:
     """Body torque [N·m] of the couples with the given signs; each axis tilted by its misalignment."""
-    # cos/sin of the tilts are set once per run (set_misalignment), not on every step.
+    # cos/sin of the tilts are set once per run (engine.setup.set_misalignment), not on every step.
     cx, cy, cz = P[P_MIS_COS_X], P[P_MIS_COS_X + 1], P[P_MIS_COS_X + 2]
     sx, sy, sz = P[P_MIS_SIN_X], P[P_MIS_SIN_X + 1], P[P_MIS_SIN_X + 2]
     tx = signs[0] * P[P_TAU_X]

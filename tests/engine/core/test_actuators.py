@@ -27,7 +27,7 @@ import pytest
 
 from engine.constants import G0_M_S2
 from engine.core import layout
-from engine.core.actuators import couple_torque_B, set_misalignment, valve_axis, valve_update
+from engine.core.actuators import couple_torque_B, valve_axis, valve_update
 from engine.core.layout import (
     A_CLOSE_T,
     A_IMP_AXIS,
@@ -44,7 +44,7 @@ from engine.core.layout import (
 )
 from engine.presets import resolve
 from engine.run import advance, collect
-from engine.setup import build
+from engine.setup import build, set_misalignment
 from schemas.units import DEG
 
 TAU = (10.0, 30.0, 25.0)  # [N·m] couple torques of the unit tests
