@@ -7,12 +7,13 @@ import math
 
 import numpy as np
 
+from engine.analysis.attitude import dcm_from_euler_pry
 from engine.analysis.orbit import CircularOrbit, dcm_iI
 from engine.arrays import RunArrays
 from engine.constants import G0_M_S2
 from engine.core import layout as L
 from engine.core.dynamics import inertia9
-from engine.core.frames import dcm_from_euler_pry, quat_from_dcm
+from engine.core.frames import quat_from_dcm
 from engine.core.fsw.modes import enter_mode
 from engine.core.layout import (
     A_SIZE,

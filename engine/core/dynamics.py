@@ -151,29 +151,3 @@ def state_derivative_principal(
         coef[1] * (K * s2 * s0 - w2 * w0) + e1,
         coef[2] * (K * s0 * s1 - w0 * w1) + e2,
     )
-
-
-def state_derivative_array(
-    x: np.ndarray, nadir_I: np.ndarray, K: float, I_B: np.ndarray, torque_B: np.ndarray
-) -> np.ndarray:
-    """Array form of :func:`state_derivative` for oracles (scipy integrators) and notebooks."""
-    return np.array(
-        state_derivative(
-            x[0], x[1], x[2], x[3], x[4], x[5], x[6],
-            nadir_I[0], nadir_I[1], nadir_I[2],
-            K, inertia9(I_B), inertia9(np.linalg.inv(I_B)), torque_B[0], torque_B[1], torque_B[2],
-        )[:7]
-    )  # fmt: skip
-
-
-def angular_momentum_I(x: np.ndarray, I_B: np.ndarray) -> np.ndarray:
-    """Inertial angular momentum H = C_IB I w [N·m·s] (frame I components)."""
-    from engine.core.frames import dcm_from_quat
-
-    return dcm_from_quat(x[:4]).T @ (I_B @ x[4:7])
-
-
-def rotational_energy(x: np.ndarray, I_B: np.ndarray) -> float:
-    """Rotational kinetic energy 1/2 wᵀ I w [J]."""
-    w = x[4:7]
-    return 0.5 * float(w @ I_B @ w)

@@ -32,10 +32,11 @@ from typing import Any
 import numpy as np
 import pytest
 
+from engine.analysis.attitude import dcm_from_euler_pry
 from engine.analysis.orbit import dcm_iI, orbit_period
 from engine.constants import R_EARTH_M
 from engine.core import layout
-from engine.core.frames import dcm_from_euler_pry, dcm_from_quat, quat_from_dcm
+from engine.core.frames import dcm_from_quat, quat_from_dcm
 from engine.core.fsw.estimator import QUAT_RENORM_SAMPLES, quat_propagate
 from engine.core.fsw.step import fsw_step
 from engine.core.layout import (

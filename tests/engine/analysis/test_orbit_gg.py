@@ -12,6 +12,7 @@ import math
 import numpy as np
 import pytest
 
+from engine.analysis.attitude import dcm_from_euler_pry
 from engine.analysis.gravity_gradient import (
     gg_torque_B,
     gg_torque_principal_A8,
@@ -23,7 +24,6 @@ from engine.analysis.gravity_gradient import (
 from engine.analysis.orbit import dcm_iI, dcm_rI, gg_constant, orbit_normal_I, rhat_I, y3_row, y_matrix
 from engine.analysis.secular import gg_torque_i_A12
 from engine.constants import MU_EARTH_M3_S2, OBLIQUITY_PAPER_RAD, R_EARTH_M
-from engine.core.frames import dcm_from_euler_pry
 
 RNG_SEED = 19731101
 N_RANDOM = 200

@@ -20,18 +20,17 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
+from engine.analysis.attitude import dcm_from_euler_pry, euler_pry_from_dcm
+from engine.analysis.rigid_body import angular_momentum_I, rotational_energy, state_derivative_array
 from engine.core.dynamics import (
-    angular_momentum_I,
     inertia9,
     principal_coefficients,
     rotate_to_body,
     rotate_to_inertial,
-    rotational_energy,
     state_derivative,
-    state_derivative_array,
     state_derivative_principal,
 )
-from engine.core.frames import dcm_from_euler_pry, dcm_from_quat, euler_pry_from_dcm, quat_from_dcm
+from engine.core.frames import dcm_from_quat, quat_from_dcm
 from schemas.units import slug_ft2_to_kg_m2
 
 RNG_SEED = 19731103

@@ -15,19 +15,18 @@ import math
 import numpy as np
 import pytest
 
-from engine.core.frames import (
+from engine.analysis.attitude import (
     dcm_from_euler_pry,
-    dcm_from_quat,
     dcm_small_angle,
     despun_from_body,
     euler_pry_from_dcm,
     euler_rates_pry,
     pointing_error_total,
     quat_derivative,
-    quat_from_dcm,
     sun_pointing_errors,
     sun_pointing_errors_small,
 )
+from engine.core.frames import dcm_from_quat, quat_from_dcm
 
 RNG_SEED = 19731102
 N_RANDOM = 300

@@ -23,7 +23,8 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from engine.analysis.orbit import CircularOrbit, rhat_I
-from engine.core.dynamics import angular_momentum_I, inertia9, principal_coefficients, rotational_energy
+from engine.analysis.rigid_body import angular_momentum_I, rotational_energy
+from engine.core.dynamics import inertia9, principal_coefficients
 from engine.core.environment import half_step_rotation, orbit_trig
 from engine.core.integrators import (
     QUAT_NORM_TOL,

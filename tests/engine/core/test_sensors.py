@@ -22,9 +22,10 @@ import math
 import numpy as np
 import pytest
 
+from engine.analysis.attitude import dcm_from_euler_pry
 from engine.analysis.orbit import dcm_iI
 from engine.core import layout
-from engine.core.frames import dcm_from_euler_pry, quat_from_dcm
+from engine.core.frames import quat_from_dcm
 from engine.core.layout import S_GBIAS, S_SIZE
 from engine.core.sensors import (
     coarse_sun_sensor,
