@@ -1,4 +1,4 @@
-"""The truth channels after the loop (engine.telemetry.truth_rows) on one recorded member.
+"""The truth channels after the loop (engine.core.truth.truth_rows) on one recorded member.
 
 A 200-minute member of a preset (default celestial-scan, 12,001 samples at 1 s) is run once; then
 truth_rows is timed on its record for the sets of rows a run asks for: the Monte Carlo's kept and

@@ -1,6 +1,6 @@
 """Ahead-of-time build of the simulation loop (numba.pycc), for processes that run one scenario.
 
-``compile_aot()`` exports :func:`engine.core.loop.run_chunk`, :func:`engine.telemetry.truth_rows` and
+``compile_aot()`` exports :func:`engine.core.loop.run_chunk`, :func:`engine.core.truth.truth_rows` and
 :func:`engine.core.open_loop.open_loop_statistics`, each with its one signature, into a plain extension
 module under the engine cache (named after the hash of the engine sources, so a changed engine is
 never served by an old build). engine/core/jit.py loads it when ``SPINAXIS_ENGINE=aot``.

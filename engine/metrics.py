@@ -264,6 +264,3 @@ def control_intervals(
                 item["efficiency_transverse"] = _r(gg / spent_xy)
         out.append(item)
     return out
-
-
-__all__ = ["summary_metrics"]

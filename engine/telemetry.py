@@ -74,7 +74,7 @@ def channels_from_record(
     rows of ``record_mask(names)``; the arrays returned are new, never views of it, except the
     channels in ``views`` that need no unit conversion: those a caller reads before the record is
     reused (the metrics' own channels) are not copied. The loop writes ``ref_error`` in Mode 3 only:
-    its row in ``rec`` is completed here, in place (:func:`engine.telemetry.truth_rows`).
+    its row in ``rec`` is completed here, in place (:func:`engine.core.truth.truth_rows`).
     """
     t = rec[L.REC_T]
     X = rec[L.REC_X : L.REC_X + 7]

@@ -27,7 +27,8 @@ from engine.core.layout import (
 
 @inline_kernel
 def gg_torque(K: float, I_B: Inertia9, s0: float, s1: float, s2: float) -> tuple[float, float, float]:
-    """Eq. A1: K s x (I s) [N·m], the scalar form every caller inlines (the loop, the telemetry).
+    """Eq. A1: K s x (I s) [N·m], the one scalar form: the loop (dynamics.state_derivative), the truth
+    rows (truth.truth_rows) and engine.analysis.gravity_gradient.gg_torque_B inline it.
 
     ``I_B`` is the row-major 9-tuple of the inertia tensor [kg·m²] and ``s`` the unit vector from the
     Earth's centre in body axes (either sign: the torque is quadratic in s); K = 3 mu / r³ [rad/s²].

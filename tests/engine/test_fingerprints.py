@@ -28,7 +28,7 @@ DIGESTS = Path(__file__).with_name("fingerprints.json")
 WALL_CLOCK_METRICS = frozenset({"loop_wall_s"})  # measured time, not behaviour
 
 # The digests are of the compiled kernels (their FMA contractions); plain Python differs in the last bits
-# (tests/engine/test_jit_parity.py compares the two).
+# (tests/engine/core/test_jit_parity.py compares the two).
 pytestmark = pytest.mark.skipif(
     not (engine.core.jit.JIT_ENABLED or engine.core.jit.AOT is not None),
     reason="the engine is not compiled in this process",

@@ -59,7 +59,7 @@ def test_the_scenario_schema_uses_the_same_mode_codes() -> None:
 
 
 def test_no_other_engine_module_defines_an_index() -> None:
-    """Names of the layout's prefixes are assigned nowhere else in engine/ (the sweeps and units aside)."""
+    """Names of the layout's prefixes are assigned nowhere else in engine/."""
     root = Path(layout.__file__).resolve().parents[1]
     prefixes = ("P_", "PI_", "ORB_", "EPH_", "LAW_", "MODE_", "S_", "C_", "F_", "A_", "CMD_", "EV_", "IV_", "REC_",
                 "NZ_", "STATUS_")  # fmt: skip
