@@ -5,7 +5,7 @@ Definitions (docs/paper-notes.md, "Metrics"):
 * ``acquisition_time_s``: in a run that starts in Mode 1, the first time from which the Sun-pointing
   error stays below 1 deg until acquisition ends (the run's end, or the hand-over to scan).
 * ``spin_rate_variation_pct``: max |omega_z - mean| / mean over the uncontrolled samples (loops open,
-  spin set up: see :func:`uncontrolled_mask`).
+  spin set up: see :func:`engine.core.open_loop.open_loop_statistics`).
 * ``precession_rate_deg_per_hr``: angular rate of the inertial angular-momentum direction over the
   stretches with the loops open (at least 10 minutes each), weighted by duration.
 * per control interval, ``efficiency``: the gravity-gradient angular impulse accumulated since the
@@ -52,24 +52,6 @@ def secular_torque_nm(run: RunArrays, t_s: np.ndarray) -> np.ndarray:
     return np.asarray(KI * normalized_secular_torque(theta, beta, o.inclination_rad, o.gamma_rad), dtype=float)
 
 
-def uncontrolled_mask(tel: dict[str, np.ndarray], IV: np.ndarray) -> np.ndarray:
-    """Samples of uncontrolled spin: loops open, and the spin already set up.
-
-    That is: from the start while the run is still in its initial free or scan mode, and after the
-    end of the first control interval; not in acquisition, and not between a hand-over to scan and
-    the interval that spins the vehicle up.
-    """
-    t, mode = tel["t"], tel["mode"]
-    open_loop = (tel["control_active"] < 0.5) & (mode != L.MODE_ACQ)
-    changed = np.nonzero(mode != mode[0])[0] if len(mode) else np.array([], dtype=int)
-    t_first_change = float(t[changed[0]]) if changed.size else math.inf
-    initial_ok = (t < t_first_change) & (mode[0] != L.MODE_ACQ) if len(mode) else open_loop
-    ends = IV[:, L.IV_END] if len(IV) else np.array([])
-    ends = ends[np.isfinite(ends)]
-    after_interval = t >= float(ends[0]) if ends.size else np.zeros_like(open_loop)
-    return open_loop & (initial_ok | after_interval)
-
-
 def acquisition_time(t: np.ndarray, err_deg: np.ndarray, mode: np.ndarray) -> float | None:
     """Time from which the error stays below 1 deg until acquisition ends (None without Mode 1)."""
     in_acq = np.nonzero(mode == L.MODE_ACQ)[0]
@@ -81,18 +63,6 @@ def acquisition_time(t: np.ndarray, err_deg: np.ndarray, mode: np.ndarray) -> fl
         return None
     above = np.nonzero(err >= ACQUIRED_DEG)[0]
     return 0.0 if above.size == 0 else float(t[above[-1] + 1])
-
-
-def open_stretches(t: np.ndarray, open_mask: np.ndarray) -> list[tuple[int, int]]:
-    """Index ranges [i0, i1] of consecutive open-loop samples lasting at least MIN_STRETCH_S."""
-    m = np.asarray(open_mask, dtype=bool)
-    if m.size == 0:
-        return []
-    edges = np.diff(m.astype(np.int8), prepend=0, append=0)
-    starts = np.flatnonzero(edges == 1)
-    ends = np.flatnonzero(edges == -1) - 1
-    keep = t[ends] - t[starts] >= MIN_STRETCH_S
-    return [(int(i), int(j)) for i, j in zip(starts[keep], ends[keep], strict=True)]
 
 
 def precession_rate(t: np.ndarray, H: tuple[np.ndarray, ...], stretches: list[tuple[int, int]]) -> float | None:

@@ -116,13 +116,6 @@ def y3_row(alpha: float, beta: float, xi: float, theta_s: float, gamma: float = 
     return np.array([y31, y32, y33])
 
 
-def sun_orbit_plane_sine(theta_s: float, beta: float, xi: float, gamma: float = OBLIQUITY_PAPER_RAD) -> float:
-    """sin of the angle between the Sun line and the orbit plane, h . z_i [-]: the left side of Eq. A19."""
-    return math.cos(theta_s) * (math.sin(xi) * math.sin(beta)) - math.sin(theta_s) * (
-        math.cos(gamma) * math.sin(xi) * math.cos(beta) + math.sin(gamma) * math.cos(xi)
-    )
-
-
 @dataclass(frozen=True)
 class CircularOrbit:
     """A circular orbit with the Sun's apparent motion, as simulated in the paper (SI, rad)."""

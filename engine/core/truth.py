@@ -35,7 +35,7 @@ from engine.core.series import (
 NO_ROW = np.empty(0)
 
 
-# Columns of truth_rows, in order: the channels of truth_channels but q0..q3 and omega (copied).
+# Columns of truth_rows, in order: the truth channels but q0..q3 and omega (copied).
 TRUTH_ROW_NAMES = (
     "theta", "phi", "psi", "delta_x", "delta_y", "error", "spin_rate_error",
     "torque_gg_x", "torque_gg_y", "torque_gg_z", "h_x", "h_y", "h_z", "in_eclipse",
@@ -52,11 +52,11 @@ def truth_rows(
     want: np.ndarray,
     ref_err: np.ndarray,
 ) -> np.ndarray:
-    """``[sum(want), n]``: the truth_channels asked for, sample by sample in compiled passes (SI, rad).
+    """``[sum(want), n]``: the truth channels asked for, sample by sample in compiled passes (SI, rad).
 
     ``X`` is ``[7, n]``, the state one component per row (the loop's record layout); ``want[j]``
     (0 or 1) asks for column j of TRUTH_ROW_NAMES, and the rows returned are those asked for, in that
-    order. The same formulas as :func:`truth_channels` (the reference, tests/engine/core/test_truth.py),
+    order. The same formulas as the numpy reference (tests/engine/oracles.py: truth_channels),
     without its n x 3 x 3 temporaries; a group of columns not asked for costs nothing.
 
     ``ref_err``: the record's ``ref_error`` row (or an empty array), completed in place where the loop

@@ -12,7 +12,8 @@ from hypothesis import strategies as st
 
 from engine.core import layout
 from engine.core.open_loop import open_loop_statistics
-from engine.metrics import MIN_STRETCH_S, open_stretches, uncontrolled_mask
+from engine.metrics import MIN_STRETCH_S
+from tests.engine.oracles import open_stretches, uncontrolled_mask
 
 
 def _scan(t: np.ndarray, open_mask: np.ndarray) -> list[tuple[int, int]]:

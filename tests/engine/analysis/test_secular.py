@@ -12,7 +12,7 @@ import pytest
 from scipy.integrate import quad
 
 from engine.analysis.gravity_gradient import spin_axis_inertia_excess
-from engine.analysis.orbit import dcm_iI, gg_constant, orbit_normal_I, sun_orbit_plane_sine, y3_row, y_matrix
+from engine.analysis.orbit import dcm_iI, gg_constant, orbit_normal_I, y3_row, y_matrix
 from engine.analysis.secular import (
     computer_search,
     fig9_table,
@@ -31,6 +31,7 @@ from engine.constants import OBLIQUITY_PAPER_RAD, R_EARTH_M
 from engine.reports import claims as paper
 from schemas.units import n_m_to_ft_lb, nmi_to_m, rpm_to_rad_s, slug_ft2_to_kg_m2
 from service.cli.main import main
+from tests.engine.oracles import sun_orbit_plane_sine
 
 XI_PAPER = math.radians(28.5)
 INERTIA_SLUG_FT2 = (4580.0, 53700.0, 55700.0)

@@ -11,7 +11,7 @@ from engine.core.truth import NO_ROW, TRUTH_ROW_NAMES, truth_rows
 from engine.presets import resolve
 from engine.run import advance
 from engine.setup import build
-from engine.telemetry import truth_channels
+from tests.engine.oracles import truth_channels
 
 
 @pytest.fixture(scope="module")
