@@ -17,10 +17,12 @@ class Block:
         self.name = name
         self.size = 0
         self.names: dict[str, int] = {}  # the named fields' offsets (telemetry rows by channel)
+        self.widths: dict[int, int] = {}  # every field's width, by its offset
 
     def field(self, width: int = 1, name: str | None = None) -> int:
         offset = self.size
         self.size += width
+        self.widths[offset] = width
         if name is not None:
             self.names[name] = offset
         return offset
@@ -277,7 +279,8 @@ REC_HGG_I = _REC.field(3)  # cumulative gravity-gradient angular impulse, frame 
 REC_HTHR_I = _REC.field(3)  # cumulative thruster angular impulse, frame I
 REC_WIDTH = _REC.size
 REC_ALL = (1 << REC_WIDTH) - 1  # every row, the impulse accounting's included
-REC_WIDTHS = {REC_GYRO: 3, REC_THR: 3}  # the named rows that are vectors (channels name_x, _y, _z)
+# The named rows that are vectors (channels name_x, _y, _z), by first row: their widths.
+REC_WIDTHS = {row: _REC.widths[row] for row in _REC.names.values() if _REC.widths[row] > 1}
 REC_CHANNEL_ROWS = dict(_REC.names)  # telemetry channel (vector: its name stem) -> first row
 # While these rows are recorded, the flight software works out its errors at every sample.
 REC_ERR_ROWS = (1 << REC_ERR_X) | (1 << REC_ERR_Y)

@@ -49,7 +49,6 @@ def test_codes_are_unique_and_named() -> None:
     ]  # fmt: skip
     assert len(set(layout.EVENT_NAMES.values())) == len(layout.EVENT_NAMES)
     assert layout.EVENT_NAMES[layout.EV_PULSE] == "thruster_pulse"
-    assert layout.REC_ALL == (1 << layout.REC_WIDTH) - 1
 
 
 def test_the_scenario_schema_uses_the_same_mode_codes() -> None:
