@@ -17,8 +17,8 @@ import time
 import numpy as np
 
 from engine.core import layout
-from engine.core.layout import C_N_REC
-from engine.core.truth import NO_ROW, TRUTH_ROW_NAMES, truth_rows
+from engine.core.layout import C_N_REC, TRUTH_ROW_NAMES
+from engine.core.truth import NO_ROW, truth_rows
 from engine.presets import PRESETS, resolve
 from engine.run import advance
 from engine.setup import build

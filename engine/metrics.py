@@ -28,9 +28,9 @@ from engine.analysis.secular import normalized_secular_torque
 from engine.arrays import RunArrays
 from engine.core import jit
 from engine.core import layout as L
-from engine.core.layout import A_IMP_AXIS, A_IMPULSE, A_PROP, A_PULSES, AXES
+from engine.core.layout import A_IMP_AXIS, A_IMPULSE, A_PROP, A_PULSES, AXES, TRUTH_ROW_NAMES
 from engine.core.open_loop import open_loop_statistics
-from engine.core.truth import NO_ROW, TRUTH_ROW_NAMES, truth_rows
+from engine.core.truth import NO_ROW, truth_rows
 from engine.telemetry import sun_I_batch
 from schemas.units import DEG
 

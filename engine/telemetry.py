@@ -19,8 +19,9 @@ from engine.core.layout import (
     ORB_GAMMA,
     ORB_THETA0,
     ORB_THETA_RATE,
+    TRUTH_ROW_NAMES,
 )
-from engine.core.truth import NO_ROW, TRUTH_ROW_NAMES, truth_rows
+from engine.core.truth import NO_ROW, truth_rows
 from schemas.telemetry import CHANNELS
 from schemas.units import DEG
 

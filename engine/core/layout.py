@@ -294,4 +294,33 @@ NZ_GYRO = _NZ.field(3)
 NZ_DRIFT = _NZ.field(3)
 NZ_WIDTH = _NZ.size
 
-BLOCKS = (_P, _PI, _ORB, _EPH, _LAW, _S, _C, _F, _A, _CMD, _EV, _IV, _REC, _NZ)
+# --- TR[TR_WIDTH, n]: the rows engine.core.truth.truth_rows can give, one a truth channel ------
+_TR = Block("TR")
+TR_THETA = _TR.field(name="theta")  # Euler angles of Eq. 2
+TR_PHI = _TR.field(name="phi")
+TR_PSI = _TR.field(name="psi")
+TR_DELTA_X = _TR.field(name="delta_x")  # Sun-pointing errors, Eq. 15
+TR_DELTA_Y = _TR.field(name="delta_y")
+TR_ERROR = _TR.field(name="error")  # angle between z_b and the Sun line
+TR_SPIN_RATE_ERROR = _TR.field(name="spin_rate_error")
+TR_TORQUE_GG = _TR.field(3, name="torque_gg")  # body axes
+TR_H = _TR.field(3, name="h")  # angular momentum, frame I
+TR_ECLIPSE = _TR.field(name="in_eclipse")
+TR_WIDTH = _TR.size
+TRUTH_ROW_NAMES = tuple(  # the channel of each row, in order
+    f"{name}_{axis}" if _TR.widths[row] > 1 else name
+    for name, row in _TR.names.items()
+    for axis in AXES[: _TR.widths[row]]
+)
+
+# --- Measurement: the tuple the sensors give the flight software at a sample ----------------------
+_MEAS = Block("MEAS")
+MEAS_MU_X = _MEAS.field()  # fine Sun sensor outputs mu_x, mu_y [-]
+MEAS_MU_Y = _MEAS.field()
+MEAS_FINE_VALID = _MEAS.field()  # 1.0 when the fine sensor sees the Sun
+MEAS_COARSE = _MEAS.field(3)  # coarse Sun sensor, the Sun in body axes [-]
+MEAS_COARSE_VALID = _MEAS.field()  # 1.0 when the coarse sensor sees the Sun
+MEAS_GYRO = _MEAS.field(3)  # rate gyros [rad/s], x y z
+MEAS_WIDTH = _MEAS.size
+
+BLOCKS = (_P, _PI, _ORB, _EPH, _LAW, _S, _C, _F, _A, _CMD, _EV, _IV, _REC, _NZ, _TR, _MEAS)

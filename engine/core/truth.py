@@ -21,6 +21,17 @@ from engine.core.layout import (
     ORB_RADIUS,
     ORB_THETA0,
     ORB_THETA_RATE,
+    TR_DELTA_X,
+    TR_DELTA_Y,
+    TR_ECLIPSE,
+    TR_ERROR,
+    TR_H,
+    TR_PHI,
+    TR_PSI,
+    TR_SPIN_RATE_ERROR,
+    TR_THETA,
+    TR_TORQUE_GG,
+    TR_WIDTH,
 )
 from engine.core.series import (
     ASIN_SERIES_MAX,
@@ -33,13 +44,6 @@ from engine.core.series import (
 
 # truth_rows' ref_err when there is no ref_error row to complete.
 NO_ROW = np.empty(0)
-
-
-# Columns of truth_rows, in order: the truth channels but q0..q3 and omega (copied).
-TRUTH_ROW_NAMES = (
-    "theta", "phi", "psi", "delta_x", "delta_y", "error", "spin_rate_error",
-    "torque_gg_x", "torque_gg_y", "torque_gg_z", "h_x", "h_y", "h_z", "in_eclipse",
-)  # fmt: skip
 
 
 @kernel
@@ -72,21 +76,21 @@ def truth_rows(
     the same formulas (the series where they hold), so a sample's values do not depend on its pass.
     """
     n = t.shape[0]
-    row = np.full(14, -1, dtype=np.int64)
+    row = np.full(TR_WIDTH, -1, dtype=np.int64)
     m = 0
-    for j in range(14):
+    for j in range(TR_WIDTH):
         if want[j]:
             row[j] = m
             m += 1
     out = np.empty((m, n))
-    angles = want[0] or want[1] or want[2]
-    sun = want[3] or want[4]
-    sun_err = want[5]
+    angles = want[TR_THETA] or want[TR_PHI] or want[TR_PSI]
+    sun = want[TR_DELTA_X] or want[TR_DELTA_Y]
+    sun_err = want[TR_ERROR]
     fill = ref_err.shape[0] > 0
-    momentum = want[10] or want[11] or want[12]
-    nadir = want[7] or want[8] or want[9] or want[13]
+    momentum = want[TR_H] or want[TR_H + 1] or want[TR_H + 2]
+    nadir = want[TR_TORQUE_GG] or want[TR_TORQUE_GG + 1] or want[TR_TORQUE_GG + 2] or want[TR_ECLIPSE]
     I9 = inertia9(I_B)
-    fast = sun or want[6] or momentum or fill
+    fast = sun or want[TR_SPIN_RATE_ERROR] or momentum or fill
     redo = np.ones(n, dtype=np.uint8)
     if fast:
         # Without a row to complete, a row of zeros: a load that depends on a flag keeps the
@@ -117,8 +121,8 @@ def _momentum_I(
     """The rows h_x, h_y, h_z asked for at sample r (:func:`_h_inertial`)."""
     H = _h_inertial(I9, c00, c01, c02, c10, c11, c12, c20, c21, c22, w0, w1, w2)
     for j in range(3):
-        if want[10 + j]:
-            out[row[10 + j], r] = H[j]
+        if want[TR_H + j]:
+            out[row[TR_H + j], r] = H[j]
 
 
 @inline_kernel
@@ -145,12 +149,13 @@ def _polynomial_rows(
     cg, sg = math.cos(orb[ORB_GAMMA]), math.sin(orb[ORB_GAMMA])
     c_th0, s_th0 = math.cos(orb[ORB_THETA0]), math.sin(orb[ORB_THETA0])
     rate = orb[ORB_THETA_RATE]
-    w_dx, w_dy, w_spin = want[3] != 0, want[4] != 0, want[6] != 0
+    w_dx, w_dy, w_spin = want[TR_DELTA_X] != 0, want[TR_DELTA_Y] != 0, want[TR_SPIN_RATE_ERROR] != 0
     no_dx, no_dy = not w_dx, not w_dy
-    w_h = want[10] != 0 or want[11] != 0 or want[12] != 0
-    dx, dy, spin = _row_view(out, row, 3), _row_view(out, row, 4), _row_view(out, row, 6)
-    hx, hy, hz = _row_view(out, row, 10), _row_view(out, row, 11), _row_view(out, row, 12)
-    w_hx, w_hy, w_hz = want[10] != 0, want[11] != 0, want[12] != 0
+    w_h = want[TR_H] != 0 or want[TR_H + 1] != 0 or want[TR_H + 2] != 0
+    dx, dy = _row_view(out, row, TR_DELTA_X), _row_view(out, row, TR_DELTA_Y)
+    spin = _row_view(out, row, TR_SPIN_RATE_ERROR)
+    hx, hy, hz = _row_view(out, row, TR_H), _row_view(out, row, TR_H + 1), _row_view(out, row, TR_H + 2)
+    w_hx, w_hy, w_hz = want[TR_H] != 0, want[TR_H + 1] != 0, want[TR_H + 2] != 0
     for r in range(t.shape[0]):
         c00, c01, c02, c10, c11, c12, c20, c21, c22 = dcm_BI(X[0, r], X[1, r], X[2, r], X[3, r])
         d = rate * t[r]
@@ -202,10 +207,12 @@ def _general_rows(
     eclipse flag) at every sample, and the polynomial rows at the samples the first pass left
     (``redo[r] = 1``); ``general``: any libm row asked for. Inlined, so that the caller's ``out`` and
     ``row`` do not alias for the compiler (as a call: 1.08-1.10 against 1.03-1.06 ms, truth_rows_bench)."""
-    angles, sun, sun_err, fill = want[0] or want[1] or want[2], want[3] or want[4], want[5], ref_err.shape[0] > 0
+    angles = want[TR_THETA] or want[TR_PHI] or want[TR_PSI]
+    sun, sun_err, fill = want[TR_DELTA_X] or want[TR_DELTA_Y], want[TR_ERROR], ref_err.shape[0] > 0
     frame_i = angles or sun or sun_err or fill
-    torque, momentum = want[7] or want[8] or want[9], want[10] or want[11] or want[12]
-    nadir = torque or want[13]
+    torque = want[TR_TORQUE_GG] or want[TR_TORQUE_GG + 1] or want[TR_TORQUE_GG + 2]
+    momentum = want[TR_H] or want[TR_H + 1] or want[TR_H + 2]
+    nadir = torque or want[TR_ECLIPSE]
     cg, sg = math.cos(orb[ORB_GAMMA]), math.sin(orb[ORB_GAMMA])
     c_th0, s_th0 = math.cos(orb[ORB_THETA0]), math.sin(orb[ORB_THETA0])
     K, R, Rb = orb[ORB_K], orb[ORB_RADIUS], orb[ORB_R_BODY]
@@ -215,9 +222,9 @@ def _general_rows(
             continue
         c00, c01, c02, c10, c11, c12, c20, c21, c22 = dcm_BI(X[0, r], X[1, r], X[2, r], X[3, r])
         w0, w1, w2 = X[4, r], X[5, r], X[6, r]
-        if want[6] and again:
-            out[row[6], r] = (w2 - spin_ref_rad_s) / spin_ref_rad_s
-        if frame_i or want[13]:
+        if want[TR_SPIN_RATE_ERROR] and again:
+            out[row[TR_SPIN_RATE_ERROR], r] = (w2 - spin_ref_rad_s) / spin_ref_rad_s
+        if frame_i or want[TR_ECLIPSE]:
             # theta_s = theta0 + rate t by angle addition: the Sun moves ~1e-7 rad/s, so the
             # increment takes the small-angle series (and its sum is never rounded).
             d = orb[ORB_THETA_RATE] * t[r]
@@ -236,18 +243,18 @@ def _general_rows(
                 b22 = c20 * z0 + c21 * z1 + c22 * z2
                 if angles:
                     th, ph, ps = math.atan2(b20, b22), math.asin(min(1.0, max(-1.0, -b21))), math.atan2(b01, b11)
-                    if want[0]:
-                        out[row[0], r] = th  # inverse of Eq. 2
-                    if want[1]:
-                        out[row[1], r] = ph
-                    if want[2]:
-                        out[row[2], r] = ps
-                if want[3] and again:
-                    out[row[3], r] = asin_small(min(1.0, max(-1.0, b12)))  # Eq. 15
-                if want[4] and again:
-                    out[row[4], r] = -asin_small(min(1.0, max(-1.0, b02)))
+                    if want[TR_THETA]:
+                        out[row[TR_THETA], r] = th  # inverse of Eq. 2
+                    if want[TR_PHI]:
+                        out[row[TR_PHI], r] = ph
+                    if want[TR_PSI]:
+                        out[row[TR_PSI], r] = ps
+                if want[TR_DELTA_X] and again:
+                    out[row[TR_DELTA_X], r] = asin_small(min(1.0, max(-1.0, b12)))  # Eq. 15
+                if want[TR_DELTA_Y] and again:
+                    out[row[TR_DELTA_Y], r] = -asin_small(min(1.0, max(-1.0, b02)))
                 if sun_err:
-                    out[row[5], r] = math.atan2(math.hypot(b20, b21), b22)
+                    out[row[TR_ERROR], r] = math.atan2(math.hypot(b20, b21), b22)
                 if fill and again and math.isnan(ref_err[r]):
                     s_err = math.sqrt(b20 * b20 + b21 * b21)
                     ref_err[r] = asin_small(s_err) if b22 > 0.0 and s_err <= ASIN_SERIES_MAX else math.atan2(s_err, b22)
@@ -261,9 +268,9 @@ def _general_rows(
                 n2 = c20 * r0 + c21 * r1 + c22 * r2
                 g = gg_torque(K, I9, n0, n1, n2)  # Eq. A1
                 for j in range(3):
-                    if want[7 + j]:
-                        out[row[7 + j], r] = g[j]
-            if want[13]:
-                out[row[13], r] = 1.0 if shadow_distance(r0 * z0 + r1 * z1 + r2 * z2, R, Rb) < 0.0 else 0.0
+                    if want[TR_TORQUE_GG + j]:
+                        out[row[TR_TORQUE_GG + j], r] = g[j]
+            if want[TR_ECLIPSE]:
+                out[row[TR_ECLIPSE], r] = 1.0 if shadow_distance(r0 * z0 + r1 * z1 + r2 * z2, R, Rb) < 0.0 else 0.0
         if momentum and again:
             _momentum_I(I9, c00, c01, c02, c10, c11, c12, c20, c21, c22, w0, w1, w2, want, row, out, r)

@@ -38,7 +38,8 @@ def test_the_size_constants_match_the_blocks() -> None:
     sizes = {"P": layout.P_SIZE, "PI": layout.PI_SIZE, "ORB": layout.ORB_SIZE, "EPH": layout.EPH_SIZE,
              "LAW": layout.LAW_FIELDS, "S": layout.S_SIZE, "C": layout.C_SIZE, "F": layout.F_SIZE,
              "A": layout.A_SIZE, "CMD": layout.CMD_WIDTH, "EV": layout.EV_WIDTH, "IV": layout.IV_WIDTH,
-             "REC": layout.REC_WIDTH, "NZ": layout.NZ_WIDTH}  # fmt: skip
+             "REC": layout.REC_WIDTH, "NZ": layout.NZ_WIDTH, "TR": layout.TR_WIDTH,
+             "MEAS": layout.MEAS_WIDTH}  # fmt: skip
     assert {block.name: block.size for block in layout.BLOCKS} == sizes
 
 
@@ -61,7 +62,7 @@ def test_no_other_engine_module_defines_an_index() -> None:
     """Names of the layout's prefixes are assigned nowhere else in engine/."""
     root = Path(layout.__file__).resolve().parents[1]
     prefixes = ("P_", "PI_", "ORB_", "EPH_", "LAW_", "MODE_", "S_", "C_", "F_", "A_", "CMD_", "EV_", "IV_", "REC_",
-                "NZ_", "STATUS_")  # fmt: skip
+                "NZ_", "STATUS_", "TR_", "MEAS_")  # fmt: skip
     offenders = []
     for path in root.rglob("*.py"):
         if path.name == "layout.py" and path.parent.name == "core":

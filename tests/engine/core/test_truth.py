@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from engine.core import layout
-from engine.core.layout import C_N_REC, ORB_THETA_RATE
-from engine.core.truth import NO_ROW, TRUTH_ROW_NAMES, truth_rows
+from engine.core.layout import C_N_REC, ORB_THETA_RATE, TRUTH_ROW_NAMES
+from engine.core.truth import NO_ROW, truth_rows
 from engine.presets import resolve
 from engine.run import advance
 from engine.setup import build
