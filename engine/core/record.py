@@ -30,6 +30,10 @@ from engine.core.layout import (
     IV_START,
     IV_X_END,
     IV_X_START,
+    MEAS_COARSE_VALID,
+    MEAS_GYRO,
+    MEAS_MU_X,
+    MEAS_MU_Y,
     MODE_OFFSET,
     REC_ACTIVE,
     REC_ECLIPSE,
@@ -84,14 +88,14 @@ def record(
     if rows >> REC_MODE & 1:
         REC[REC_MODE, r] = F[F_MODE]
     if rows >> REC_MU_X & 1:
-        REC[REC_MU_X, r] = meas[0]
+        REC[REC_MU_X, r] = meas[MEAS_MU_X]
     if rows >> REC_MU_Y & 1:
-        REC[REC_MU_Y, r] = meas[1]
+        REC[REC_MU_Y, r] = meas[MEAS_MU_Y]
     if rows >> REC_SUN_VALID & 1:
-        REC[REC_SUN_VALID, r] = meas[6]
+        REC[REC_SUN_VALID, r] = meas[MEAS_COARSE_VALID]
     for j in range(3):
         if rows >> (REC_GYRO + j) & 1:
-            REC[REC_GYRO + j, r] = meas[7 + j]
+            REC[REC_GYRO + j, r] = meas[MEAS_GYRO + j]
         if rows >> (REC_THR + j) & 1:
             REC[REC_THR + j, r] = A[A_ON_ACC + j] / sample_s if r > 0 else 0.0
         A[A_ON_ACC + j] = 0.0

@@ -136,7 +136,7 @@ def rate_gyros(
 def sense(
     x: tuple, s0: float, s1: float, s2: float, eclipse: bool, dt: float, P: np.ndarray, row: np.ndarray, S: np.ndarray
 ) -> Measurement:
-    """All sensors at one sample: the only path from truth to the flight software."""
+    """All sensors at one sample: the only path from truth to the flight software (fields MEAS_* of the layout)."""
     sb0, sb1, sb2 = sun_in_body(x, s0, s1, s2)
     mx, my, fv = fine_sun_sensor(sb0, sb1, sb2, eclipse, P, row[NZ_FINE_X], row[NZ_FINE_Y])
     c0, c1, c2, cv = coarse_sun_sensor(

@@ -26,6 +26,12 @@ from engine.core.layout import (
     F_QEST_AGE,
     F_REF,
     F_T_PREV,
+    MEAS_COARSE,
+    MEAS_COARSE_VALID,
+    MEAS_FINE_VALID,
+    MEAS_GYRO,
+    MEAS_MU_X,
+    MEAS_MU_Y,
     MODE_ACQ,
     MODE_OFFSET,
     P_HANDOVER,
@@ -92,9 +98,9 @@ def propagate_estimate(t: float, meas: tuple, F: np.ndarray) -> tuple[float, flo
 
     Eqs. 18-19 generalised: the trapezoidal rate over the sample interval, integrated as a rotation.
     """
-    w0 = meas[7] - F[F_BIAS_EST]
-    w1 = meas[8] - F[F_BIAS_EST + 1]
-    w2 = meas[9] - F[F_BIAS_EST + 2]
+    w0 = meas[MEAS_GYRO] - F[F_BIAS_EST]
+    w1 = meas[MEAS_GYRO + 1] - F[F_BIAS_EST + 1]
+    w2 = meas[MEAS_GYRO + 2] - F[F_BIAS_EST + 2]
     if F[F_T_PREV] >= 0.0:
         dt = t - F[F_T_PREV]
         a0 = 0.5 * (w0 + F[F_GYRO_PREV])
@@ -123,8 +129,9 @@ def position_errors(mode: int, meas: tuple, F: np.ndarray, P: np.ndarray) -> tup
     something reads them (the interval start, the law, the err_x/err_y telemetry): an angle and its
     sine have the same sign and zeros, and asin_small is odd.
     """
-    mu_x, mu_y, fine_ok = meas[0], meas[1], meas[2] > 0.5
-    cs0, cs1, cs2, coarse_ok = meas[3], meas[4], meas[5], meas[6] > 0.5
+    mu_x, mu_y, fine_ok = meas[MEAS_MU_X], meas[MEAS_MU_Y], meas[MEAS_FINE_VALID] > 0.5
+    cs0, cs1, cs2 = meas[MEAS_COARSE], meas[MEAS_COARSE + 1], meas[MEAS_COARSE + 2]
+    coarse_ok = meas[MEAS_COARSE_VALID] > 0.5
     if mode == MODE_OFFSET:
         r0, r1, _ = body_from_inertial(F, F[F_REF], F[F_REF + 1], F[F_REF + 2])
         # fictitious sun on the reference axis (Eq. 19)

@@ -37,6 +37,8 @@ from engine.core.layout import (
     F_REF,
     F_SUN_PREV,
     F_SUNRISE,
+    MEAS_COARSE,
+    MEAS_COARSE_VALID,
     MODE_ACQ,
     MODE_OFFSET,
     MODE_SCAN,
@@ -150,7 +152,7 @@ def acquisition_sequence(
 ) -> int:  # fmt: skip
     """Mode 1: acquisition complete once the measured error stays below its threshold for the hold
     time; then the hand-over to celestial scan when the scenario asks. Returns the mode."""
-    coarse_ok, cs2 = meas[6] > 0.5, meas[5]
+    coarse_ok, cs2 = meas[MEAS_COARSE_VALID] > 0.5, meas[MEAS_COARSE + 2]
     measured_err = math.acos(max(-1.0, min(1.0, cs2))) if coarse_ok else math.pi
     if measured_err < P[P_ACQ_DONE_ERR]:
         if F[F_ACQ_TIMER] < 0.0:
@@ -173,7 +175,7 @@ def decide(
     PI: np.ndarray, eph: np.ndarray, EV: np.ndarray, C: np.ndarray,
 ) -> tuple[int, float, float, bool, bool]:  # fmt: skip
     """The mode logic's sample at t [s]: (mode, e_x, e_y, still sines, loops closed)."""
-    sunrise_clock(t, meas[6] > 0.5, F, P, EV, C)
+    sunrise_clock(t, meas[MEAS_COARSE_VALID] > 0.5, F, P, EV, C)
     mode = int(F[F_MODE])
     if mode == MODE_SCAN or mode == MODE_OFFSET:
         ex, ey, sines = scan_sequence(t, ex, ey, pos_ok, sines, F, P, EV, C)
