@@ -5,7 +5,7 @@ Definitions (docs/paper-notes.md, "Metrics"):
 * ``acquisition_time_s``: in a run that starts in Mode 1, the first time from which the Sun-pointing
   error stays below 1 deg until acquisition ends (the run's end, or the hand-over to scan).
 * ``spin_rate_variation_pct``: max |omega_z - mean| / mean over the uncontrolled samples (loops open,
-  spin set up: see :func:`uncontrolled_mask`).
+  spin set up: see :func:`engine.core.open_loop.open_loop_statistics`).
 * ``precession_rate_deg_per_hr``: angular rate of the inertial angular-momentum direction over the
   stretches with the loops open (at least 10 minutes each), weighted by duration.
 * per control interval, ``efficiency``: the gravity-gradient angular impulse accumulated since the
@@ -19,22 +19,20 @@ from __future__ import annotations
 
 import math
 from collections.abc import Collection
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 from engine.analysis.gravity_gradient import spin_axis_inertia_excess
 from engine.analysis.secular import normalized_secular_torque
+from engine.arrays import RunArrays
 from engine.core import jit
 from engine.core import layout as L
-from engine.core.jit import kernel
-from engine.core.layout import A_IMP_AXIS, A_IMPULSE, A_PROP, A_PULSES
-from engine.core.truth import NO_ROW, TRUTH_ROW_NAMES, truth_rows
-from engine.telemetry import AXES, sun_I_batch
+from engine.core.layout import A_IMP_AXIS, A_IMPULSE, A_PROP, A_PULSES, AXES, TRUTH_ROW_NAMES
+from engine.core.open_loop import open_loop_statistics
+from engine.core.truth import NO_ROW, truth_rows
+from engine.telemetry import sun_I_batch
 from schemas.units import DEG
-
-if TYPE_CHECKING:
-    from engine.setup import RunArrays
 
 ACQUIRED_DEG = 1.0  # [deg]
 MIN_STRETCH_S = 600.0  # [s]
@@ -54,27 +52,9 @@ def secular_torque_nm(run: RunArrays, t_s: np.ndarray) -> np.ndarray:
     return np.asarray(KI * normalized_secular_torque(theta, beta, o.inclination_rad, o.gamma_rad), dtype=float)
 
 
-def uncontrolled_mask(tel: dict[str, np.ndarray], IV: np.ndarray) -> np.ndarray:
-    """Samples of uncontrolled spin: loops open, and the spin already set up.
-
-    That is: from the start while the run is still in its initial free or scan mode, and after the
-    end of the first control interval; not in acquisition, and not between a hand-over to scan and
-    the interval that spins the vehicle up.
-    """
-    t, mode = tel["t"], tel["mode"]
-    open_loop = (tel["control_active"] < 0.5) & (mode != 1)
-    changed = np.nonzero(mode != mode[0])[0] if len(mode) else np.array([], dtype=int)
-    t_first_change = float(t[changed[0]]) if changed.size else math.inf
-    initial_ok = (t < t_first_change) & (mode[0] != 1) if len(mode) else open_loop
-    ends = IV[:, L.IV_END] if len(IV) else np.array([])
-    ends = ends[np.isfinite(ends)]
-    after_interval = t >= float(ends[0]) if ends.size else np.zeros_like(open_loop)
-    return open_loop & (initial_ok | after_interval)
-
-
 def acquisition_time(t: np.ndarray, err_deg: np.ndarray, mode: np.ndarray) -> float | None:
     """Time from which the error stays below 1 deg until acquisition ends (None without Mode 1)."""
-    in_acq = np.nonzero(mode == 1)[0]
+    in_acq = np.nonzero(mode == L.MODE_ACQ)[0]
     if in_acq.size == 0:
         return None
     last = in_acq[-1] + 1 if in_acq[-1] + 1 < len(t) else in_acq[-1]
@@ -83,78 +63,6 @@ def acquisition_time(t: np.ndarray, err_deg: np.ndarray, mode: np.ndarray) -> fl
         return None
     above = np.nonzero(err >= ACQUIRED_DEG)[0]
     return 0.0 if above.size == 0 else float(t[above[-1] + 1])
-
-
-def open_stretches(t: np.ndarray, open_mask: np.ndarray) -> list[tuple[int, int]]:
-    """Index ranges [i0, i1] of consecutive open-loop samples lasting at least MIN_STRETCH_S."""
-    m = np.asarray(open_mask, dtype=bool)
-    if m.size == 0:
-        return []
-    edges = np.diff(m.astype(np.int8), prepend=0, append=0)
-    starts = np.flatnonzero(edges == 1)
-    ends = np.flatnonzero(edges == -1) - 1
-    keep = t[ends] - t[starts] >= MIN_STRETCH_S
-    return [(int(i), int(j)) for i, j in zip(starts[keep], ends[keep], strict=True)]
-
-
-@kernel
-def open_loop_statistics(
-    t: np.ndarray, mode: np.ndarray, active: np.ndarray, wz: np.ndarray, hx: np.ndarray, hy: np.ndarray,
-    hz: np.ndarray, first_end_s: float, min_stretch_s: float,
-) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
-    """One compiled pass for :func:`uncontrolled_mask` and :func:`open_stretches` (their numpy forms
-    are the reference, tests/engine/test_metrics.py) and the statistics over that mask.
-
-    ``first_end_s``: the end of the first complete control interval (inf without one). Returns
-    ``[samples in the mask, mean wz, max |wz - mean|, mean |H|]`` (NaN without samples) and the
-    stretches as ``[k, 2]`` sample indices.
-    """
-    n = t.shape[0]
-    stats = np.full(4, np.nan)
-    stats[0] = 0.0
-    stretches = np.empty((n // 2 + 1, 2), dtype=np.int64)
-    if n == 0:
-        return stats, stretches[:0]
-    m0 = mode[0]
-    t_change = math.inf
-    for r in range(n):
-        if mode[r] != m0:
-            t_change = t[r]
-            break
-    keep = np.empty(n, dtype=np.bool_)
-    count = 0
-    sum_w = 0.0
-    sum_h = 0.0
-    k = 0
-    start = -1
-    for r in range(n):
-        on = active[r] < 0.5 and mode[r] != 1.0 and ((t[r] < t_change and m0 != 1.0) or t[r] >= first_end_s)
-        keep[r] = on
-        if on:
-            count += 1
-            sum_w += wz[r]
-            sum_h += math.sqrt(hx[r] * hx[r] + hy[r] * hy[r] + hz[r] * hz[r])
-            if start < 0:
-                start = r
-        if start >= 0 and (not on or r == n - 1):
-            last = r if on else r - 1
-            if t[last] - t[start] >= min_stretch_s:
-                stretches[k, 0] = start
-                stretches[k, 1] = last
-                k += 1
-            start = -1
-    if count == 0:
-        return stats, stretches[:0]
-    mean_w = sum_w / count
-    dev = 0.0
-    for r in range(n):
-        if keep[r]:
-            dev = max(dev, abs(wz[r] - mean_w))
-    stats[0] = count
-    stats[1] = mean_w
-    stats[2] = dev
-    stats[3] = sum_h / count
-    return stats, stretches[:k]
 
 
 def precession_rate(t: np.ndarray, H: tuple[np.ndarray, ...], stretches: list[tuple[int, int]]) -> float | None:
@@ -184,7 +92,7 @@ def sun_error_deg(run: RunArrays, tel: dict[str, np.ndarray], rec: np.ndarray) -
 
     Its telemetry channel when the run kept it, else computed from the record's columns.
     """
-    in_acq = np.nonzero(tel["mode"] == 1)[0]
+    in_acq = np.nonzero(tel["mode"] == L.MODE_ACQ)[0]
     end = in_acq[-1] + 2 if in_acq.size else 0
     if "error" in tel:
         err = tel["error"]
@@ -326,6 +234,3 @@ def control_intervals(
                 item["efficiency_transverse"] = _r(gg / spent_xy)
         out.append(item)
     return out
-
-
-__all__ = ["summary_metrics"]

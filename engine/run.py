@@ -9,12 +9,13 @@ from typing import Any, Literal
 
 import numpy as np
 
+from engine.arrays import RunArrays
 from engine.core import jit
 from engine.core import layout as L
 from engine.core.layout import C_EV_DROPPED, C_K, C_N_EV, C_N_IV, C_N_REC, STATUS_DIVERGED, STATUS_NONFINITE, STATUS_OK
 from engine.core.loop import run_chunk
 from engine.metrics import computed_channels, summary_metrics
-from engine.setup import RunArrays, build
+from engine.setup import build
 from engine.telemetry import channels_from_record, events_from_record
 from schemas.scenario import Scenario
 
@@ -116,7 +117,7 @@ def collect(run: RunArrays, status: int, wall0: float, loop_s: float) -> SimResu
         t_fail = int(run.C[C_K]) * run.tick_s
         if status == STATUS_NONFINITE:
             error = {
-                "type": "non-finite-state",
+                "type": L.STATUS_NAMES[status],
                 "title": "The state became NaN or infinite",
                 "detail": f"the attitude state became non-finite at t = {t_fail:.3f} s",
                 "t_s": t_fail,
@@ -124,7 +125,7 @@ def collect(run: RunArrays, status: int, wall0: float, loop_s: float) -> SimResu
         else:
             assert status == STATUS_DIVERGED
             error = {
-                "type": "numerical-divergence",
+                "type": L.STATUS_NAMES[status],
                 "title": "The simulation diverged",
                 "detail": (
                     f"a body rate exceeded max_rate_deg_s = {run.scenario.max_rate_deg_s:g} deg/s at t = {t_fail:.3f} s"

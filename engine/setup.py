@@ -4,15 +4,16 @@ from __future__ import annotations
 
 import functools
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
+from engine.analysis.attitude import dcm_from_euler_pry
 from engine.analysis.orbit import CircularOrbit, dcm_iI
+from engine.arrays import RunArrays
+from engine.constants import G0_M_S2
 from engine.core import layout as L
-from engine.core.actuators import set_misalignment
 from engine.core.dynamics import inertia9
-from engine.core.frames import Inertia9, dcm_from_euler_pry, quat_from_dcm
+from engine.core.frames import quat_from_dcm
 from engine.core.fsw.modes import enter_mode
 from engine.core.layout import (
     A_SIZE,
@@ -44,37 +45,6 @@ from engine.metrics import computed_channels
 from engine.telemetry import record_mask
 from schemas.scenario import AxisLaw, GainCommand, GroundUpdateCommand, ModeCommand, OffsetCommand, Scenario
 from schemas.units import DEG, RPM_RAD_S
-
-G0_M_S2 = 9.80665  # [m/s²] standard gravity (specific impulse)
-
-
-@dataclass
-class RunArrays:
-    """Everything the loop reads and writes for one run."""
-
-    scenario: Scenario
-    orbit: CircularOrbit
-    I_B: np.ndarray
-    I9: Inertia9
-    Iinv9: Inertia9
-    orb: np.ndarray
-    eph: np.ndarray
-    P: np.ndarray
-    PI: np.ndarray
-    LAW: np.ndarray
-    CMD: np.ndarray
-    S: np.ndarray
-    F: np.ndarray
-    A: np.ndarray
-    C: np.ndarray
-    REC: np.ndarray
-    EV: np.ndarray
-    IV: np.ndarray
-    NK: np.ndarray  # uint64 round keys of the sensor noise (engine.core.noise)
-    Z: np.ndarray  # the unit normals of the tick being processed (zeros when noise-free)
-    tick_s: float
-    k_total: int
-    spin_ref_rad_s: float
 
 
 def ticks(value_s: float, tick_s: float) -> int:
@@ -196,6 +166,13 @@ def build(scenario: Scenario, spare: dict[str, np.ndarray] | None = None) -> Run
     )  # fmt: skip
 
 
+def set_misalignment(P: np.ndarray, j: int, angle_rad: float) -> None:
+    """Tilt couple j by angle_rad [rad] (x toward y, y toward z, z toward x), with its cos and sin."""
+    P[L.P_MIS_X + j] = angle_rad
+    P[L.P_MIS_COS_X + j] = math.cos(angle_rad)
+    P[L.P_MIS_SIN_X + j] = math.sin(angle_rad)
+
+
 def parameters(scenario: Scenario, orbit: CircularOrbit, tick_s: float, spin_ref: float) -> np.ndarray:
     """P: the run's fixed parameters (SI) from the scenario's units."""
     sc = scenario.spacecraft
@@ -272,7 +249,7 @@ def laws(scenario: Scenario) -> np.ndarray:
     """LAW: the rate-plus-position laws of Tables 1 (acquisition) and 2 (scan), per axis."""
     acq, scan = scenario.control.acquisition, scenario.control.scan
     LAW = np.zeros((2, 3, L.LAW_FIELDS))
-    for j, name in enumerate(("roll", "pitch", "yaw")):
+    for j, name in enumerate(L.LAW_AXES):
         LAW[L.LAW_ACQ, j] = _law_row(getattr(acq, name))
         LAW[L.LAW_SCAN, j] = _law_row(getattr(scan, name))
 
@@ -343,7 +320,7 @@ def command_table(scenario: Scenario, tick_s: float) -> np.ndarray:
         elif isinstance(cmd, GainCommand):
             row[L.CMD_TYPE] = L.CMD_GAINS
             row[L.CMD_A] = L.LAW_ACQ if cmd.mode == "acquisition" else L.LAW_SCAN
-            row[L.CMD_A + 1] = ("roll", "pitch", "yaw").index(cmd.axis)
+            row[L.CMD_A + 1] = L.LAW_AXES.index(cmd.axis)
             row[L.CMD_A + 2 : L.CMD_A + 7] = _law_row(cmd.law)
         elif isinstance(cmd, GroundUpdateCommand):
             row[L.CMD_TYPE] = L.CMD_GROUND

@@ -23,6 +23,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from engine.constants import J2_EARTH, MU_EARTH_M3_S2, OBLIQUITY_PAPER_RAD, R_EARTH_M, SUN_RATE_RAD_S
+from engine.core.environment import shadow_distances
+from engine.core.frames import frame_i_rows
 from engine.core.jit import kernel
 
 
@@ -69,18 +71,10 @@ def rhat_I(alpha: float, beta: float, xi: float) -> np.ndarray:
 @kernel
 def dcm_iI(theta_s: float, gamma: float) -> np.ndarray:
     """Rows x_i, y_i, z_i written in frame I [-]; z_i is the Sun direction."""
-    ct, st = math.cos(theta_s), math.sin(theta_s)
-    cg, sg = math.cos(gamma), math.sin(gamma)
+    rows = frame_i_rows(math.cos(theta_s), math.sin(theta_s), math.cos(gamma), math.sin(gamma))
     C = np.empty((3, 3))
-    C[0, 0] = -sg
-    C[0, 1] = -cg
-    C[0, 2] = 0.0
-    C[1, 0] = ct * cg
-    C[1, 1] = -ct * sg
-    C[1, 2] = -st
-    C[2, 0] = st * cg
-    C[2, 1] = -st * sg
-    C[2, 2] = ct
+    for j in range(9):
+        C[j // 3, j % 3] = rows[j]
     return C
 
 
@@ -120,13 +114,6 @@ def y3_row(alpha: float, beta: float, xi: float, theta_s: float, gamma: float = 
     y32 = -Ct * Cg * p + Ct * Sg * Sa * Sx - St * q
     y33 = -St * Cg * p + St * Sg * Sa * Sx + Ct * q
     return np.array([y31, y32, y33])
-
-
-def sun_orbit_plane_sine(theta_s: float, beta: float, xi: float, gamma: float = OBLIQUITY_PAPER_RAD) -> float:
-    """sin of the angle between the Sun line and the orbit plane, h . z_i [-]: the left side of Eq. A19."""
-    return math.cos(theta_s) * (math.sin(xi) * math.sin(beta)) - math.sin(theta_s) * (
-        math.cos(gamma) * math.sin(xi) * math.cos(beta) + math.sin(gamma) * math.cos(xi)
-    )
 
 
 @dataclass(frozen=True)
@@ -201,9 +188,8 @@ class CircularOrbit:
         r = np.stack([ca * sb + sa * cx * cb, sa * sx, ca * cb - sa * cx * sb], axis=-1)
         cg, sg = math.cos(self.gamma_rad), math.sin(self.gamma_rad)
         sun = np.stack([np.sin(th) * cg, -np.sin(th) * sg, np.cos(th)], axis=-1)
-        d = np.sum(r * sun, axis=-1)
-        perp = self.radius_m * np.sqrt(np.clip(1.0 - d * d, 0.0, None))
-        return np.where(d >= 0.0, self.radius_m - self.r_body_m + self.radius_m * d, perp - self.r_body_m)
+        d = np.ascontiguousarray(np.sum(r * sun, axis=-1), dtype=np.float64)
+        return shadow_distances(d.reshape(-1), float(self.radius_m), float(self.r_body_m)).reshape(d.shape)
 
     def shadow_crossings(self, t0_s: float, t1_s: float, step_s: float = 10.0) -> list[tuple[float, str]]:
         """Sunset/sunrise times in ``[t0, t1]`` as ``(t_s, "sunset" | "sunrise")``, to 1 ms.

@@ -13,11 +13,10 @@ from engine.core.frames import Inertia9, dcm_BI
 from engine.core.jit import inline_kernel
 
 
+@inline_kernel
 def inertia9(M: np.ndarray) -> Inertia9:
-    """Row-major 9-tuple of a 3x3 matrix, the form the compiled loop takes [same unit as M]."""
-    m = np.asarray(M, dtype=float).reshape(9)
-    return (float(m[0]), float(m[1]), float(m[2]), float(m[3]), float(m[4]), float(m[5]),
-            float(m[6]), float(m[7]), float(m[8]))  # fmt: skip
+    """Row-major 9-tuple of a 3x3 float array, the form the compiled loop takes [same unit as M]."""
+    return M[0, 0], M[0, 1], M[0, 2], M[1, 0], M[1, 1], M[1, 2], M[2, 0], M[2, 1], M[2, 2]
 
 
 @inline_kernel
@@ -152,29 +151,3 @@ def state_derivative_principal(
         coef[1] * (K * s2 * s0 - w2 * w0) + e1,
         coef[2] * (K * s0 * s1 - w0 * w1) + e2,
     )
-
-
-def state_derivative_array(
-    x: np.ndarray, nadir_I: np.ndarray, K: float, I_B: np.ndarray, torque_B: np.ndarray
-) -> np.ndarray:
-    """Array form of :func:`state_derivative` for oracles (scipy integrators) and notebooks."""
-    return np.array(
-        state_derivative(
-            x[0], x[1], x[2], x[3], x[4], x[5], x[6],
-            nadir_I[0], nadir_I[1], nadir_I[2],
-            K, inertia9(I_B), inertia9(np.linalg.inv(I_B)), torque_B[0], torque_B[1], torque_B[2],
-        )[:7]
-    )  # fmt: skip
-
-
-def angular_momentum_I(x: np.ndarray, I_B: np.ndarray) -> np.ndarray:
-    """Inertial angular momentum H = C_IB I w [N·m·s] (frame I components)."""
-    from engine.core.frames import dcm_from_quat
-
-    return dcm_from_quat(x[:4]).T @ (I_B @ x[4:7])
-
-
-def rotational_energy(x: np.ndarray, I_B: np.ndarray) -> float:
-    """Rotational kinetic energy 1/2 wᵀ I w [J]."""
-    w = x[4:7]
-    return 0.5 * float(w @ I_B @ w)

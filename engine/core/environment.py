@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from engine.core.frames import Inertia9
+from engine.core.frames import Inertia9, frame_i_rows
 from engine.core.jit import inline_kernel, kernel
 from engine.core.layout import (
     ORB_ALPHA0,
@@ -27,7 +27,8 @@ from engine.core.layout import (
 
 @inline_kernel
 def gg_torque(K: float, I_B: Inertia9, s0: float, s1: float, s2: float) -> tuple[float, float, float]:
-    """Eq. A1: K s x (I s) [N·m], the scalar form every caller inlines (the loop, the telemetry).
+    """Eq. A1: K s x (I s) [N·m], the one scalar form: the loop (dynamics.state_derivative), the truth
+    rows (truth.truth_rows) and engine.analysis.gravity_gradient.gg_torque_B inline it.
 
     ``I_B`` is the row-major 9-tuple of the inertia tensor [kg·m²] and ``s`` the unit vector from the
     Earth's centre in body axes (either sign: the torque is quadratic in s); K = 3 mu / r³ [rad/s²].
@@ -79,14 +80,16 @@ def rotate(c: float, s: float, cd: float, sd: float) -> tuple[float, float]:
 @inline_kernel
 def sun_I(ct: float, st: float, cos_g: float, sin_g: float) -> tuple[float, float, float]:
     """The Sun direction z_i in frame I from cos/sin of its ecliptic angle theta_s and the obliquity."""
-    return st * cos_g, -st * sin_g, ct
+    _, _, _, _, _, _, z0, z1, z2 = frame_i_rows(ct, st, cos_g, sin_g)
+    return z0, z1, z2
 
 
 @inline_kernel
 def shadow_distance(d: float, radius_m: float, r_body_m: float) -> float:
     """Signed distance [m] to the cylindrical Earth shadow (< 0 in shadow), d = r_hat . sun_hat.
 
-    The one shadow test: the loop, the truth rows and engine.analysis.orbit all take it.
+    The one shadow test: the loop (:func:`shadow`), the truth rows and, through
+    :func:`shadow_distances`, engine.analysis.orbit's shadow crossings and the eclipse check.
     """
     if d >= 0.0:
         return radius_m - r_body_m + radius_m * d

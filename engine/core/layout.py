@@ -17,10 +17,12 @@ class Block:
         self.name = name
         self.size = 0
         self.names: dict[str, int] = {}  # the named fields' offsets (telemetry rows by channel)
+        self.widths: dict[int, int] = {}  # every field's width, by its offset
 
     def field(self, width: int = 1, name: str | None = None) -> int:
         offset = self.size
         self.size += width
+        self.widths[offset] = width
         if name is not None:
             self.names[name] = offset
         return offset
@@ -133,6 +135,10 @@ MODE_OFFSET = _MODES.code("offset_scan")
 MODE_NAMES = tuple(_MODES.names.values())  # by code
 MODE_CODES = {name: code for code, name in _MODES.names.items()}
 
+# --- Axis names ----------------------------------------------------------------------------------
+AXES = ("x", "y", "z")  # the components of a vector field (width 3), channels name_x, _y, _z
+LAW_AXES = ("roll", "pitch", "yaw")  # the control law's axes, about x, y, z
+
 # --- S: truth state (only the loop touches it) -------------------------------------------------
 _S = Block("S")
 S_X = _S.field(7)  # q_BI (scalar first), omega_BI_B [rad/s]
@@ -164,6 +170,7 @@ _STATUS = Codes(0)
 STATUS_OK = _STATUS.code("ok")
 STATUS_NONFINITE = _STATUS.code("non-finite-state")
 STATUS_DIVERGED = _STATUS.code("numerical-divergence")
+STATUS_NAMES = tuple(_STATUS.names.values())  # by code: a failed run's error type
 
 # --- F: flight-software memory (only the flight software touches it) ---------------------------
 _F = Block("F")
@@ -272,7 +279,8 @@ REC_HGG_I = _REC.field(3)  # cumulative gravity-gradient angular impulse, frame 
 REC_HTHR_I = _REC.field(3)  # cumulative thruster angular impulse, frame I
 REC_WIDTH = _REC.size
 REC_ALL = (1 << REC_WIDTH) - 1  # every row, the impulse accounting's included
-REC_WIDTHS = {REC_GYRO: 3, REC_THR: 3}  # the named rows that are vectors (channels name_x, _y, _z)
+# The named rows that are vectors (channels name_x, _y, _z), by first row: their widths.
+REC_WIDTHS = {row: _REC.widths[row] for row in _REC.names.values() if _REC.widths[row] > 1}
 REC_CHANNEL_ROWS = dict(_REC.names)  # telemetry channel (vector: its name stem) -> first row
 # While these rows are recorded, the flight software works out its errors at every sample.
 REC_ERR_ROWS = (1 << REC_ERR_X) | (1 << REC_ERR_Y)
@@ -286,4 +294,33 @@ NZ_GYRO = _NZ.field(3)
 NZ_DRIFT = _NZ.field(3)
 NZ_WIDTH = _NZ.size
 
-BLOCKS = (_P, _PI, _ORB, _EPH, _LAW, _S, _C, _F, _A, _CMD, _EV, _IV, _REC, _NZ)
+# --- TR[TR_WIDTH, n]: the rows engine.core.truth.truth_rows can give, one a truth channel ------
+_TR = Block("TR")
+TR_THETA = _TR.field(name="theta")  # Euler angles of Eq. 2
+TR_PHI = _TR.field(name="phi")
+TR_PSI = _TR.field(name="psi")
+TR_DELTA_X = _TR.field(name="delta_x")  # Sun-pointing errors, Eq. 15
+TR_DELTA_Y = _TR.field(name="delta_y")
+TR_ERROR = _TR.field(name="error")  # angle between z_b and the Sun line
+TR_SPIN_RATE_ERROR = _TR.field(name="spin_rate_error")
+TR_TORQUE_GG = _TR.field(3, name="torque_gg")  # body axes
+TR_H = _TR.field(3, name="h")  # angular momentum, frame I
+TR_ECLIPSE = _TR.field(name="in_eclipse")
+TR_WIDTH = _TR.size
+TRUTH_ROW_NAMES = tuple(  # the channel of each row, in order
+    f"{name}_{axis}" if _TR.widths[row] > 1 else name
+    for name, row in _TR.names.items()
+    for axis in AXES[: _TR.widths[row]]
+)
+
+# --- Measurement: the tuple the sensors give the flight software at a sample ----------------------
+_MEAS = Block("MEAS")
+MEAS_MU_X = _MEAS.field()  # fine Sun sensor outputs mu_x, mu_y [-]
+MEAS_MU_Y = _MEAS.field()
+MEAS_FINE_VALID = _MEAS.field()  # 1.0 when the fine sensor sees the Sun
+MEAS_COARSE = _MEAS.field(3)  # coarse Sun sensor, the Sun in body axes [-]
+MEAS_COARSE_VALID = _MEAS.field()  # 1.0 when the coarse sensor sees the Sun
+MEAS_GYRO = _MEAS.field(3)  # rate gyros [rad/s], x y z
+MEAS_WIDTH = _MEAS.size
+
+BLOCKS = (_P, _PI, _ORB, _EPH, _LAW, _S, _C, _F, _A, _CMD, _EV, _IV, _REC, _NZ, _TR, _MEAS)
