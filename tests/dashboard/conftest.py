@@ -58,8 +58,9 @@ CANCEL = {
     "preset": "celestial-scan",
     "overrides": {"duration_s": 2.5e6, "step_s": 0.05, "telemetry.sample_interval_s": 100.0},
 }
-# Three free spins at different rates, and a fourth member whose rate is out of range (failed at once).
-SWEEP_RATES = [0.1, 0.12, 0.14, 100.0]
+# Three free spins at different rates, and a fourth member spinning at 60 rpm (360 deg/s): a valid
+# scenario, refused by nobody at creation, that fails at once as diverged (above max_rate_deg_s, 60).
+SWEEP_RATES = [0.1, 0.12, 0.14, 60.0]
 SWEEP = {
     "name": "free-spin rates",
     "preset": "gg-free-spin",
@@ -172,10 +173,11 @@ def runs(live_server: LiveServer) -> Runs:
 
 @pytest.fixture(scope="session")
 def sweep(live_server: LiveServer, runs: Runs) -> str:  # noqa: ARG001 (after the runs: one worker)
-    """A finished real grid sweep (SWEEP): three free spins succeeded, the out-of-range member failed."""
+    """A finished real grid sweep (SWEEP): three free spins succeeded, the 60-rpm member diverged.
+    A sweep with members that succeeded is ``succeeded``; its document counts the failed one."""
     sweep_id = live_server.submit_sweep(SWEEP)
     doc = live_server.wait_sweep_finished(sweep_id)
-    assert doc["state"] == "failed" and doc["completed"] == 3 and doc["failed"] == 1, doc
+    assert doc["state"] == "succeeded" and doc["completed"] == 3 and doc["failed"] == 1, doc
     return sweep_id
 
 

@@ -346,12 +346,12 @@ def test_sweep_page_draws_the_members_of_a_real_sweep(
     rendered, points, finite = pg.evaluate(CHART, "chart-scatter")
     assert (rendered, points, finite) == ("true", len(SWEEP_RATES) - 1, len(SWEEP_RATES) - 1)  # no failed member
     assert pg.evaluate(INK, "chart-scatter") >= 50
-    # The member with the out-of-range rate is listed with its error, linked to its run.
+    # The member that diverged is listed with its error, linked to its run.
     failures = pg.locator("#failures-table tbody tr")
     assert failures.count() == 1 and pg.locator("#failures-empty").is_hidden()
     row = failures.first
     assert row.get_attribute("data-member") == str(len(SWEEP_RATES) - 1)
-    assert "failed" in row.inner_text() and "spin_rate_rpm" in row.inner_text()
+    assert "failed" in row.inner_text() and "max_rate_deg_s" in row.inner_text()
     run_id = row.locator("a").inner_text()
     failed = live_server.run(run_id)
     assert failed["state"] == "failed"
