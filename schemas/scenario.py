@@ -22,7 +22,6 @@ PositiveVec3 = tuple[Annotated[float, Field(gt=0)], Annotated[float, Field(gt=0)
 _INERTIA = Annotated[float, Field(gt=0, le=1e12)]
 _PRODUCT = Annotated[float, Field(ge=-1e12, le=1e12)]
 ModeName = Literal["free", "acquisition", "celestial_scan", "offset_scan"]
-MODE_CODES: dict[str, int] = {"free": 0, "acquisition": 1, "celestial_scan": 2, "offset_scan": 3}
 
 # Bounds per element of a vector, in the schema (a validator's bound would be invisible to clients).
 _Tilt = Annotated[float, Field(ge=-10, le=10)]

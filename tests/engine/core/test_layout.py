@@ -52,10 +52,13 @@ def test_codes_are_unique_and_named() -> None:
     assert layout.EVENT_NAMES[layout.EV_PULSE] == "thruster_pulse"
 
 
-def test_the_scenario_schema_uses_the_same_mode_codes() -> None:
-    from schemas.scenario import MODE_CODES
+def test_the_scenario_schema_names_the_engine_modes() -> None:
+    """The public mode names (schemas may not import the engine) are the layout's, in code order."""
+    from typing import get_args
 
-    assert MODE_CODES == layout.MODE_CODES
+    from schemas.scenario import ModeName
+
+    assert get_args(ModeName) == layout.MODE_NAMES
 
 
 def test_no_other_engine_module_defines_an_index() -> None:
